@@ -1,0 +1,8 @@
+//! The lowest layer: the ODE boundary shared by `solve`, `model` and `sim`, plus parameter
+//! specifications and their validation.
+
+pub mod params;
+pub mod system;
+
+pub use params::{ParamError, ParamSpec};
+pub use system::{EventAction, OdeSystem};

@@ -1,0 +1,124 @@
+//! Elasto-plastic friction (P. Dupont, V. Hayward, B. Armstrong, F. Altpeter, "Single state
+//! elastoplastic friction models", IEEE TAC 47(5), 2002):
+//!
+//! `dz/dt = v (1 − α(z, v) z / z_ss(v))`, `z_ss(v) = sgn(v) g(v)/σ0`,
+//! `g(v) = Fc + (Fs − Fc) exp(−(v/vs)^2)`, `F = σ0 z + σ1 dz/dt + σ2 v`, with
+//!
+//! `α = 0` for `|z| ≤ z_ba` or `sgn z ≠ sgn v`; `α = 1` for `|z| ≥ |z_ss|`;
+//! `α = ½ sin(π (|z| − (|z_ss| + z_ba)/2) / (|z_ss| − z_ba)) + ½` in between.
+//!
+//! Below the break-away displacement `z_ba` the contact is purely elastic: no drift under
+//! small oscillating forces, where LuGre drifts.
+
+use super::shapes::stribeck_gauss;
+use super::{sgn, Contact, FrictionModel, ParamError, ParamSpec};
+use crate::core::params::validate;
+
+/// Elasto-plastic model. Parameters: `sigma0` [N/m], `sigma1` [N·s/m], `sigma2` [N·s/m],
+/// `fc` [N], `fs` [N] (`fs >= fc`), `vs` [m/s], `z_ba` [m] break-away displacement
+/// (`0 <= z_ba < fc/sigma0`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElastoPlastic {
+    /// Bristle stiffness `σ0` [N/m].
+    pub sigma0: f64,
+    /// Bristle damping `σ1` [N·s/m].
+    pub sigma1: f64,
+    /// Viscous coefficient `σ2` [N·s/m].
+    pub sigma2: f64,
+    /// Coulomb level `Fc` [N].
+    pub fc: f64,
+    /// Static level `Fs >= Fc` [N].
+    pub fs: f64,
+    /// Stribeck velocity `vs` [m/s].
+    pub vs: f64,
+    /// Break-away displacement `z_ba` [m], below which motion is purely elastic.
+    pub z_ba: f64,
+}
+
+impl ElastoPlastic {
+    /// From the flat vector `[sigma0, sigma1, sigma2, fc, fs, vs, z_ba]`.
+    pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
+        validate("elasto_plastic", &Self::spec(), p)?;
+        crate::core::params::require_ge("fs", p[4], "fs >= fc", p[3])?;
+        let zmax = p[3] / p[0];
+        if p[6] >= zmax {
+            return Err(ParamError::Relation {
+                name: "z_ba".into(),
+                value: p[6],
+                relation: "z_ba < fc/sigma0".into(),
+                bound: zmax,
+            });
+        }
+        Ok(ElastoPlastic { sigma0: p[0], sigma1: p[1], sigma2: p[2], fc: p[3], fs: p[4], vs: p[5], z_ba: p[6] })
+    }
+    /// Parameter specifications.
+    pub fn spec() -> Vec<ParamSpec> {
+        vec![
+            ParamSpec::positive("sigma0", "N/m", "bristle stiffness"),
+            ParamSpec::non_negative("sigma1", "N*s/m", "bristle (micro) damping"),
+            ParamSpec::non_negative("sigma2", "N*s/m", "viscous friction coefficient"),
+            ParamSpec::positive("fc", "N", "Coulomb friction level"),
+            ParamSpec::positive("fs", "N", "static friction level, fs >= fc"),
+            ParamSpec::positive("vs", "m/s", "Stribeck velocity"),
+            ParamSpec::non_negative("z_ba", "m", "break-away displacement, z_ba < fc/sigma0"),
+        ]
+    }
+    /// Blend `α(z, v)` ∈ [0, 1].
+    pub fn alpha(&self, z: f64, v: f64) -> f64 {
+        if sgn(z) != sgn(v) || sgn(v) == 0.0 {
+            return 0.0;
+        }
+        let zss = stribeck_gauss(self.fc, self.fs, self.vs, v) / self.sigma0;
+        let a = z.abs();
+        if a <= self.z_ba {
+            0.0
+        } else if a >= zss {
+            1.0
+        } else {
+            let arg = std::f64::consts::PI * (a - 0.5 * (zss + self.z_ba)) / (zss - self.z_ba);
+            0.5 * arg.sin() + 0.5
+        }
+    }
+    fn zdot(&self, v: f64, z: f64) -> f64 {
+        if v == 0.0 {
+            return 0.0;
+        }
+        let zss = sgn(v) * stribeck_gauss(self.fc, self.fs, self.vs, v) / self.sigma0;
+        v * (1.0 - self.alpha(z, v) * z / zss)
+    }
+}
+
+impl Default for ElastoPlastic {
+    /// Table I of the LuGre paper with `z_ba = 0.5 Fc/σ0`.
+    fn default() -> Self {
+        ElastoPlastic { sigma0: 1e5, sigma1: 1e5_f64.sqrt(), sigma2: 0.4, fc: 1.0, fs: 1.5, vs: 1e-3, z_ba: 5e-6 }
+    }
+}
+
+impl FrictionModel for ElastoPlastic {
+    fn name(&self) -> &'static str {
+        "elasto_plastic"
+    }
+    fn n_states(&self) -> usize {
+        1
+    }
+    fn state_names(&self) -> Vec<String> {
+        vec!["z".into()]
+    }
+    fn force(&self, c: &Contact, z: &[f64]) -> f64 {
+        self.sigma0 * z[0] + self.sigma1 * self.zdot(c.v, z[0]) + self.sigma2 * c.v
+    }
+    fn derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) {
+        dz[0] = self.zdot(c.v, z[0]);
+    }
+    fn steady_force(&self, v: f64) -> f64 {
+        sgn(v) * stribeck_gauss(self.fc, self.fs, self.vs, v) + self.sigma2 * v
+    }
+    fn params(&self) -> Vec<ParamSpec> {
+        Self::spec()
+    }
+    fn values(&self) -> Vec<f64> {
+        vec![self.sigma0, self.sigma1, self.sigma2, self.fc, self.fs, self.vs, self.z_ba]
+    }
+    super::plumbing!();
+}

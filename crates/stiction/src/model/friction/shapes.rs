@@ -1,0 +1,15 @@
+//! Velocity-weakening shapes shared by several models (written once).
+
+/// Stribeck curve magnitude `Fc + (Fs − Fc) exp(−(|v|/vs)^δ)` [N].
+#[inline]
+pub fn stribeck(fc: f64, fs: f64, vs: f64, delta: f64, v: f64) -> f64 {
+    let r = (v.abs() / vs).powf(delta);
+    fc + (fs - fc) * (-r).exp()
+}
+
+/// Gaussian Stribeck magnitude (δ = 2), the LuGre paper's `σ0 g(v)` [N].
+#[inline]
+pub fn stribeck_gauss(fc: f64, fs: f64, vs: f64, v: f64) -> f64 {
+    let r = v / vs;
+    fc + (fs - fc) * (-r * r).exp()
+}

@@ -1,0 +1,7 @@
+//! Models: friction laws, plants, inputs, and the system that joins them.
+
+pub mod friction;
+pub mod input;
+pub mod plant;
+pub mod stick_slip;
+pub mod system;

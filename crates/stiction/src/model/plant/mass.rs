@@ -1,0 +1,45 @@
+//! A mass with friction and an applied force: `m ẍ = u − F − k x` (optional spring to ground).
+
+use super::{non_negative, positive, Plant};
+use crate::core::ParamError;
+
+/// Mass `m` [kg] on a rough surface, optional spring `k` [N/m] to a fixed point at `x = 0`.
+/// States `[x, v]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mass {
+    /// Mass `m` [kg].
+    pub m: f64,
+    /// Spring to ground `k` [N/m] (0: free mass).
+    pub k: f64,
+}
+
+impl Mass {
+    /// Validated constructor.
+    pub fn new(m: f64, k: f64) -> Result<Self, ParamError> {
+        positive("plant.m", m, "kg")?;
+        non_negative("plant.k", k, "N/m")?;
+        Ok(Mass { m, k })
+    }
+}
+
+impl Plant for Mass {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn state_names(&self) -> Vec<String> {
+        vec!["x".into(), "v".into()]
+    }
+    fn velocity_index(&self) -> usize {
+        1
+    }
+    fn contact_position(&self, x: &[f64]) -> f64 {
+        x[0]
+    }
+    fn rhs(&self, _t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = (u - friction - self.k * x[0]) / self.m;
+    }
+    fn clone_box(&self) -> Box<dyn Plant> {
+        Box::new(self.clone())
+    }
+}

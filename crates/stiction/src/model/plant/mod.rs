@@ -1,0 +1,52 @@
+//! Plants: the mechanics around one friction contact. A plant never calls friction; the
+//! system hands it the friction force.
+
+mod first_order;
+mod mass;
+mod stick_slip_rig;
+
+pub use first_order::FirstOrderDrive;
+pub use mass::Mass;
+pub use stick_slip_rig::StickSlipRig;
+
+/// Mechanics with one friction contact whose relative velocity is a state.
+pub trait Plant: Send + Sync + std::fmt::Debug {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// State names.
+    fn state_names(&self) -> Vec<String>;
+    /// Index of the state that is the contact's relative velocity.
+    fn velocity_index(&self) -> usize;
+    /// Contact relative position from the state.
+    fn contact_position(&self, x: &[f64]) -> f64;
+    /// `dx = f(t, x)` given the actuator input `u` and the friction force `friction`
+    /// (opposing positive velocity). Must be affine in `friction` with a negative
+    /// coefficient on the velocity row (friction decelerates).
+    fn rhs(&self, t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]);
+    /// Clone into a box.
+    fn clone_box(&self) -> Box<dyn Plant>;
+}
+
+impl Clone for Box<dyn Plant> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// Refuse a non-positive or non-finite plant parameter.
+pub(crate) fn positive(name: &str, value: f64, unit: &'static str) -> Result<(), crate::core::ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(crate::core::ParamError::OutOfRange { name: name.into(), value, allowed: "(0, inf)".into(), unit })
+    }
+}
+
+/// Refuse a negative or non-finite plant parameter.
+pub(crate) fn non_negative(name: &str, value: f64, unit: &'static str) -> Result<(), crate::core::ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(crate::core::ParamError::OutOfRange { name: name.into(), value, allowed: "[0, inf)".into(), unit })
+    }
+}

@@ -1,0 +1,182 @@
+//! [`FrictionSystem`]: a plant, one friction contact, an applied input and a treatment,
+//! joined into an [`OdeSystem`]. State `[plant states…, friction internal states…]`.
+//!
+//! The applied force at the contact, `f_app` (what friction must balance to hold it at
+//! rest), is obtained from the plant itself: the velocity row of the plant is affine in the
+//! friction force, `v̇ = α − β F` with `β > 0`, so `f_app = α/β` from two evaluations. This
+//! keeps the mode machine independent of the plant's equations.
+
+use super::friction::{Contact, FrictionModel, ParamWarning};
+use super::input::Input;
+use super::plant::Plant;
+use super::stick_slip::{guard, transition, treated_force, Mode, Treatment};
+use crate::core::{EventAction, OdeSystem};
+
+/// Plant + friction + input + treatment.
+#[derive(Debug, Clone)]
+pub struct FrictionSystem {
+    plant: Box<dyn Plant>,
+    friction: Box<dyn FrictionModel>,
+    treatment: Treatment,
+    input: Input,
+    /// Static limit when the exact mode machine is active.
+    fs: Option<f64>,
+    mode: Mode,
+    breakpoints: Vec<f64>,
+}
+
+impl FrictionSystem {
+    /// Join the parts. The treatment applies to set-valued maps only; laws that are
+    /// single-valued at rest (dynamic models, viscous, Karnopp) are used as they are.
+    pub fn new(plant: Box<dyn Plant>, friction: Box<dyn FrictionModel>, treatment: Treatment, input: Input) -> Self {
+        let breakpoints = input.breakpoints();
+        let fs = friction.static_limit();
+        FrictionSystem { plant, friction, treatment, input, fs, mode: Mode::Stuck, breakpoints }
+    }
+
+    /// Dimension of the plant part of the state.
+    pub fn plant_dim(&self) -> usize {
+        self.plant.dim()
+    }
+    /// The friction model.
+    pub fn friction(&self) -> &dyn FrictionModel {
+        self.friction.as_ref()
+    }
+    /// The current stick/slip mode (exact treatment of set-valued maps).
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+    /// Remarks on the combination (e.g. LuGre passivity, a treatment that does not apply).
+    pub fn warnings(&self) -> Vec<ParamWarning> {
+        let mut w = self.friction.warnings();
+        if self.fs.is_none() && self.treatment != Treatment::Exact {
+            w.push(ParamWarning(format!(
+                "treatment `{}` has no effect on `{}`: it is single-valued at rest",
+                self.treatment.name(),
+                self.friction.name()
+            )));
+        }
+        w
+    }
+    /// Initial state: plant state `xp` followed by zero internal friction states.
+    pub fn initial_state(&self, xp: &[f64]) -> Vec<f64> {
+        let mut x = xp.to_vec();
+        x.resize(self.dim(), 0.0);
+        x
+    }
+
+    fn exact(&self) -> Option<f64> {
+        if self.treatment == Treatment::Exact { self.fs } else { None }
+    }
+
+    /// Applied force at the contact and the contact kinematics.
+    fn contact(&self, t: f64, x: &[f64]) -> (Contact, f64) {
+        let np = self.plant.dim();
+        let vi = self.plant.velocity_index();
+        let u = self.input.value(t);
+        let mut d = [0.0; 16];
+        let mut buf;
+        let dx: &mut [f64] = if np <= 16 {
+            &mut d[..np]
+        } else {
+            buf = vec![0.0; np];
+            &mut buf
+        };
+        self.plant.rhs(t, &x[..np], u, 0.0, dx);
+        let a = dx[vi];
+        self.plant.rhs(t, &x[..np], u, 1.0, dx);
+        let beta = a - dx[vi];
+        let f_app = a / beta;
+        (Contact { x: self.plant.contact_position(&x[..np]), v: x[vi], f_app }, u)
+    }
+
+    fn force(&self, c: &Contact, z: &[f64]) -> f64 {
+        match self.fs {
+            Some(fs) => treated_force(self.friction.as_ref(), self.treatment, self.mode, c.v, c.f_app, fs),
+            None => self.friction.force(c, z),
+        }
+    }
+}
+
+impl OdeSystem for FrictionSystem {
+    fn dim(&self) -> usize {
+        self.plant.dim() + self.friction.n_states()
+    }
+
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let np = self.plant.dim();
+        let (c, u) = self.contact(t, x);
+        let z = &x[np..];
+        let f = self.force(&c, z);
+        self.plant.rhs(t, &x[..np], u, f, &mut dx[..np]);
+        if self.exact().is_some() && self.mode == Mode::Stuck {
+            dx[self.plant.velocity_index()] = 0.0;
+        }
+        self.friction.derivatives(&c, z, &mut dx[np..]);
+    }
+
+    fn n_events(&self) -> usize {
+        usize::from(self.exact().is_some()) + self.friction.n_switches()
+    }
+
+    fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        let np = self.plant.dim();
+        let (c, _) = self.contact(t, x);
+        let mut k = 0;
+        if let Some(fs) = self.exact() {
+            g[0] = guard(self.mode, c.v, c.f_app, fs);
+            k = 1;
+        }
+        self.friction.switches(&c, &x[np..], &mut g[k..]);
+    }
+
+    fn on_event(&mut self, t: f64, x: &mut [f64], index: usize) -> (EventAction, &'static str) {
+        let np = self.plant.dim();
+        let mut index = index;
+        if let Some(fs) = self.exact() {
+            if index == 0 {
+                if self.mode != Mode::Stuck {
+                    x[self.plant.velocity_index()] = 0.0;
+                }
+                let (c, _) = self.contact(t, x);
+                let (mode, label) = transition(self.mode, c.f_app, fs);
+                self.mode = mode;
+                return (EventAction::Continue, label);
+            }
+            index -= 1;
+        }
+        let (c, _) = self.contact(t, x);
+        self.friction.on_switch(index, &c, &mut x[np..]);
+        (EventAction::Continue, "element_switch")
+    }
+
+    fn init(&mut self, t: f64, x: &mut [f64]) {
+        let np = self.plant.dim();
+        let (c, _) = self.contact(t, x);
+        self.mode = Mode::from_velocity(c.v);
+        self.friction.init_modes(&c, &mut x[np..]);
+    }
+
+    fn next_tstop(&self, t: f64) -> Option<f64> {
+        self.breakpoints.iter().copied().find(|&b| b > t)
+    }
+
+    fn state_names(&self) -> Vec<String> {
+        let mut n = self.plant.state_names();
+        n.extend(self.friction.state_names());
+        n
+    }
+
+    fn output_names(&self) -> Vec<String> {
+        vec!["u".into(), "friction".into(), "f_applied".into(), "mode".into()]
+    }
+
+    fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
+        let np = self.plant.dim();
+        let (c, u) = self.contact(t, x);
+        y[0] = u;
+        y[1] = self.force(&c, &x[np..]);
+        y[2] = c.f_app;
+        y[3] = if self.exact().is_some() { self.mode.direction() } else { super::friction::sgn(c.v) };
+    }
+}

@@ -1,0 +1,75 @@
+//! Recording as a push sink: the simulator pushes samples and events; a recorder keeps them
+//! (in memory, on disk) or drops them, and may stop the run.
+
+use super::solution::{Event, Solution};
+
+/// Which instants the simulator pushes to the recorder.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sampling {
+    /// Every accepted step, plus both sides of every event.
+    EverySteps,
+    /// A fixed output interval `dt` [s] from the start time (dense output), plus the end.
+    Interval(f64),
+    /// Nothing but the start and end states.
+    None,
+}
+
+/// Whether the run goes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Keep going.
+    Continue,
+    /// Stop the run (status `StoppedByRecorder`).
+    Stop,
+}
+
+/// A push sink for samples and events.
+pub trait Recorder {
+    /// Called once with the column names.
+    fn begin(&mut self, _state_names: &[String], _output_names: &[String]) {}
+    /// One sample: time, states, outputs.
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow;
+    /// One located event.
+    fn event(&mut self, _e: &Event) -> Flow {
+        Flow::Continue
+    }
+}
+
+/// Keeps nothing.
+pub struct NullRecorder;
+
+impl Recorder for NullRecorder {
+    fn sample(&mut self, _t: f64, _x: &[f64], _y: &[f64]) -> Flow {
+        Flow::Continue
+    }
+}
+
+/// Keeps every sample and event in memory, as a [`Solution`].
+#[derive(Default)]
+pub struct MemoryRecorder {
+    /// What was recorded so far.
+    pub sol: Solution,
+}
+
+impl Recorder for MemoryRecorder {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        self.sol.state_names = s.to_vec();
+        self.sol.output_names = o.to_vec();
+        self.sol.x = vec![Vec::new(); s.len()];
+        self.sol.y = vec![Vec::new(); o.len()];
+    }
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        self.sol.t.push(t);
+        for (c, v) in self.sol.x.iter_mut().zip(x) {
+            c.push(*v);
+        }
+        for (c, v) in self.sol.y.iter_mut().zip(y) {
+            c.push(*v);
+        }
+        Flow::Continue
+    }
+    fn event(&mut self, e: &Event) -> Flow {
+        self.sol.events.push(e.clone());
+        Flow::Continue
+    }
+}

@@ -1,0 +1,328 @@
+//! The one integration loop. Every run in the product goes through [`Simulator::run_with`]:
+//! step attempts and step-size control, exact landing on stop instants, event location by
+//! root finding on the dense output, recording, statistics and the final status.
+
+use super::recorder::{Flow, MemoryRecorder, Recorder, Sampling};
+use super::solution::{Event, Solution, Status};
+use crate::core::{EventAction, OdeSystem};
+use crate::solve::control::step_factor;
+use crate::solve::erk::Erk;
+use crate::solve::rosenbrock::{Rosenbrock, ROS34PW2};
+use crate::solve::{root, tableau, Method, Stats, Stepper, Tolerance};
+
+/// Solver options.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Integration method.
+    pub method: Method,
+    /// Tolerances of adaptive methods.
+    pub tol: Tolerance,
+    /// Step size of fixed-step methods; initial step of adaptive ones (`None`: automatic).
+    pub h: Option<f64>,
+    /// Largest step [s].
+    pub h_max: f64,
+    /// Step budget (accepted + rejected).
+    pub max_steps: u64,
+    /// What to push to the recorder.
+    pub sampling: Sampling,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            method: Method::Ros34pw2,
+            tol: Tolerance::default(),
+            h: None,
+            h_max: f64::INFINITY,
+            max_steps: 50_000_000,
+            sampling: Sampling::EverySteps,
+        }
+    }
+}
+
+/// Outcome of a run whose samples went to a caller's recorder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Step statistics.
+    pub stats: Stats,
+    /// How the run ended.
+    pub status: Status,
+    /// Final time reached [s].
+    pub t: f64,
+    /// Final state.
+    pub x: Vec<f64>,
+    /// Number of located events.
+    pub n_events: u64,
+}
+
+/// The simulator: options plus the loop.
+#[derive(Debug, Clone, Default)]
+pub struct Simulator {
+    /// Solver options.
+    pub opts: Options,
+}
+
+/// Most events allowed at one instant before the run is declared chattering.
+const MAX_EVENTS_AT_ONE_INSTANT: u32 = 64;
+
+impl Simulator {
+    /// A simulator with the given options.
+    pub fn new(opts: Options) -> Self {
+        Simulator { opts }
+    }
+
+    /// Run from `(t0, x0)` to `t_end`, keeping the samples in memory.
+    pub fn run<S: OdeSystem + ?Sized>(&self, sys: &mut S, t0: f64, x0: &[f64], t_end: f64) -> Solution {
+        let mut rec = MemoryRecorder::default();
+        let rep = self.run_with(sys, t0, x0, t_end, &mut rec);
+        let mut sol = rec.sol;
+        sol.stats = rep.stats;
+        sol.status = rep.status;
+        sol
+    }
+
+    /// Run from `(t0, x0)` to `t_end`, pushing samples and events to `rec`.
+    pub fn run_with<S: OdeSystem + ?Sized, R: Recorder + ?Sized>(
+        &self,
+        sys: &mut S,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        rec: &mut R,
+    ) -> Report {
+        let n = sys.dim();
+        match self.opts.method {
+            Method::Euler => self.integrate(Erk::new(&tableau::EULER, n), sys, t0, x0, t_end, rec),
+            Method::Heun => self.integrate(Erk::new(&tableau::HEUN, n), sys, t0, x0, t_end, rec),
+            Method::Rk4 => self.integrate(Erk::new(&tableau::RK4, n), sys, t0, x0, t_end, rec),
+            Method::Bs3 => self.integrate(Erk::new(&tableau::BS3, n), sys, t0, x0, t_end, rec),
+            Method::Dp5 => self.integrate(Erk::new(&tableau::DP5, n), sys, t0, x0, t_end, rec),
+            Method::Ros34pw2 => self.integrate(Rosenbrock::new(&ROS34PW2, n), sys, t0, x0, t_end, rec),
+        }
+    }
+
+    fn integrate<St: Stepper, S: OdeSystem + ?Sized, R: Recorder + ?Sized>(
+        &self,
+        mut st: St,
+        sys: &mut S,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        rec: &mut R,
+    ) -> Report {
+        let o = &self.opts;
+        let (n, ne, ny) = (sys.dim(), sys.n_events(), sys.output_names().len());
+        let mut stats = Stats::default();
+        let mut t = t0;
+        let mut x = x0.to_vec();
+        let mut x_new = vec![0.0; n];
+        let mut xs = vec![0.0; n];
+        let mut y = vec![0.0; ny];
+        let (mut g_prev, mut g_new, mut g_tmp) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
+        let mut n_events = 0u64;
+        rec.begin(&sys.state_names(), &sys.output_names());
+
+        sys.init(t, &mut x);
+        let mut status = Status::Success;
+        let push = |rec: &mut R, sys: &S, t: f64, x: &[f64], y: &mut [f64]| {
+            sys.outputs(t, x, y);
+            rec.sample(t, x, y) == Flow::Continue
+        };
+        if !push(rec, sys, t, &x, &mut y) {
+            return Report { stats, status: Status::StoppedByRecorder { t }, t, x, n_events };
+        }
+        let mut next_sample = 1u64;
+        if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
+            return Report { stats, status: s, t, x, n_events };
+        }
+        st.restart(sys, t, &x, &mut stats);
+
+        let adaptive = st.error_order();
+        let span = t_end - t0;
+        let mut h_nom = match (adaptive, o.h) {
+            (_, Some(h)) => h,
+            (None, None) => span / 1000.0,
+            (Some(_), None) => initial_step(sys, t, &x, &o.tol, span, &mut stats),
+        }
+        .min(o.h_max);
+        let mut after_reject = false;
+        let mut steps = 0u64;
+
+        'outer: while t < t_end {
+            if steps >= o.max_steps {
+                status = Status::MaxSteps { t, steps };
+                break;
+            }
+            steps += 1;
+            let t_target = sys.next_tstop(t).map_or(t_end, |s| s.min(t_end));
+            let mut h = h_nom.min(o.h_max);
+            let lands = t + h >= t_target - 1e-12 * h.abs().max(f64::MIN_POSITIVE);
+            if lands {
+                h = t_target - t;
+            }
+            let h_min = 16.0 * f64::EPSILON * t.abs().max(1.0);
+            if h < h_min && !lands {
+                status = Status::StepSizeTooSmall { t, h };
+                break;
+            }
+            let err = st.attempt(sys, t, &x, h, &mut x_new, &o.tol, &mut stats);
+            let finite = err.is_finite() && x_new.iter().all(|v| v.is_finite());
+            if !finite && adaptive.is_none() {
+                status = Status::NonFinite { t };
+                break;
+            }
+            if let Some(q) = adaptive {
+                if !finite || err > 1.0 {
+                    stats.rejected += 1;
+                    h_nom = h * step_factor(if finite { err } else { f64::NAN }, q, after_reject);
+                    after_reject = true;
+                    if h_nom < h_min {
+                        status = if finite { Status::StepSizeTooSmall { t, h: h_nom } } else { Status::NonFinite { t } };
+                        break;
+                    }
+                    continue;
+                }
+                let next = h * step_factor(err, q, after_reject);
+                // a landing step may be short; do not let it shrink the nominal step
+                h_nom = if lands { h_nom.max(next) } else { next };
+                after_reject = false;
+            }
+            stats.accepted += 1;
+            let t_new = if lands { t_target } else { t + h };
+            st.accept(sys, t_new, &x_new, &mut stats);
+
+            // Event location on the dense output of this step.
+            sys.events(t_new, &x_new, &mut g_new);
+            let mut first: Option<(f64, usize)> = None;
+            for i in 0..ne {
+                if g_prev[i] >= 0.0 && g_new[i] < 0.0 {
+                    let gi = |tau: f64| {
+                        st.dense((tau - t) / h, &mut xs);
+                        sys.events(tau, &xs, &mut g_tmp);
+                        g_tmp[i]
+                    };
+                    let te = root::locate(gi, t, t_new, g_prev[i], g_new[i]);
+                    if first.map_or(true, |(tf, _)| te < tf) {
+                        first = Some((te, i));
+                    }
+                }
+            }
+            let seg_end = first.map_or(t_new, |(te, _)| te);
+            // Samples inside the (possibly truncated) step.
+            match o.sampling {
+                Sampling::Interval(dt) => loop {
+                    let ts = t0 + next_sample as f64 * dt;
+                    if ts > seg_end || ts > t_end {
+                        break;
+                    }
+                    st.dense(((ts - t) / h).clamp(0.0, 1.0), &mut xs);
+                    next_sample += 1;
+                    if !push(rec, sys, ts, &xs, &mut y) {
+                        status = Status::StoppedByRecorder { t: ts };
+                        t = ts;
+                        x.copy_from_slice(&xs);
+                        break 'outer;
+                    }
+                },
+                Sampling::EverySteps => {
+                    if first.is_some() {
+                        st.dense((seg_end - t) / h, &mut xs);
+                    } else {
+                        xs.copy_from_slice(&x_new);
+                    }
+                    if !push(rec, sys, seg_end, &xs, &mut y) {
+                        status = Status::StoppedByRecorder { t: seg_end };
+                        break 'outer;
+                    }
+                }
+                Sampling::None => {}
+            }
+            if let Some((te, i)) = first {
+                st.dense((te - t) / h, &mut x);
+                t = te;
+                let (action, kind) = sys.on_event(t, &mut x, i);
+                n_events += 1;
+                let flow = rec.event(&Event { t, index: i, kind });
+                if action == EventAction::Stop {
+                    status = Status::StoppedByEvent { t };
+                    break;
+                }
+                if flow == Flow::Stop {
+                    status = Status::StoppedByRecorder { t };
+                    break;
+                }
+                if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
+                    status = s;
+                    break;
+                }
+                if o.sampling == Sampling::EverySteps && !push(rec, sys, t, &x, &mut y) {
+                    status = Status::StoppedByRecorder { t };
+                    break;
+                }
+                st.restart(sys, t, &x, &mut stats);
+                continue;
+            }
+            t = t_new;
+            x.copy_from_slice(&x_new);
+            std::mem::swap(&mut g_prev, &mut g_new);
+            if lands && t < t_end {
+                sys.on_tstop(t, &mut x);
+                if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
+                    status = s;
+                    break;
+                }
+                st.restart(sys, t, &x, &mut stats);
+            }
+        }
+        if o.sampling != Sampling::EverySteps && status == Status::Success {
+            let last_sampled = match o.sampling {
+                Sampling::Interval(dt) => t0 + (next_sample - 1) as f64 * dt,
+                _ => t0,
+            };
+            if last_sampled < t {
+                push(rec, sys, t, &x, &mut y);
+            }
+        }
+        Report { stats, status, t, x, n_events }
+    }
+}
+
+/// Evaluate guards at `(t, x)`; while one is negative, fire it (a mode entered at an instant
+/// may be invalid at once, e.g. stuck with the applied force beyond the static limit).
+fn settle_guards<S: OdeSystem + ?Sized, R: Recorder + ?Sized>(
+    sys: &mut S,
+    t: f64,
+    x: &mut [f64],
+    g: &mut [f64],
+    rec: &mut R,
+    n_events: &mut u64,
+) -> Result<(), Status> {
+    for count in 0..=MAX_EVENTS_AT_ONE_INSTANT {
+        sys.events(t, x, g);
+        let Some(i) = g.iter().position(|&v| v < 0.0) else { return Ok(()) };
+        if count == MAX_EVENTS_AT_ONE_INSTANT {
+            return Err(Status::EventChatter { t, count });
+        }
+        let (action, kind) = sys.on_event(t, x, i);
+        *n_events += 1;
+        let flow = rec.event(&Event { t, index: i, kind });
+        if action == EventAction::Stop {
+            return Err(Status::StoppedByEvent { t });
+        }
+        if flow == Flow::Stop {
+            return Err(Status::StoppedByRecorder { t });
+        }
+    }
+    Ok(())
+}
+
+/// Starting step from the scaled sizes of `x` and `f(t, x)` (Hairer–Nørsett–Wanner I, II.4).
+fn initial_step<S: OdeSystem + ?Sized>(sys: &S, t: f64, x: &[f64], tol: &Tolerance, span: f64, stats: &mut Stats) -> f64 {
+    let mut f = vec![0.0; x.len()];
+    sys.rhs(t, x, &mut f);
+    stats.rhs_evals += 1;
+    let d0 = tol.norm(x, x, x);
+    let d1 = tol.norm(&f, x, x);
+    let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    h.min(span.abs()).max(1e-12 * span.abs())
+}

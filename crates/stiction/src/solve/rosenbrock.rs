@@ -1,0 +1,250 @@
+//! Rosenbrock-W stepper ROS34PW2 (J. Rang, L. Angermann, "New Rosenbrock W-methods of order 3
+//! for partial differential algebraic equations of index 1", BIT 45, 2005): 4 stages, order
+//! 3 with an embedded order-2 estimate, L-stable, and a W-method — it keeps order 3 with an
+//! inexact Jacobian, so the finite-difference Jacobian below is enough.
+//!
+//! Stage equations (Hairer–Wanner II, IV.7, non-autonomous form):
+//! `(I − hγJ) k_i = h f(t + α_i h, x + Σ_j α_ij k_j) + hJ Σ_j γ_ij k_j + h² γ_i f_t`,
+//! `x₁ = x + Σ b_i k_i`, error `Σ (b_i − b̂_i) k_i`.
+//!
+//! Why our own: LuGre's bristle state makes the problem stiff (`σ0|v|/g ≈ 1e4 1/s`), the
+//! systems are tiny (n ≲ 30), and a W-method needs one LU per step and no Newton iteration,
+//! so it never fails to converge — the failure mode of Radau5 seen on sweeps (issue notes).
+
+use super::linalg::{lu_factor, lu_solve};
+use super::{hermite, Stats, Stepper, Tolerance};
+use crate::core::OdeSystem;
+
+/// Coefficients of a Rosenbrock(-W) method in the standard `(α, γ, b, b̂)` form.
+#[derive(Debug, Clone, Copy)]
+pub struct RosenbrockTableau {
+    /// Stage count.
+    pub stages: usize,
+    /// Diagonal `γ`.
+    pub gamma: f64,
+    /// `α_ij`, row-major `s×s`, strictly lower.
+    pub alpha: &'static [f64],
+    /// `γ_ij`, row-major `s×s`, strictly lower (diagonal is `gamma`).
+    pub gamma_ij: &'static [f64],
+    /// Weights `b_i`.
+    pub b: &'static [f64],
+    /// Embedded weights `b̂_i`.
+    pub b_hat: &'static [f64],
+    /// Order of `b`.
+    pub order: u32,
+    /// Order of `b̂`.
+    pub embedded_order: u32,
+}
+
+/// ROS34PW2 (Rang & Angermann 2005, Table 4.1).
+#[rustfmt::skip]
+pub static ROS34PW2: RosenbrockTableau = RosenbrockTableau {
+    stages: 4,
+    gamma: 4.3586652150845900e-01,
+    alpha: &[0.0, 0.0, 0.0, 0.0,
+             8.7173304301691801e-01, 0.0, 0.0, 0.0,
+             8.4457060015369423e-01, -1.1299064236484185e-01, 0.0, 0.0,
+             0.0, 0.0, 1.0, 0.0],
+    gamma_ij: &[0.0, 0.0, 0.0, 0.0,
+                -8.7173304301691801e-01, 0.0, 0.0, 0.0,
+                -9.0338057013044082e-01, 5.4180672388095326e-02, 0.0, 0.0,
+                2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, 0.0],
+    b: &[2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, 4.3586652150845900e-01],
+    b_hat: &[3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01, 2.1793326075422950e-01],
+    order: 3,
+    embedded_order: 2,
+};
+
+/// Rosenbrock-W stepper with a finite-difference Jacobian and cubic Hermite dense output.
+pub struct Rosenbrock {
+    tab: &'static RosenbrockTableau,
+    n: usize,
+    jac: Vec<f64>,
+    w: Vec<f64>,
+    piv: Vec<usize>,
+    k: Vec<Vec<f64>>,
+    f0: Vec<f64>,
+    f1: Vec<f64>,
+    ft: Vec<f64>,
+    x0: Vec<f64>,
+    x1: Vec<f64>,
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+    h: f64,
+}
+
+impl Rosenbrock {
+    /// A stepper for systems of dimension `n`.
+    pub fn new(tab: &'static RosenbrockTableau, n: usize) -> Self {
+        Rosenbrock {
+            tab,
+            n,
+            jac: vec![0.0; n * n],
+            w: vec![0.0; n * n],
+            piv: vec![0; n],
+            k: vec![vec![0.0; n]; tab.stages],
+            f0: vec![0.0; n],
+            f1: vec![0.0; n],
+            ft: vec![0.0; n],
+            x0: vec![0.0; n],
+            x1: vec![0.0; n],
+            tmp: vec![0.0; n],
+            tmp2: vec![0.0; n],
+            h: 0.0,
+        }
+    }
+
+    /// Forward-difference Jacobian `∂f/∂x` (column by column) and time derivative `∂f/∂t`.
+    fn jacobian<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], tol: &Tolerance, stats: &mut Stats) {
+        let n = self.n;
+        let sq = f64::EPSILON.sqrt();
+        self.tmp.copy_from_slice(x);
+        for j in 0..n {
+            let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
+            let d = sq * scale;
+            self.tmp[j] = x[j] + d;
+            let d = self.tmp[j] - x[j];
+            sys.rhs(t, &self.tmp, &mut self.tmp2);
+            for i in 0..n {
+                self.jac[i * n + j] = (self.tmp2[i] - self.f0[i]) / d;
+            }
+            self.tmp[j] = x[j];
+        }
+        let dt = sq * t.abs().max(1.0);
+        sys.rhs(t + dt, x, &mut self.tmp2);
+        for i in 0..n {
+            self.ft[i] = (self.tmp2[i] - self.f0[i]) / dt;
+        }
+        stats.rhs_evals += n as u64 + 1;
+        stats.jacobians += 1;
+    }
+}
+
+impl Stepper for Rosenbrock {
+    fn error_order(&self) -> Option<u32> {
+        Some(self.tab.embedded_order.min(self.tab.order))
+    }
+
+    fn restart<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], stats: &mut Stats) {
+        sys.rhs(t, x, &mut self.f0);
+        stats.rhs_evals += 1;
+    }
+
+    fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        x_new: &mut [f64],
+        tol: &Tolerance,
+        stats: &mut Stats,
+    ) -> f64 {
+        let (n, tab) = (self.n, self.tab);
+        let s = tab.stages;
+        self.jacobian(sys, t, x, tol, stats);
+        for i in 0..n {
+            for j in 0..n {
+                self.w[i * n + j] = -h * tab.gamma * self.jac[i * n + j];
+            }
+            self.w[i * n + i] += 1.0;
+        }
+        stats.factorizations += 1;
+        if !lu_factor(&mut self.w, n, &mut self.piv) {
+            return f64::INFINITY;
+        }
+        for i in 0..s {
+            // stage point and its f
+            let mut alpha_i = 0.0;
+            let mut gamma_i = tab.gamma;
+            for j in 0..i {
+                alpha_i += tab.alpha[i * s + j];
+                gamma_i += tab.gamma_ij[i * s + j];
+            }
+            if i == 0 {
+                self.tmp.copy_from_slice(&self.f0);
+            } else {
+                for m in 0..n {
+                    let mut acc = 0.0;
+                    for j in 0..i {
+                        acc += tab.alpha[i * s + j] * self.k[j][m];
+                    }
+                    self.tmp2[m] = x[m] + acc;
+                }
+                sys.rhs(t + alpha_i * h, &self.tmp2, &mut self.tmp);
+                stats.rhs_evals += 1;
+            }
+            // Σ γ_ij k_j, then J times it
+            for m in 0..n {
+                let mut acc = 0.0;
+                for j in 0..i {
+                    acc += tab.gamma_ij[i * s + j] * self.k[j][m];
+                }
+                self.tmp2[m] = acc;
+            }
+            let ki = &mut self.k[i];
+            for r in 0..n {
+                let mut jg = 0.0;
+                if i > 0 {
+                    for c in 0..n {
+                        jg += self.jac[r * n + c] * self.tmp2[c];
+                    }
+                }
+                ki[r] = h * self.tmp[r] + h * jg + h * h * gamma_i * self.ft[r];
+            }
+            lu_solve(&self.w, n, &self.piv, ki);
+        }
+        for m in 0..n {
+            let mut acc = 0.0;
+            let mut e = 0.0;
+            for i in 0..s {
+                acc += tab.b[i] * self.k[i][m];
+                e += (tab.b[i] - tab.b_hat[i]) * self.k[i][m];
+            }
+            x_new[m] = x[m] + acc;
+            self.tmp[m] = e;
+        }
+        self.h = h;
+        self.x0.copy_from_slice(x);
+        self.x1.copy_from_slice(x_new);
+        tol.norm(&self.tmp, x, x_new)
+    }
+
+    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {
+        // f at the step start moves to f1 for Hermite; f at the new point is next step's f0.
+        std::mem::swap(&mut self.f0, &mut self.f1);
+        sys.rhs(t_new, x_new, &mut self.f0);
+        stats.rhs_evals += 1;
+    }
+
+    fn dense(&self, theta: f64, out: &mut [f64]) {
+        hermite(theta, self.h, &self.x0, &self.f1, &self.x1, &self.f0, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ROS34PW2 as T;
+
+    /// Order conditions up to 3 for Rosenbrock methods (Hairer–Wanner II, Table IV.7.1),
+    /// with `β_ij = α_ij + γ_ij`, `β_i = Σ_j β_ij`, `α_i = Σ_j α_ij`.
+    #[test]
+    fn ros34pw2_satisfies_order_conditions() {
+        let s = T.stages;
+        let g = T.gamma;
+        let a = |i: usize, j: usize| T.alpha[i * s + j];
+        let beta = |i: usize, j: usize| T.alpha[i * s + j] + T.gamma_ij[i * s + j];
+        let ai: Vec<f64> = (0..s).map(|i| (0..i).map(|j| a(i, j)).sum()).collect();
+        let bi: Vec<f64> = (0..s).map(|i| (0..i).map(|j| beta(i, j)).sum()).collect();
+        for (w, ord) in [(T.b, 3), (T.b_hat, 2)] {
+            let sum = |f: &dyn Fn(usize) -> f64| (0..s).map(|i| w[i] * f(i)).sum::<f64>();
+            assert!((sum(&|_| 1.0) - 1.0).abs() < 1e-14);
+            assert!((sum(&|i| bi[i]) - (0.5 - g)).abs() < 1e-14);
+            if ord >= 3 {
+                assert!((sum(&|i| ai[i] * ai[i]) - 1.0 / 3.0).abs() < 1e-14);
+                let bb = sum(&|i| (0..i).map(|j| beta(i, j) * bi[j]).sum());
+                assert!((bb - (1.0 / 6.0 - g + g * g)).abs() < 1e-14);
+            }
+        }
+    }
+}
