@@ -13,6 +13,7 @@
 //! Sign convention: the friction force `F` opposes the motion, `m ẍ = u − F − …`; positive
 //! `F` opposes positive relative velocity `v`; in steady sliding `F·v ≥ 0`.
 
+pub mod analysis;
 pub mod core;
 pub mod model;
 pub mod sim;

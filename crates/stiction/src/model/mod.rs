@@ -2,6 +2,7 @@
 
 pub mod friction;
 pub mod input;
+pub mod kinematic;
 pub mod plant;
 pub mod stick_slip;
 pub mod system;

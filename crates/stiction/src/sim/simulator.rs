@@ -19,6 +19,9 @@ pub struct Options {
     pub tol: Tolerance,
     /// Step size of fixed-step methods; initial step of adaptive ones (`None`: automatic).
     pub h: Option<f64>,
+    /// Run an adaptive method with the constant step `h`, ignoring its error estimate
+    /// (convergence studies, naive-solver demonstrations).
+    pub fixed_step: bool,
     /// Largest step [s].
     pub h_max: f64,
     /// Step budget (accepted + rejected).
@@ -33,6 +36,7 @@ impl Default for Options {
             method: Method::Ros34pw2,
             tol: Tolerance::default(),
             h: None,
+            fixed_step: false,
             h_max: f64::INFINITY,
             max_steps: 50_000_000,
             sampling: Sampling::EverySteps,
@@ -137,7 +141,7 @@ impl Simulator {
         }
         st.restart(sys, t, &x, &mut stats);
 
-        let adaptive = st.error_order();
+        let adaptive = if o.fixed_step { None } else { st.error_order() };
         let span = t_end - t0;
         let mut h_nom = match (adaptive, o.h) {
             (_, Some(h)) => h,

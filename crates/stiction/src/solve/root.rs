@@ -8,9 +8,10 @@ pub fn locate(mut g: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, mut ga: f64
     let tol = 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1.0);
     let mut side = 0i8;
     for _ in 0..200 {
-        if (b - a).abs() <= tol || ga == 0.0 && a == b {
+        if (b - a).abs() <= tol {
             break;
         }
+        // secant point; an exact zero at `a` (ga = 0) falls back to bisection towards it
         let mut c = b - gb * (b - a) / (gb - ga);
         if !(c > a.min(b) && c < a.max(b)) {
             c = 0.5 * (a + b);
@@ -30,13 +31,6 @@ pub fn locate(mut g: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, mut ga: f64
                 ga *= 0.5;
             }
             side = 1;
-        }
-        if ga == 0.0 {
-            // Exact zero found: step just past it towards b.
-            let nb = a + (b - a) * 1e-3;
-            if g(nb) < 0.0 {
-                return nb.min(b).max(a.min(b));
-            }
         }
     }
     b

@@ -1,0 +1,71 @@
+//! A friction model driven by a prescribed velocity `v(t)` (no plant): the set-up of the
+//! LuGre paper's Hess–Soom experiment and of the conformance tests. States
+//! `[x, internal friction states…]`, `ẋ = v(t)`.
+
+use super::friction::{Contact, FrictionModel};
+use super::input::Input;
+use crate::core::{EventAction, OdeSystem};
+
+/// Friction under prescribed motion.
+#[derive(Debug, Clone)]
+pub struct KinematicDrive {
+    /// The friction law.
+    pub friction: Box<dyn FrictionModel>,
+    /// The prescribed velocity `v(t)` [m/s].
+    pub velocity: Input,
+}
+
+impl KinematicDrive {
+    /// Drive `friction` with velocity `velocity(t)`.
+    pub fn new(friction: Box<dyn FrictionModel>, velocity: Input) -> Self {
+        KinematicDrive { friction, velocity }
+    }
+    fn contact(&self, t: f64, x: &[f64]) -> Contact {
+        Contact::moving(x[0], self.velocity.value(t))
+    }
+    /// Friction force at `(t, x)`.
+    pub fn force(&self, t: f64, x: &[f64]) -> f64 {
+        self.friction.force(&self.contact(t, x), &x[1..])
+    }
+}
+
+impl OdeSystem for KinematicDrive {
+    fn dim(&self) -> usize {
+        1 + self.friction.n_states()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let c = self.contact(t, x);
+        dx[0] = c.v;
+        self.friction.derivatives(&c, &x[1..], &mut dx[1..]);
+    }
+    fn n_events(&self) -> usize {
+        self.friction.n_switches()
+    }
+    fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        self.friction.switches(&self.contact(t, x), &x[1..], g);
+    }
+    fn on_event(&mut self, t: f64, x: &mut [f64], index: usize) -> (EventAction, &'static str) {
+        let c = self.contact(t, x);
+        self.friction.on_switch(index, &c, &mut x[1..]);
+        (EventAction::Continue, "element_switch")
+    }
+    fn init(&mut self, t: f64, x: &mut [f64]) {
+        let c = self.contact(t, x);
+        self.friction.init_modes(&c, &mut x[1..]);
+    }
+    fn next_tstop(&self, t: f64) -> Option<f64> {
+        self.velocity.breakpoints().into_iter().find(|&b| b > t)
+    }
+    fn state_names(&self) -> Vec<String> {
+        let mut n = vec!["x".to_string()];
+        n.extend(self.friction.state_names());
+        n
+    }
+    fn output_names(&self) -> Vec<String> {
+        vec!["v".into(), "friction".into()]
+    }
+    fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
+        y[0] = self.velocity.value(t);
+        y[1] = self.force(t, x);
+    }
+}
