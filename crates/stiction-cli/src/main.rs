@@ -3,7 +3,11 @@
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "stiction", version, about = "Friction in feedback-controlled drives: models, exact simulation, analysis")]
+#[command(
+    name = "stiction",
+    version,
+    about = "Friction in feedback-controlled drives: models, exact simulation, analysis"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

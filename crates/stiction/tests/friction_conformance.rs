@@ -24,7 +24,11 @@ fn check_steady(m: &dyn FrictionModel) {
         assert!(f.is_finite(), "{}: F_ss({v}) = {f}", m.name());
         assert!(f * v >= 0.0, "{}: F_ss({v}) * v = {} < 0", m.name(), f * v);
         let g = m.steady_force(-v);
-        assert!((f + g).abs() <= 1e-14 * f.abs().max(1.0), "{}: F_ss not odd at {v}: {f} vs {g}", m.name());
+        assert!(
+            (f + g).abs() <= 1e-14 * f.abs().max(1.0),
+            "{}: F_ss not odd at {v}: {f} vs {g}",
+            m.name()
+        );
     }
     assert_eq!(m.steady_force(0.0), 0.0, "{}: F_ss(0) must be 0", m.name());
 }
@@ -37,18 +41,38 @@ fn check_odd_dynamics(m: &dyn FrictionModel) {
         for (i, zi) in z.iter_mut().enumerate() {
             // small deflections; mode flags of element models stay within {-1, 0, 1}
             let name = &m.state_names()[i];
-            *zi = if name.contains("mode") { [0.0, 1.0, -1.0][(i + k) % 3] } else { 1e-6 * ((i + k) as f64 * 0.7).sin() };
+            *zi = if name.contains("mode") {
+                [0.0, 1.0, -1.0][(i + k) % 3]
+            } else {
+                1e-6 * ((i + k) as f64 * 0.7).sin()
+            };
         }
-        let c = Contact { x: 1e-3, v, f_app: 0.3 };
-        let cm = Contact { x: -1e-3, v: -v, f_app: -0.3 };
+        let c = Contact {
+            x: 1e-3,
+            v,
+            f_app: 0.3,
+        };
+        let cm = Contact {
+            x: -1e-3,
+            v: -v,
+            f_app: -0.3,
+        };
         let zm: Vec<f64> = z.iter().map(|a| -a).collect();
         let (f, fm) = (m.force(&c, &z), m.force(&cm, &zm));
-        assert!((f + fm).abs() <= 1e-12 * f.abs().max(1.0), "{}: force not odd: {f} vs {fm}", m.name());
+        assert!(
+            (f + fm).abs() <= 1e-12 * f.abs().max(1.0),
+            "{}: force not odd: {f} vs {fm}",
+            m.name()
+        );
         let (mut d, mut dm) = (vec![0.0; n], vec![0.0; n]);
         m.derivatives(&c, &z, &mut d);
         m.derivatives(&cm, &zm, &mut dm);
         for i in 0..n {
-            assert!((d[i] + dm[i]).abs() <= 1e-12 * d[i].abs().max(1e-12), "{}: dz[{i}] not odd", m.name());
+            assert!(
+                (d[i] + dm[i]).abs() <= 1e-12 * d[i].abs().max(1e-12),
+                "{}: dz[{i}] not odd",
+                m.name()
+            );
         }
     }
 }
@@ -58,8 +82,19 @@ fn check_round_trip(m: &dyn FrictionModel) {
     let (specs, vals) = (m.params(), m.values());
     assert_eq!(specs.len(), vals.len(), "{}", m.name());
     for (s, v) in specs.iter().zip(&vals) {
-        assert!(s.contains(*v), "{}: default {} = {v} outside {}", m.name(), s.name, s.interval());
-        assert!(!s.unit.is_empty() && !s.doc.is_empty(), "{}: {} lacks unit or doc", m.name(), s.name);
+        assert!(
+            s.contains(*v),
+            "{}: default {} = {v} outside {}",
+            m.name(),
+            s.name,
+            s.interval()
+        );
+        assert!(
+            !s.unit.is_empty() && !s.doc.is_empty(),
+            "{}: {} lacks unit or doc",
+            m.name(),
+            s.name
+        );
     }
     let back = m.with_values(&vals).expect("defaults must validate");
     assert_eq!(back.values(), vals, "{}", m.name());
@@ -70,13 +105,23 @@ fn check_round_trip(m: &dyn FrictionModel) {
 fn check_refusals(m: &dyn FrictionModel) {
     let (specs, vals) = (m.params(), m.values());
     for (i, s) in specs.iter().enumerate() {
-        let below = if s.min_open { s.min } else { s.min - 1.0_f64.max(s.min.abs()) };
+        let below = if s.min_open {
+            s.min
+        } else {
+            s.min - 1.0_f64.max(s.min.abs())
+        };
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, below] {
             let mut p = vals.clone();
             p[i] = bad;
             match m.with_values(&p) {
-                Err(ParamError::OutOfRange { name, .. }) => assert_eq!(name, s.name, "{}", m.name()),
-                other => panic!("{}: {} = {bad} not refused by name: {other:?}", m.name(), s.name),
+                Err(ParamError::OutOfRange { name, .. }) => {
+                    assert_eq!(name, s.name, "{}", m.name())
+                }
+                other => panic!(
+                    "{}: {} = {bad} not refused by name: {other:?}",
+                    m.name(),
+                    s.name
+                ),
             }
         }
         let e = m.with_values(&vals[..vals.len() - 1]).unwrap_err();
@@ -90,12 +135,23 @@ fn check_steady_state_of_dynamics(m: &dyn FrictionModel) {
         let mut sys = KinematicDrive::new(m.clone_box(), Input::Constant(v));
         let x0 = vec![0.0; 1 + m.n_states()];
         let t_end = 0.05 / v.abs() + 1.0;
-        let opts = Options { tol: Tolerance { rtol: 1e-10, atol: 1e-14 }, sampling: Sampling::None, ..Options::default() };
+        let opts = Options {
+            tol: Tolerance {
+                rtol: 1e-10,
+                atol: 1e-14,
+            },
+            sampling: Sampling::None,
+            ..Options::default()
+        };
         let sol = Simulator::new(opts).run(&mut sys, 0.0, &x0, t_end);
         assert_eq!(sol.status, Status::Success, "{} at v = {v}", m.name());
         let f = sys.force(t_end, &sol.last_state());
         let fss = m.steady_force(v);
-        assert!((f - fss).abs() < 1e-6 * fss.abs(), "{} at v = {v}: F = {f}, F_ss = {fss}", m.name());
+        assert!(
+            (f - fss).abs() < 1e-6 * fss.abs(),
+            "{} at v = {v}: F = {f}, F_ss = {fss}",
+            m.name()
+        );
     }
 }
 
@@ -135,7 +191,11 @@ fn perturbed(m: &dyn FrictionModel, seeds: &[f64]) -> Option<Box<dyn FrictionMod
                 r.abs() * if s.max.is_finite() { s.max } else { 1.0 }
             } else {
                 let x = v * (2.0 * r).exp();
-                if s.contains(x) { x } else { *v }
+                if s.contains(x) {
+                    x
+                } else {
+                    *v
+                }
             }
         })
         .collect();
@@ -159,4 +219,33 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn relations_between_parameters_are_refused_with_the_bound() {
+    use stiction::model::friction::{ElastoPlastic, Gms, Stribeck};
+    let e = Stribeck::new(1.5, 1.0, 1e-3, 2.0, 0.0).unwrap_err();
+    assert!(
+        matches!(&e, ParamError::Relation { name, value, bound, .. } if name == "fs" && *value == 1.0 && *bound == 1.5),
+        "{e}"
+    );
+    assert!(e.to_string().contains("fs >= fc"));
+    let mut p = Gms::default().values();
+    p[8] = 0.5; // nu1: weights now sum to 1.4
+    let e = Gms::default().with_values(&p).unwrap_err();
+    assert!(
+        matches!(&e, ParamError::Relation { name, .. } if name == "sum(nu)"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("1.4"), "{e}");
+    let mut p = ElastoPlastic::default().values();
+    p[6] = 2e-5; // z_ba beyond fc/sigma0 = 1e-5
+    let e = ElastoPlastic::default().with_values(&p).unwrap_err();
+    assert!(
+        matches!(&e, ParamError::Relation { name, .. } if name == "z_ba"),
+        "{e}"
+    );
+    let e = stiction::model::friction::LuGre::from_values(&[1e5, -1.0, 0.4, 1.0, 1.5, 1e-3, 0.0])
+        .unwrap_err();
+    assert!(e.to_string().contains("`sigma1` = -1"), "{e}");
 }

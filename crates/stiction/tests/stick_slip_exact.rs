@@ -10,10 +10,24 @@ use stiction::sim::{Options, Sampling, Simulator, Solution, Status};
 use stiction::solve::{Method, Tolerance};
 
 fn tight() -> Options {
-    Options { tol: Tolerance { rtol: 1e-11, atol: 1e-13 }, ..Options::default() }
+    Options {
+        tol: Tolerance {
+            rtol: 1e-11,
+            atol: 1e-13,
+        },
+        ..Options::default()
+    }
 }
 
-fn run(plant: Mass, f: Box<dyn FrictionModel>, t: Treatment, u: Input, x0: [f64; 2], t_end: f64, o: Options) -> Solution {
+fn run(
+    plant: Mass,
+    f: Box<dyn FrictionModel>,
+    t: Treatment,
+    u: Input,
+    x0: [f64; 2],
+    t_end: f64,
+    o: Options,
+) -> Solution {
     let mut sys = FrictionSystem::new(Box::new(plant), f, t, u);
     let x = sys.initial_state(&x0);
     Simulator::new(o).run(&mut sys, 0.0, &x, t_end)
@@ -27,25 +41,51 @@ fn coulomb_oscillator_loses_2fc_over_k_per_half_cycle_and_sticks_at_the_exact_ti
     let x0 = 10.5 * fc / k;
     for method in [Method::Ros34pw2, Method::Dp5] {
         let o = Options { method, ..tight() };
-        let sol = run(Mass::new(m, k).unwrap(), Box::new(Coulomb::new(fc, fs).unwrap()), Treatment::Exact, Input::Constant(0.0), [x0, 0.0], 20.0, o);
+        let sol = run(
+            Mass::new(m, k).unwrap(),
+            Box::new(Coulomb::new(fc, fs).unwrap()),
+            Treatment::Exact,
+            Input::Constant(0.0),
+            [x0, 0.0],
+            20.0,
+            o,
+        );
         assert_eq!(sol.status, Status::Success);
         let kinds: Vec<&str> = sol.events.iter().map(|e| e.kind).collect();
         // break-away at t = 0 (|k x0| > Fs), four reversals, then stick at the fifth extreme.
-        assert_eq!(kinds, ["slip", "reversal", "reversal", "reversal", "reversal", "stick"], "{:?}", sol.events);
+        assert_eq!(
+            kinds,
+            ["slip", "reversal", "reversal", "reversal", "reversal", "stick"],
+            "{:?}",
+            sol.events
+        );
         for (n, e) in sol.events.iter().skip(1).enumerate() {
             let n = n + 1;
-            assert!((e.t - n as f64 * PI / w).abs() < 1e-9, "extreme {n} at {} vs {}", e.t, n as f64 * PI / w);
+            assert!(
+                (e.t - n as f64 * PI / w).abs() < 1e-9,
+                "extreme {n} at {} vs {}",
+                e.t,
+                n as f64 * PI / w
+            );
         }
         let xf = sol.last_state()[0];
         let expect = -(x0 - 10.0 * fc / k); // |x_5| = x0 − 5·2Fc/k, sign (−1)^5
-        assert!((xf - expect).abs() < 1e-9, "rest at {xf}, expected {expect}");
+        assert!(
+            (xf - expect).abs() < 1e-9,
+            "rest at {xf}, expected {expect}"
+        );
         assert!(xf.abs() <= fs / k);
         // the amplitude sequence between reversals
         let x = sol.column("x").unwrap();
         for (n, e) in sol.events.iter().skip(1).enumerate() {
             let i = sol.t.iter().position(|&t| t == e.t).unwrap();
             let want = (-1f64).powi(n as i32 + 1) * (x0 - 2.0 * (n as f64 + 1.0) * fc / k);
-            assert!((x[i] - want).abs() < 1e-9, "extreme {}: {} vs {want}", n + 1, x[i]);
+            assert!(
+                (x[i] - want).abs() < 1e-9,
+                "extreme {}: {} vs {want}",
+                n + 1,
+                x[i]
+            );
         }
     }
 }
@@ -58,12 +98,24 @@ fn pd_plus_coulomb_comes_to_rest_inside_the_equilibrium_set() {
     for x0 in [-3.0, -1.1, 0.7, 2.0, 5.0] {
         for v0 in [-2.0, 0.0, 1.5] {
             let f = CoulombViscous::new(fc, fc, kd).unwrap();
-            let sol = run(Mass::new(1.0, kp).unwrap(), Box::new(f), Treatment::Exact, Input::Constant(0.0), [x0, v0], 40.0, tight());
+            let sol = run(
+                Mass::new(1.0, kp).unwrap(),
+                Box::new(f),
+                Treatment::Exact,
+                Input::Constant(0.0),
+                [x0, v0],
+                40.0,
+                tight(),
+            );
             assert_eq!(sol.status, Status::Success);
             let last = sol.events.last().expect("must stick");
             assert_eq!(last.kind, "stick");
             let xf = sol.last_state();
-            assert!(xf[0].abs() <= fc / kp + 1e-12, "x0={x0} v0={v0}: rest {}", xf[0]);
+            assert!(
+                xf[0].abs() <= fc / kp + 1e-12,
+                "x0={x0} v0={v0}: rest {}",
+                xf[0]
+            );
             assert_eq!(xf[1], 0.0);
         }
     }
@@ -73,11 +125,23 @@ fn pd_plus_coulomb_comes_to_rest_inside_the_equilibrium_set() {
 fn free_coulomb_motion_follows_the_phase_plane_parabola_and_stops_exactly() {
     // m ẍ = −Fc sgn ẋ: x = xs − m ẋ²/(2 Fc sgn ẋ), stop at t = m v0/Fc.
     let (m, fc, v0, x0) = (3.0, 1.5, 2.0, 0.25);
-    let sol = run(Mass::new(m, 0.0).unwrap(), Box::new(Coulomb::new(fc, 2.0).unwrap()), Treatment::Exact, Input::Constant(0.0), [x0, v0], 10.0, tight());
+    let sol = run(
+        Mass::new(m, 0.0).unwrap(),
+        Box::new(Coulomb::new(fc, 2.0).unwrap()),
+        Treatment::Exact,
+        Input::Constant(0.0),
+        [x0, v0],
+        10.0,
+        tight(),
+    );
     let xs = x0 + m * v0 * v0 / (2.0 * fc);
     let (x, v) = (sol.column("x").unwrap(), sol.column("v").unwrap());
     for k in 0..sol.t.len() {
-        assert!((x[k] - (xs - m * v[k] * v[k] / (2.0 * fc))).abs() < 1e-9, "t={} off the parabola", sol.t[k]);
+        assert!(
+            (x[k] - (xs - m * v[k] * v[k] / (2.0 * fc))).abs() < 1e-9,
+            "t={} off the parabola",
+            sol.t[k]
+        );
     }
     assert_eq!(sol.events.len(), 1);
     assert_eq!(sol.events[0].kind, "stick");
@@ -91,13 +155,29 @@ fn ramp_break_away_happens_when_the_force_reaches_fs() {
     // v = ∫ (r t − Fc)/m dt from t_b.
     let (m, fc, fs, r) = (1.0, 1.0, 1.5, 0.5);
     let tb = fs / r;
-    let sol = run(Mass::new(m, 0.0).unwrap(), Box::new(Coulomb::new(fc, fs).unwrap()), Treatment::Exact, Input::Ramp { start: 0.0, offset: 0.0, rate: r }, [0.0, 0.0], 5.0, tight());
+    let sol = run(
+        Mass::new(m, 0.0).unwrap(),
+        Box::new(Coulomb::new(fc, fs).unwrap()),
+        Treatment::Exact,
+        Input::Ramp {
+            start: 0.0,
+            offset: 0.0,
+            rate: r,
+        },
+        [0.0, 0.0],
+        5.0,
+        tight(),
+    );
     assert_eq!(sol.events.len(), 1);
     assert_eq!(sol.events[0].kind, "slip");
     assert!((sol.events[0].t - tb).abs() < 1e-12, "{}", sol.events[0].t);
     let v = sol.column("v").unwrap();
     for (k, &t) in sol.t.iter().enumerate() {
-        let want = if t <= tb { 0.0 } else { (r * (t * t - tb * tb) / 2.0 - fc * (t - tb)) / m };
+        let want = if t <= tb {
+            0.0
+        } else {
+            (r * (t * t - tb * tb) / 2.0 - fc * (t - tb)) / m
+        };
         assert!((v[k] - want).abs() < 1e-9, "t={t}: v={} want {want}", v[k]);
         if t < tb {
             assert_eq!(v[k], 0.0);
@@ -111,9 +191,29 @@ fn karnopp_model_and_karnopp_treatment_break_away_on_the_ramp() {
     // then v = r (t − tb)²/(2m) until it leaves the band.
     let (m, fc, fs, r, dv) = (1.0, 1.0, 1.5, 0.5, 1e-3);
     let tb = fs / r;
-    let u = Input::Ramp { start: 0.0, offset: 0.0, rate: r };
-    let model = run(Mass::new(m, 0.0).unwrap(), Box::new(Karnopp::new(fc, fs, 0.0, dv).unwrap()), Treatment::Exact, u.clone(), [0.0, 0.0], 4.0, tight());
-    let treat = run(Mass::new(m, 0.0).unwrap(), Box::new(Coulomb::new(fc, fs).unwrap()), Treatment::Karnopp { dv }, u, [0.0, 0.0], 4.0, tight());
+    let u = Input::Ramp {
+        start: 0.0,
+        offset: 0.0,
+        rate: r,
+    };
+    let model = run(
+        Mass::new(m, 0.0).unwrap(),
+        Box::new(Karnopp::new(fc, fs, 0.0, dv).unwrap()),
+        Treatment::Exact,
+        u.clone(),
+        [0.0, 0.0],
+        4.0,
+        tight(),
+    );
+    let treat = run(
+        Mass::new(m, 0.0).unwrap(),
+        Box::new(Coulomb::new(fc, fs).unwrap()),
+        Treatment::Karnopp { dv },
+        u,
+        [0.0, 0.0],
+        4.0,
+        tight(),
+    );
     for sol in [&model, &treat] {
         assert_eq!(sol.status, Status::Success);
         let v = sol.column("v").unwrap();
@@ -152,7 +252,11 @@ fn first_order_drive_with_sign_friction_sticks_when_the_input_is_inside_the_boun
         let w = sol.column("w").unwrap();
         for (k, &t) in sol.t.iter().enumerate() {
             let want = w_inf * (1.0 - (-d * t).exp());
-            assert!((w[k] - want).abs() < 1e-9, "u={u} t={t}: {} vs {want}", w[k]);
+            assert!(
+                (w[k] - want).abs() < 1e-9,
+                "u={u} t={t}: {} vs {want}",
+                w[k]
+            );
         }
     }
 }
@@ -160,7 +264,20 @@ fn first_order_drive_with_sign_friction_sticks_when_the_input_is_inside_the_boun
 #[test]
 fn stribeck_map_works_with_every_treatment_and_only_exact_sticks() {
     let f = Stribeck::default();
-    let mk = |t| run(Mass::new(1.0, 2.0).unwrap(), Box::new(f.clone()), t, Input::Constant(0.0), [1.0, 0.0], 10.0, Options { sampling: Sampling::None, ..tight() });
+    let mk = |t| {
+        run(
+            Mass::new(1.0, 2.0).unwrap(),
+            Box::new(f.clone()),
+            t,
+            Input::Constant(0.0),
+            [1.0, 0.0],
+            10.0,
+            Options {
+                sampling: Sampling::None,
+                ..tight()
+            },
+        )
+    };
     let exact = mk(Treatment::Exact);
     let tanh = mk(Treatment::Tanh { eps: 1e-4 });
     let karnopp = mk(Treatment::Karnopp { dv: 1e-4 });

@@ -61,8 +61,16 @@ impl ParamSpec {
     }
     /// Does `value` lie in the allowed interval?
     pub fn contains(&self, value: f64) -> bool {
-        let lo = if self.min_open { value > self.min } else { value >= self.min };
-        let hi = if self.max_open { value < self.max } else { value <= self.max };
+        let lo = if self.min_open {
+            value > self.min
+        } else {
+            value >= self.min
+        };
+        let hi = if self.max_open {
+            value < self.max
+        } else {
+            value <= self.max
+        };
         value.is_finite() && lo && hi
     }
     /// The allowed interval in interval notation, e.g. `(0, inf)`.
@@ -79,7 +87,11 @@ impl ParamSpec {
 
 fn fmt_bound(v: f64) -> String {
     if v.is_infinite() {
-        if v > 0.0 { "inf".into() } else { "-inf".into() }
+        if v > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
     } else {
         format!("{v}")
     }
@@ -90,13 +102,27 @@ fn fmt_bound(v: f64) -> String {
 pub enum ParamError {
     /// A value outside its interval (including NaN and infinities).
     #[error("parameter `{name}` = {value} is out of range: allowed {allowed} [{unit}]")]
-    OutOfRange { name: String, value: f64, allowed: String, unit: &'static str },
+    OutOfRange {
+        name: String,
+        value: f64,
+        allowed: String,
+        unit: &'static str,
+    },
     /// A relation between parameters fails, e.g. `fs >= fc`.
     #[error("parameter `{name}` = {value} violates `{relation}` (bound {bound})")]
-    Relation { name: String, value: f64, relation: String, bound: f64 },
+    Relation {
+        name: String,
+        value: f64,
+        relation: String,
+        bound: f64,
+    },
     /// The flat vector has the wrong length.
     #[error("{model}: expected {expected} parameters, got {got}")]
-    WrongLength { model: &'static str, expected: usize, got: usize },
+    WrongLength {
+        model: &'static str,
+        expected: usize,
+        got: usize,
+    },
 }
 
 /// A non-fatal remark on a parameter set, e.g. LuGre's passivity condition failing above
@@ -111,9 +137,17 @@ impl fmt::Display for ParamWarning {
 }
 
 /// Check a flat parameter vector against its specs: length, finiteness, bounds.
-pub fn validate(model: &'static str, specs: &[ParamSpec], values: &[f64]) -> Result<(), ParamError> {
+pub fn validate(
+    model: &'static str,
+    specs: &[ParamSpec],
+    values: &[f64],
+) -> Result<(), ParamError> {
     if specs.len() != values.len() {
-        return Err(ParamError::WrongLength { model, expected: specs.len(), got: values.len() });
+        return Err(ParamError::WrongLength {
+            model,
+            expected: specs.len(),
+            got: values.len(),
+        });
     }
     for (s, &v) in specs.iter().zip(values) {
         if !s.contains(v) {
@@ -133,7 +167,12 @@ pub fn require_ge(name: &str, value: f64, relation: &str, bound: f64) -> Result<
     if value >= bound {
         Ok(())
     } else {
-        Err(ParamError::Relation { name: name.into(), value, relation: relation.into(), bound })
+        Err(ParamError::Relation {
+            name: name.into(),
+            value,
+            relation: relation.into(),
+            bound,
+        })
     }
 }
 
@@ -152,7 +191,11 @@ mod tests {
         assert!(validate("test", &specs, &[1e-3]).is_ok());
         assert!(matches!(
             validate("test", &specs, &[1.0, 2.0]),
-            Err(ParamError::WrongLength { expected: 1, got: 2, .. })
+            Err(ParamError::WrongLength {
+                expected: 1,
+                got: 2,
+                ..
+            })
         ));
     }
 }

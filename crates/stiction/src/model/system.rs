@@ -28,10 +28,23 @@ pub struct FrictionSystem {
 impl FrictionSystem {
     /// Join the parts. The treatment applies to set-valued maps only; laws that are
     /// single-valued at rest (dynamic models, viscous, Karnopp) are used as they are.
-    pub fn new(plant: Box<dyn Plant>, friction: Box<dyn FrictionModel>, treatment: Treatment, input: Input) -> Self {
+    pub fn new(
+        plant: Box<dyn Plant>,
+        friction: Box<dyn FrictionModel>,
+        treatment: Treatment,
+        input: Input,
+    ) -> Self {
         let breakpoints = input.breakpoints();
         let fs = friction.static_limit();
-        FrictionSystem { plant, friction, treatment, input, fs, mode: Mode::Stuck, breakpoints }
+        FrictionSystem {
+            plant,
+            friction,
+            treatment,
+            input,
+            fs,
+            mode: Mode::Stuck,
+            breakpoints,
+        }
     }
 
     /// Dimension of the plant part of the state.
@@ -66,7 +79,11 @@ impl FrictionSystem {
     }
 
     fn exact(&self) -> Option<f64> {
-        if self.treatment == Treatment::Exact { self.fs } else { None }
+        if self.treatment == Treatment::Exact {
+            self.fs
+        } else {
+            None
+        }
     }
 
     /// Applied force at the contact and the contact kinematics.
@@ -87,12 +104,26 @@ impl FrictionSystem {
         self.plant.rhs(t, &x[..np], u, 1.0, dx);
         let beta = a - dx[vi];
         let f_app = a / beta;
-        (Contact { x: self.plant.contact_position(&x[..np]), v: x[vi], f_app }, u)
+        (
+            Contact {
+                x: self.plant.contact_position(&x[..np]),
+                v: x[vi],
+                f_app,
+            },
+            u,
+        )
     }
 
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
         match self.fs {
-            Some(fs) => treated_force(self.friction.as_ref(), self.treatment, self.mode, c.v, c.f_app, fs),
+            Some(fs) => treated_force(
+                self.friction.as_ref(),
+                self.treatment,
+                self.mode,
+                c.v,
+                c.f_app,
+                fs,
+            ),
             None => self.friction.force(c, z),
         }
     }
@@ -168,7 +199,12 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn output_names(&self) -> Vec<String> {
-        vec!["u".into(), "friction".into(), "f_applied".into(), "mode".into()]
+        vec![
+            "u".into(),
+            "friction".into(),
+            "f_applied".into(),
+            "mode".into(),
+        ]
     }
 
     fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
@@ -177,6 +213,10 @@ impl OdeSystem for FrictionSystem {
         y[0] = u;
         y[1] = self.force(&c, &x[np..]);
         y[2] = c.f_app;
-        y[3] = if self.exact().is_some() { self.mode.direction() } else { super::friction::sgn(c.v) };
+        y[3] = if self.exact().is_some() {
+            self.mode.direction()
+        } else {
+            super::friction::sgn(c.v)
+        };
     }
 }

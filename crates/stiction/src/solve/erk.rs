@@ -37,7 +37,9 @@ impl Erk {
 
 impl Stepper for Erk {
     fn error_order(&self) -> Option<u32> {
-        self.tab.b_hat.map(|_| self.tab.embedded_order.min(self.tab.order))
+        self.tab
+            .b_hat
+            .map(|_| self.tab.embedded_order.min(self.tab.order))
     }
 
     fn restart<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], stats: &mut Stats) {
@@ -94,7 +96,13 @@ impl Stepper for Erk {
         }
     }
 
-    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {
+    fn accept<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t_new: f64,
+        x_new: &[f64],
+        stats: &mut Stats,
+    ) {
         if self.tab.fsal {
             self.f1.copy_from_slice(&self.k[self.tab.stages - 1]);
         } else {

@@ -95,12 +95,22 @@ impl Rosenbrock {
     }
 
     /// Forward-difference Jacobian `∂f/∂x` (column by column) and time derivative `∂f/∂t`.
-    fn jacobian<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], tol: &Tolerance, stats: &mut Stats) {
+    fn jacobian<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        x: &[f64],
+        tol: &Tolerance,
+        stats: &mut Stats,
+    ) {
         let n = self.n;
         let sq = f64::EPSILON.sqrt();
         self.tmp.copy_from_slice(x);
         for j in 0..n {
-            let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
+            let scale = x[j]
+                .abs()
+                .max(tol.atol / tol.rtol.max(f64::EPSILON))
+                .max(1e-12);
             let d = sq * scale;
             self.tmp[j] = x[j] + d;
             let d = self.tmp[j] - x[j];
@@ -210,7 +220,13 @@ impl Stepper for Rosenbrock {
         tol.norm(&self.tmp, x, x_new)
     }
 
-    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {
+    fn accept<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t_new: f64,
+        x_new: &[f64],
+        stats: &mut Stats,
+    ) {
         // f at the step start moves to f1 for Hermite; f at the new point is next step's f0.
         std::mem::swap(&mut self.f0, &mut self.f1);
         sys.rhs(t_new, x_new, &mut self.f0);

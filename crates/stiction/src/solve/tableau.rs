@@ -29,14 +29,30 @@ pub struct Tableau {
 
 /// Explicit Euler.
 pub static EULER: Tableau = Tableau {
-    name: "euler", stages: 1, c: &[0.0], a: &[0.0], b: &[1.0], b_hat: None,
-    order: 1, embedded_order: 0, fsal: false, dense: None,
+    name: "euler",
+    stages: 1,
+    c: &[0.0],
+    a: &[0.0],
+    b: &[1.0],
+    b_hat: None,
+    order: 1,
+    embedded_order: 0,
+    fsal: false,
+    dense: None,
 };
 
 /// Heun's method (explicit trapezoid).
 pub static HEUN: Tableau = Tableau {
-    name: "heun", stages: 2, c: &[0.0, 1.0], a: &[0.0, 0.0, 1.0, 0.0], b: &[0.5, 0.5], b_hat: None,
-    order: 2, embedded_order: 0, fsal: false, dense: None,
+    name: "heun",
+    stages: 2,
+    c: &[0.0, 1.0],
+    a: &[0.0, 0.0, 1.0, 0.0],
+    b: &[0.5, 0.5],
+    b_hat: None,
+    order: 2,
+    embedded_order: 0,
+    fsal: false,
+    dense: None,
 };
 
 /// Classical fourth-order Runge–Kutta.
@@ -50,7 +66,11 @@ pub static RK4: Tableau = Tableau {
          0.0, 0.5, 0.0, 0.0,
          0.0, 0.0, 1.0, 0.0],
     b: &[1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
-    b_hat: None, order: 4, embedded_order: 0, fsal: false, dense: None,
+    b_hat: None,
+    order: 4,
+    embedded_order: 0,
+    fsal: false,
+    dense: None,
 };
 
 /// Bogacki–Shampine 3(2) (Appl. Math. Lett. 2(4), 1989), FSAL.
@@ -65,7 +85,10 @@ pub static BS3: Tableau = Tableau {
          2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0],
     b: &[2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0],
     b_hat: Some(&[7.0 / 24.0, 0.25, 1.0 / 3.0, 0.125]),
-    order: 3, embedded_order: 2, fsal: true, dense: None,
+    order: 3,
+    embedded_order: 2,
+    fsal: true,
+    dense: None,
 };
 
 /// Dormand–Prince 5(4) (J. Comput. Appl. Math. 6, 1980), FSAL, with the continuous
@@ -82,12 +105,35 @@ pub static DP5: Tableau = Tableau {
          19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0, 0.0,
          9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0, 0.0,
          35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0],
-    b: &[35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0],
-    b_hat: Some(&[5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0]),
-    order: 5, embedded_order: 4, fsal: true,
+    b: &[
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+        0.0,
+    ],
+    b_hat: Some(&[
+        5179.0 / 57600.0,
+        0.0,
+        7571.0 / 16695.0,
+        393.0 / 640.0,
+        -92097.0 / 339200.0,
+        187.0 / 2100.0,
+        1.0 / 40.0,
+    ]),
+    order: 5,
+    embedded_order: 4,
+    fsal: true,
     dense: Some(&[
-        -12715105075.0 / 11282082432.0, 0.0, 87487479700.0 / 32700410799.0, -10690763975.0 / 1880347072.0,
-        701980252875.0 / 199316789632.0, -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0,
+        -12715105075.0 / 11282082432.0,
+        0.0,
+        87487479700.0 / 32700410799.0,
+        -10690763975.0 / 1880347072.0,
+        701980252875.0 / 199316789632.0,
+        -1453857185.0 / 822651844.0,
+        69997945.0 / 29380423.0,
     ]),
 };
 

@@ -49,7 +49,15 @@ impl ElastoPlastic {
                 bound: zmax,
             });
         }
-        Ok(ElastoPlastic { sigma0: p[0], sigma1: p[1], sigma2: p[2], fc: p[3], fs: p[4], vs: p[5], z_ba: p[6] })
+        Ok(ElastoPlastic {
+            sigma0: p[0],
+            sigma1: p[1],
+            sigma2: p[2],
+            fc: p[3],
+            fs: p[4],
+            vs: p[5],
+            z_ba: p[6],
+        })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -91,7 +99,15 @@ impl ElastoPlastic {
 impl Default for ElastoPlastic {
     /// Table I of the LuGre paper with `z_ba = 0.5 Fc/σ0`.
     fn default() -> Self {
-        ElastoPlastic { sigma0: 1e5, sigma1: 1e5_f64.sqrt(), sigma2: 0.4, fc: 1.0, fs: 1.5, vs: 1e-3, z_ba: 5e-6 }
+        ElastoPlastic {
+            sigma0: 1e5,
+            sigma1: 1e5_f64.sqrt(),
+            sigma2: 0.4,
+            fc: 1.0,
+            fs: 1.5,
+            vs: 1e-3,
+            z_ba: 5e-6,
+        }
     }
 }
 
@@ -118,7 +134,15 @@ impl FrictionModel for ElastoPlastic {
         Self::spec()
     }
     fn values(&self) -> Vec<f64> {
-        vec![self.sigma0, self.sigma1, self.sigma2, self.fc, self.fs, self.vs, self.z_ba]
+        vec![
+            self.sigma0,
+            self.sigma1,
+            self.sigma2,
+            self.fc,
+            self.fs,
+            self.vs,
+            self.z_ba,
+        ]
     }
     super::plumbing!();
 }

@@ -5,7 +5,7 @@
 //! Flags change only in `on_switch` (event-located), never by integration (their rate is 0).
 //!
 //! * stuck: `dz_i/dt = v`; it starts to slip when its force `|k_i z_i|` reaches the element
-//!   limit (guard `limit_i − |k_i z_i|`);
+//!   limit while moving outwards (guard `limit_i − |k_i z_i|`, not negative when moving in);
 //! * slipping in direction `d`: `dz_i/dt` is the model's slip rate; it sticks again when the
 //!   velocity reverses (guard `d·v`).
 
@@ -41,10 +41,28 @@ pub(crate) fn derivatives(
 }
 
 /// Guards for each element, given element stiffnesses `k` and limits `limit(i)` [N].
-pub(crate) fn switches(n: usize, k: &[f64], v: f64, z: &[f64], g: &mut [f64], limit: impl Fn(usize) -> f64) {
+pub(crate) fn switches(
+    n: usize,
+    k: &[f64],
+    v: f64,
+    z: &[f64],
+    g: &mut [f64],
+    limit: impl Fn(usize) -> f64,
+) {
     for i in 0..n {
         let m = mode(z, n, i);
-        g[i] = if m == 0.0 { limit(i) - (k[i] * z[i]).abs() } else { m * v };
+        g[i] = if m == 0.0 {
+            let room = limit(i) - (k[i] * z[i]).abs();
+            // Moving inwards (or at rest) a stuck element cannot start to slip: an element
+            // that has just stuck at its limit must not fire on round-off.
+            if z[i] * v > 0.0 {
+                room
+            } else {
+                room.max(0.0)
+            }
+        } else {
+            m * v
+        };
     }
 }
 

@@ -34,19 +34,37 @@ impl Clone for Box<dyn Plant> {
 }
 
 /// Refuse a non-positive or non-finite plant parameter.
-pub(crate) fn positive(name: &str, value: f64, unit: &'static str) -> Result<(), crate::core::ParamError> {
+pub(crate) fn positive(
+    name: &str,
+    value: f64,
+    unit: &'static str,
+) -> Result<(), crate::core::ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(crate::core::ParamError::OutOfRange { name: name.into(), value, allowed: "(0, inf)".into(), unit })
+        Err(crate::core::ParamError::OutOfRange {
+            name: name.into(),
+            value,
+            allowed: "(0, inf)".into(),
+            unit,
+        })
     }
 }
 
 /// Refuse a negative or non-finite plant parameter.
-pub(crate) fn non_negative(name: &str, value: f64, unit: &'static str) -> Result<(), crate::core::ParamError> {
+pub(crate) fn non_negative(
+    name: &str,
+    value: f64,
+    unit: &'static str,
+) -> Result<(), crate::core::ParamError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(crate::core::ParamError::OutOfRange { name: name.into(), value, allowed: "[0, inf)".into(), unit })
+        Err(crate::core::ParamError::OutOfRange {
+            name: name.into(),
+            value,
+            allowed: "[0, inf)".into(),
+            unit,
+        })
     }
 }

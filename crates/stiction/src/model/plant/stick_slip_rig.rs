@@ -24,16 +24,31 @@ impl StickSlipRig {
         positive("plant.m", m, "kg")?;
         positive("plant.k", k, "N/m")?;
         if !vp.is_finite() {
-            return Err(ParamError::OutOfRange { name: "plant.vp".into(), value: vp, allowed: "finite".into(), unit: "m/s" });
+            return Err(ParamError::OutOfRange {
+                name: "plant.vp".into(),
+                value: vp,
+                allowed: "finite".into(),
+                unit: "m/s",
+            });
         }
         if !y0.is_finite() {
-            return Err(ParamError::OutOfRange { name: "plant.y0".into(), value: y0, allowed: "finite".into(), unit: "m" });
+            return Err(ParamError::OutOfRange {
+                name: "plant.y0".into(),
+                value: y0,
+                allowed: "finite".into(),
+                unit: "m",
+            });
         }
         Ok(StickSlipRig { m, k, vp, y0 })
     }
     /// The paper's rig: `m = 1`, `k = 2`, `vp = 0.1`.
     pub fn paper() -> Self {
-        StickSlipRig { m: 1.0, k: 2.0, vp: 0.1, y0: 0.0 }
+        StickSlipRig {
+            m: 1.0,
+            k: 2.0,
+            vp: 0.1,
+            y0: 0.0,
+        }
     }
     /// Spring end position `y(t)` [m].
     pub fn y(&self, t: f64) -> f64 {
