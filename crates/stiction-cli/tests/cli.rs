@@ -3,10 +3,7 @@
 use std::process::Command;
 
 fn stiction(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_stiction"))
-        .args(args)
-        .output()
-        .expect("binary runs")
+    Command::new(env!("CARGO_BIN_EXE_stiction")).args(args).output().expect("binary runs")
 }
 
 #[test]
@@ -15,16 +12,11 @@ fn models_lists_every_registered_model_with_its_defaults() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     for e in stiction::model::friction::registry::MODELS {
-        let line = text
-            .lines()
-            .find(|l| l.starts_with(e.name))
-            .unwrap_or_else(|| panic!("{} missing", e.name));
+        let line =
+            text.lines().find(|l| l.starts_with(e.name)).unwrap_or_else(|| panic!("{} missing", e.name));
         assert!(line.contains(e.summary));
     }
-    assert!(
-        text.contains("sigma0   = 100000"),
-        "LuGre Table I defaults shown"
-    );
+    assert!(text.contains("sigma0   = 100000"), "LuGre Table I defaults shown");
 }
 
 #[test]

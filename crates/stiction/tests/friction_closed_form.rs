@@ -12,14 +12,7 @@ use stiction::sim::{Options, Sampling, Simulator, Status};
 use stiction::solve::Tolerance;
 
 fn tight(sampling: Sampling) -> Options {
-    Options {
-        tol: Tolerance {
-            rtol: 1e-11,
-            atol: 1e-16,
-        },
-        sampling,
-        ..Options::default()
-    }
+    Options { tol: Tolerance { rtol: 1e-11, atol: 1e-16 }, sampling, ..Options::default() }
 }
 
 #[test]
@@ -29,22 +22,14 @@ fn lugre_constant_velocity_transient_is_the_exact_exponential() {
     for (v, z0) in [(2e-3, -1e-5), (-0.05, 3e-6), (1e-4, 0.0)] {
         let mut sys = KinematicDrive::new(Box::new(m.clone()), Input::Constant(v));
         let tau = m.g(v) / (m.sigma0 * f64::abs(v));
-        let sol = Simulator::new(tight(Sampling::Interval(tau / 4.0))).run(
-            &mut sys,
-            0.0,
-            &[0.0, z0],
-            8.0 * tau,
-        );
+        let sol =
+            Simulator::new(tight(Sampling::Interval(tau / 4.0))).run(&mut sys, 0.0, &[0.0, z0], 8.0 * tau);
         assert_eq!(sol.status, Status::Success);
         let zss = v.signum() * m.g(v) / m.sigma0;
         let z = sol.column("z").unwrap();
         for (k, &t) in sol.t.iter().enumerate() {
             let want = zss + (z0 - zss) * (-t / tau).exp();
-            assert!(
-                (z[k] - want).abs() < 1e-9 * zss.abs(),
-                "v={v} t={t}: {} vs {want}",
-                z[k]
-            );
+            assert!((z[k] - want).abs() < 1e-9 * zss.abs(), "v={v} t={t}: {} vs {want}", z[k]);
         }
     }
 }
@@ -67,12 +52,7 @@ fn dahl_monotone_motion_follows_the_exponential_force_displacement_curve() {
     let (x, f) = (sol.column("x").unwrap(), sol.column("dahl_force").unwrap());
     for k in 0..sol.t.len() {
         let want = m2.fc * (1.0 - 1.0 / (1.0 + m2.sigma * x[k] / m2.fc));
-        assert!(
-            (f[k] - want).abs() < 1e-9,
-            "i=2 x={}: {} vs {want}",
-            x[k],
-            f[k]
-        );
+        assert!((f[k] - want).abs() < 1e-9, "i=2 x={}: {} vs {want}", x[k], f[k]);
     }
 }
 
@@ -82,21 +62,12 @@ fn maxwell_slip_reversals_obey_masings_rule() {
     // F = F_r − 2 F_v((x_r − x)/2) down to −A, then F = F_r2 + 2 F_v((x − x_r2)/2).
     let m = MaxwellSlip::default();
     let (a, w) = (1e-5, 2.0 * PI);
-    let v = Input::Sine {
-        offset: 0.0,
-        amplitude: a * w,
-        omega: w,
-        phase: PI / 2.0,
-    };
+    let v = Input::Sine { offset: 0.0, amplitude: a * w, omega: w, phase: PI / 2.0 };
     let mut sys = KinematicDrive::new(Box::new(m.clone()), v);
     let x0 = vec![0.0; 1 + m.n_states()];
     let sol = Simulator::new(tight(Sampling::Interval(1e-3))).run(&mut sys, 0.0, &x0, 1.25);
     assert_eq!(sol.status, Status::Success);
-    assert!(
-        sol.events.len() >= 6,
-        "element switches located: {}",
-        sol.events.len()
-    );
+    assert!(sol.events.len() >= 6, "element switches located: {}", sol.events.len());
     let (x, f) = (sol.column("x").unwrap(), sol.column("friction").unwrap());
     let fr = m.virgin_curve(a);
     let fr2 = fr - 2.0 * m.virgin_curve(a);
@@ -108,11 +79,7 @@ fn maxwell_slip_reversals_obey_masings_rule() {
         } else {
             fr2 + 2.0 * m.virgin_curve((x[k] + a) / 2.0)
         };
-        assert!(
-            (f[k] - want).abs() < 1e-9,
-            "t={t}: F={} Masing {want}",
-            f[k]
-        );
+        assert!((f[k] - want).abs() < 1e-9, "t={t}: F={} Masing {want}", f[k]);
     }
     // the loop closes: back at x = A the force is F_r again (return-point memory)
     let last = *f.last().unwrap();
@@ -125,19 +92,11 @@ fn positions_per_cycle(f: Box<dyn FrictionModel>) -> Vec<f64> {
         Box::new(Mass::new(1.0, 0.0).unwrap()),
         f,
         Treatment::Exact,
-        Input::Sine {
-            offset: 0.45,
-            amplitude: 0.35,
-            omega: 2.0 * PI,
-            phase: 0.0,
-        },
+        Input::Sine { offset: 0.45, amplitude: 0.35, omega: 2.0 * PI, phase: 0.0 },
     );
     let x0 = sys.initial_state(&[0.0, 0.0]);
     let opts = Options {
-        tol: Tolerance {
-            rtol: 1e-10,
-            atol: 1e-15,
-        },
+        tol: Tolerance { rtol: 1e-10, atol: 1e-15 },
         sampling: Sampling::Interval(1.0),
         ..Options::default()
     };
@@ -149,22 +108,13 @@ fn positions_per_cycle(f: Box<dyn FrictionModel>) -> Vec<f64> {
 #[test]
 fn elasto_plastic_does_not_drift_under_small_oscillating_force_where_lugre_drifts() {
     let lugre = positions_per_cycle(Box::new(LuGre::table1()));
-    let ep = positions_per_cycle(Box::new(ElastoPlastic {
-        z_ba: 0.9e-5,
-        ..ElastoPlastic::default()
-    }));
+    let ep = positions_per_cycle(Box::new(ElastoPlastic { z_ba: 0.9e-5, ..ElastoPlastic::default() }));
     // after the transient (4 cycles), per-cycle drift
     let drift = |x: &[f64]| (x[12] - x[4]) / 8.0;
     let (dl, de) = (drift(&lugre), drift(&ep));
     let elastic = 0.8 / 1e5; // peak elastic deflection [m]
-    assert!(
-        de.abs() < 1e-9 * elastic,
-        "elasto-plastic drifts {de:e} m/cycle"
-    );
-    assert!(
-        dl > 1e-4 * elastic,
-        "LuGre should creep forward, got {dl:e} m/cycle"
-    );
+    assert!(de.abs() < 1e-9 * elastic, "elasto-plastic drifts {de:e} m/cycle");
+    assert!(dl > 1e-4 * elastic, "LuGre should creep forward, got {dl:e} m/cycle");
 }
 
 proptest! {
@@ -194,30 +144,14 @@ fn gms_with_fast_attraction_and_flat_stribeck_curve_matches_maxwell_slip() {
     // Two independent models of the same physics: GMS with C → ∞ and s(v) ≡ Fc is
     // Maxwell-slip with w_i = ν_i Fc.
     use stiction::model::friction::Gms;
-    let g = Gms {
-        fs: 1.0,
-        fc: 1.0,
-        c: 1e7,
-        sigma2: 0.0,
-        ..Gms::default()
-    };
+    let g = Gms { fs: 1.0, fc: 1.0, c: 1e7, sigma2: 0.0, ..Gms::default() };
     let ms = MaxwellSlip::new(g.k.clone(), g.nu.iter().map(|n| n * g.fc).collect(), 0.0).unwrap();
     let (a, w) = (1e-5, 2.0 * PI);
-    let v = Input::Sine {
-        offset: 0.0,
-        amplitude: a * w,
-        omega: w,
-        phase: PI / 2.0,
-    };
+    let v = Input::Sine { offset: 0.0, amplitude: a * w, omega: w, phase: PI / 2.0 };
     let run = |f: Box<dyn FrictionModel>| {
         let n = f.n_states();
         let mut sys = KinematicDrive::new(f, v.clone());
-        let sol = Simulator::new(tight(Sampling::Interval(1e-3))).run(
-            &mut sys,
-            0.0,
-            &vec![0.0; 1 + n],
-            1.25,
-        );
+        let sol = Simulator::new(tight(Sampling::Interval(1e-3))).run(&mut sys, 0.0, &vec![0.0; 1 + n], 1.25);
         assert_eq!(sol.status, Status::Success);
         let kinds: Vec<&str> = sol.events.iter().map(|e| e.kind).collect();
         assert!(kinds.len() >= 6, "{kinds:?}");
@@ -225,11 +159,6 @@ fn gms_with_fast_attraction_and_flat_stribeck_curve_matches_maxwell_slip() {
     };
     let (fg, fm) = (run(Box::new(g)), run(Box::new(ms)));
     for k in 0..fg.len() {
-        assert!(
-            (fg[k] - fm[k]).abs() < 2e-3,
-            "sample {k}: GMS {} vs Maxwell-slip {}",
-            fg[k],
-            fm[k]
-        );
+        assert!((fg[k] - fm[k]).abs() < 2e-3, "sample {k}: GMS {} vs Maxwell-slip {}", fg[k], fm[k]);
     }
 }

@@ -24,11 +24,7 @@ fn check_steady(m: &dyn FrictionModel) {
         assert!(f.is_finite(), "{}: F_ss({v}) = {f}", m.name());
         assert!(f * v >= 0.0, "{}: F_ss({v}) * v = {} < 0", m.name(), f * v);
         let g = m.steady_force(-v);
-        assert!(
-            (f + g).abs() <= 1e-14 * f.abs().max(1.0),
-            "{}: F_ss not odd at {v}: {f} vs {g}",
-            m.name()
-        );
+        assert!((f + g).abs() <= 1e-14 * f.abs().max(1.0), "{}: F_ss not odd at {v}: {f} vs {g}", m.name());
     }
     assert_eq!(m.steady_force(0.0), 0.0, "{}: F_ss(0) must be 0", m.name());
 }
@@ -47,32 +43,16 @@ fn check_odd_dynamics(m: &dyn FrictionModel) {
                 1e-6 * ((i + k) as f64 * 0.7).sin()
             };
         }
-        let c = Contact {
-            x: 1e-3,
-            v,
-            f_app: 0.3,
-        };
-        let cm = Contact {
-            x: -1e-3,
-            v: -v,
-            f_app: -0.3,
-        };
+        let c = Contact { x: 1e-3, v, f_app: 0.3 };
+        let cm = Contact { x: -1e-3, v: -v, f_app: -0.3 };
         let zm: Vec<f64> = z.iter().map(|a| -a).collect();
         let (f, fm) = (m.force(&c, &z), m.force(&cm, &zm));
-        assert!(
-            (f + fm).abs() <= 1e-12 * f.abs().max(1.0),
-            "{}: force not odd: {f} vs {fm}",
-            m.name()
-        );
+        assert!((f + fm).abs() <= 1e-12 * f.abs().max(1.0), "{}: force not odd: {f} vs {fm}", m.name());
         let (mut d, mut dm) = (vec![0.0; n], vec![0.0; n]);
         m.derivatives(&c, &z, &mut d);
         m.derivatives(&cm, &zm, &mut dm);
         for i in 0..n {
-            assert!(
-                (d[i] + dm[i]).abs() <= 1e-12 * d[i].abs().max(1e-12),
-                "{}: dz[{i}] not odd",
-                m.name()
-            );
+            assert!((d[i] + dm[i]).abs() <= 1e-12 * d[i].abs().max(1e-12), "{}: dz[{i}] not odd", m.name());
         }
     }
 }
@@ -82,19 +62,8 @@ fn check_round_trip(m: &dyn FrictionModel) {
     let (specs, vals) = (m.params(), m.values());
     assert_eq!(specs.len(), vals.len(), "{}", m.name());
     for (s, v) in specs.iter().zip(&vals) {
-        assert!(
-            s.contains(*v),
-            "{}: default {} = {v} outside {}",
-            m.name(),
-            s.name,
-            s.interval()
-        );
-        assert!(
-            !s.unit.is_empty() && !s.doc.is_empty(),
-            "{}: {} lacks unit or doc",
-            m.name(),
-            s.name
-        );
+        assert!(s.contains(*v), "{}: default {} = {v} outside {}", m.name(), s.name, s.interval());
+        assert!(!s.unit.is_empty() && !s.doc.is_empty(), "{}: {} lacks unit or doc", m.name(), s.name);
     }
     let back = m.with_values(&vals).expect("defaults must validate");
     assert_eq!(back.values(), vals, "{}", m.name());
@@ -105,11 +74,7 @@ fn check_round_trip(m: &dyn FrictionModel) {
 fn check_refusals(m: &dyn FrictionModel) {
     let (specs, vals) = (m.params(), m.values());
     for (i, s) in specs.iter().enumerate() {
-        let below = if s.min_open {
-            s.min
-        } else {
-            s.min - 1.0_f64.max(s.min.abs())
-        };
+        let below = if s.min_open { s.min } else { s.min - 1.0_f64.max(s.min.abs()) };
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, below] {
             let mut p = vals.clone();
             p[i] = bad;
@@ -117,11 +82,7 @@ fn check_refusals(m: &dyn FrictionModel) {
                 Err(ParamError::OutOfRange { name, .. }) => {
                     assert_eq!(name, s.name, "{}", m.name())
                 }
-                other => panic!(
-                    "{}: {} = {bad} not refused by name: {other:?}",
-                    m.name(),
-                    s.name
-                ),
+                other => panic!("{}: {} = {bad} not refused by name: {other:?}", m.name(), s.name),
             }
         }
         let e = m.with_values(&vals[..vals.len() - 1]).unwrap_err();
@@ -136,10 +97,7 @@ fn check_steady_state_of_dynamics(m: &dyn FrictionModel) {
         let x0 = vec![0.0; 1 + m.n_states()];
         let t_end = 0.05 / v.abs() + 1.0;
         let opts = Options {
-            tol: Tolerance {
-                rtol: 1e-10,
-                atol: 1e-14,
-            },
+            tol: Tolerance { rtol: 1e-10, atol: 1e-14 },
             sampling: Sampling::None,
             ..Options::default()
         };
@@ -147,11 +105,7 @@ fn check_steady_state_of_dynamics(m: &dyn FrictionModel) {
         assert_eq!(sol.status, Status::Success, "{} at v = {v}", m.name());
         let f = sys.force(t_end, &sol.last_state());
         let fss = m.steady_force(v);
-        assert!(
-            (f - fss).abs() < 1e-6 * fss.abs(),
-            "{} at v = {v}: F = {f}, F_ss = {fss}",
-            m.name()
-        );
+        assert!((f - fss).abs() < 1e-6 * fss.abs(), "{} at v = {v}: F = {f}, F_ss = {fss}", m.name());
     }
 }
 
@@ -233,19 +187,13 @@ fn relations_between_parameters_are_refused_with_the_bound() {
     let mut p = Gms::default().values();
     p[8] = 0.5; // nu1: weights now sum to 1.4
     let e = Gms::default().with_values(&p).unwrap_err();
-    assert!(
-        matches!(&e, ParamError::Relation { name, .. } if name == "sum(nu)"),
-        "{e}"
-    );
+    assert!(matches!(&e, ParamError::Relation { name, .. } if name == "sum(nu)"), "{e}");
     assert!(e.to_string().contains("1.4"), "{e}");
     let mut p = ElastoPlastic::default().values();
     p[6] = 2e-5; // z_ba beyond fc/sigma0 = 1e-5
     let e = ElastoPlastic::default().with_values(&p).unwrap_err();
-    assert!(
-        matches!(&e, ParamError::Relation { name, .. } if name == "z_ba"),
-        "{e}"
-    );
-    let e = stiction::model::friction::LuGre::from_values(&[1e5, -1.0, 0.4, 1.0, 1.5, 1e-3, 0.0])
-        .unwrap_err();
+    assert!(matches!(&e, ParamError::Relation { name, .. } if name == "z_ba"), "{e}");
+    let e =
+        stiction::model::friction::LuGre::from_values(&[1e5, -1.0, 0.4, 1.0, 1.5, 1e-3, 0.0]).unwrap_err();
     assert!(e.to_string().contains("`sigma1` = -1"), "{e}");
 }

@@ -4,40 +4,22 @@
 use stiction::analysis::crossings::Crossings;
 use stiction::analysis::period::from_crossings;
 use stiction::model::friction::LuGre;
-use stiction::model::input::Input;
-use stiction::model::plant::StickSlipRig;
-use stiction::model::stick_slip::Treatment;
-use stiction::model::system::FrictionSystem;
+use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::sim::{Options, Sampling, Simulator, Status};
 use stiction::solve::{Method, Tolerance};
 
 /// (period, number of slip onsets, status)
 fn period(opts: Options) -> (f64, usize, Status) {
-    let mut sys = FrictionSystem::new(
-        Box::new(StickSlipRig::paper()),
-        Box::new(LuGre::table1()),
-        Treatment::Exact,
-        Input::Constant(0.0),
-    );
+    let mut sys = lugre_stick_slip_rig();
     let x0 = sys.initial_state(&[0.0, 0.0]);
     let mut cx = Crossings::new(&mut sys, 1, 1e-3);
-    let sol = Simulator::new(Options {
-        sampling: Sampling::None,
-        ..opts
-    })
-    .run(&mut cx, 0.0, &x0, 30.0);
+    let sol = Simulator::new(Options { sampling: Sampling::None, ..opts }).run(&mut cx, 0.0, &x0, 30.0);
     let p = from_crossings(&cx.up, 1).map_or(f64::NAN, |p| p.mean);
     (p, cx.up.len(), sol.status)
 }
 
 fn tol(rtol: f64) -> Options {
-    Options {
-        tol: Tolerance {
-            rtol,
-            atol: rtol * 1e-2,
-        },
-        ..Options::default()
-    }
+    Options { tol: Tolerance { rtol, atol: rtol * 1e-2 }, ..Options::default() }
 }
 
 #[test]
@@ -57,24 +39,11 @@ fn explicit_euler_at_a_coarse_step_gives_a_visibly_different_answer() {
     assert_eq!(n_exact, 4, "four slip onsets in 30 s");
     // Explicit Euler at h = 1e-4 s (stable for the bristle pole) loses the stick phases:
     // after the first break-away it keeps sliding.
-    let euler = Options {
-        method: Method::Euler,
-        h: Some(1e-4),
-        fixed_step: true,
-        ..Options::default()
-    };
+    let euler = Options { method: Method::Euler, h: Some(1e-4), fixed_step: true, ..Options::default() };
     let (pe, ne, _) = period(euler);
-    assert!(
-        ne != n_exact || (pe - exact).abs() / exact > 1e-3,
-        "euler {pe} ({ne} onsets) vs exact {exact}"
-    );
+    assert!(ne != n_exact || (pe - exact).abs() / exact > 1e-3, "euler {pe} ({ne} onsets) vs exact {exact}");
     // A fine explicit RK4 run agrees with the exact one: the difference is the solver's.
-    let rk4 = Options {
-        method: Method::Rk4,
-        h: Some(2e-5),
-        fixed_step: true,
-        ..Options::default()
-    };
+    let rk4 = Options { method: Method::Rk4, h: Some(2e-5), fixed_step: true, ..Options::default() };
     let (pr, _, _) = period(rk4);
     assert!((pr - exact).abs() / exact < 1e-5, "rk4 {pr} vs {exact}");
 }
@@ -87,9 +56,6 @@ fn passivity_warning_matches_table_i() {
     assert!((w[0].0 - 4.0 / 1e5_f64.sqrt()).abs() < 1e-6, "{:?}", w);
     assert!(w[0].1.is_infinite());
     // velocity-dependent damping removes it
-    let fixed = LuGre {
-        vd: 1e-3,
-        ..LuGre::table1()
-    };
+    let fixed = LuGre { vd: 1e-3, ..LuGre::table1() };
     assert!(fixed.passivity_violations().is_empty());
 }

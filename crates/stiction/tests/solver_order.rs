@@ -50,11 +50,7 @@ fn every_method_shows_its_order() {
         let (e1, e2) = (error_fixed(m, 64, -1.0), error_fixed(m, 128, -1.0));
         let p = (e1 / e2).log2();
         let want = m.order() as f64;
-        assert!(
-            (p - want).abs() < 0.25,
-            "{}: observed order {p:.3}, expected {want}",
-            m.name()
-        );
+        assert!((p - want).abs() < 0.25, "{}: observed order {p:.3}, expected {want}", m.name());
     }
 }
 
@@ -71,13 +67,8 @@ fn dense_output_is_accurate_between_steps() {
                 sampling: Sampling::Interval(t_end / 7.0 / n as f64 * 3.0),
                 ..Options::default()
             };
-            let sol =
-                Simulator::new(opts).run(&mut Test { lambda: -1.0 }, 0.0, &[0.5, 1.0, 0.0], t_end);
-            sol.t
-                .iter()
-                .enumerate()
-                .map(|(k, &t)| (sol.x[1][k] - t.cos()).abs())
-                .fold(0.0, f64::max)
+            let sol = Simulator::new(opts).run(&mut Test { lambda: -1.0 }, 0.0, &[0.5, 1.0, 0.0], t_end);
+            sol.t.iter().enumerate().map(|(k, &t)| (sol.x[1][k] - t.cos()).abs()).fold(0.0, f64::max)
         };
         let p = (err(32) / err(64)).log2();
         assert!(p > 2.8, "{}: dense-output order {p:.2}", m.name());
@@ -90,10 +81,7 @@ fn rosenbrock_is_stable_and_accurate_on_a_stiff_problem() {
     // steps and still meets the tolerance.
     let lambda = -1e6;
     let opts = Options {
-        tol: Tolerance {
-            rtol: 1e-8,
-            atol: 1e-10,
-        },
+        tol: Tolerance { rtol: 1e-8, atol: 1e-10 },
         sampling: Sampling::None,
         ..Options::default()
     };
@@ -102,12 +90,7 @@ fn rosenbrock_is_stable_and_accurate_on_a_stiff_problem() {
     let e = exact(lambda, 0.5, 2.0);
     let x = sol.last_state();
     for i in 0..3 {
-        assert!(
-            (x[i] - e[i]).abs() < 1e-6,
-            "component {i}: {} vs {}",
-            x[i],
-            e[i]
-        );
+        assert!((x[i] - e[i]).abs() < 1e-6, "component {i}: {} vs {}", x[i], e[i]);
     }
     assert!(sol.stats.accepted < 2000, "{:?}", sol.stats);
 }
@@ -122,18 +105,13 @@ fn adaptive_error_follows_tolerance() {
                 sampling: Sampling::None,
                 ..Options::default()
             };
-            let sol =
-                Simulator::new(opts).run(&mut Test { lambda: -1.0 }, 0.0, &[0.5, 1.0, 0.0], 5.0);
+            let sol = Simulator::new(opts).run(&mut Test { lambda: -1.0 }, 0.0, &[0.5, 1.0, 0.0], 5.0);
             let e = exact(-1.0, 0.5, 5.0);
             let x = sol.last_state();
             (0..3).map(|i| (x[i] - e[i]).abs()).fold(0.0, f64::max)
         };
         let (loose, tight) = (run(1e-5), run(1e-9));
-        assert!(
-            loose < 1e-3 && tight < 1e-7,
-            "{}: {loose:e} {tight:e}",
-            m.name()
-        );
+        assert!(loose < 1e-3 && tight < 1e-7, "{}: {loose:e} {tight:e}", m.name());
         assert!(tight < loose / 100.0, "{}: {loose:e} {tight:e}", m.name());
     }
 }

@@ -10,13 +10,7 @@ use stiction::sim::{Options, Sampling, Simulator, Solution, Status};
 use stiction::solve::{Method, Tolerance};
 
 fn tight() -> Options {
-    Options {
-        tol: Tolerance {
-            rtol: 1e-11,
-            atol: 1e-13,
-        },
-        ..Options::default()
-    }
+    Options { tol: Tolerance { rtol: 1e-11, atol: 1e-13 }, ..Options::default() }
 }
 
 fn run(
@@ -70,22 +64,14 @@ fn coulomb_oscillator_loses_2fc_over_k_per_half_cycle_and_sticks_at_the_exact_ti
         }
         let xf = sol.last_state()[0];
         let expect = -(x0 - 10.0 * fc / k); // |x_5| = x0 − 5·2Fc/k, sign (−1)^5
-        assert!(
-            (xf - expect).abs() < 1e-9,
-            "rest at {xf}, expected {expect}"
-        );
+        assert!((xf - expect).abs() < 1e-9, "rest at {xf}, expected {expect}");
         assert!(xf.abs() <= fs / k);
         // the amplitude sequence between reversals
         let x = sol.column("x").unwrap();
         for (n, e) in sol.events.iter().skip(1).enumerate() {
             let i = sol.t.iter().position(|&t| t == e.t).unwrap();
             let want = (-1f64).powi(n as i32 + 1) * (x0 - 2.0 * (n as f64 + 1.0) * fc / k);
-            assert!(
-                (x[i] - want).abs() < 1e-9,
-                "extreme {}: {} vs {want}",
-                n + 1,
-                x[i]
-            );
+            assert!((x[i] - want).abs() < 1e-9, "extreme {}: {} vs {want}", n + 1, x[i]);
         }
     }
 }
@@ -111,11 +97,7 @@ fn pd_plus_coulomb_comes_to_rest_inside_the_equilibrium_set() {
             let last = sol.events.last().expect("must stick");
             assert_eq!(last.kind, "stick");
             let xf = sol.last_state();
-            assert!(
-                xf[0].abs() <= fc / kp + 1e-12,
-                "x0={x0} v0={v0}: rest {}",
-                xf[0]
-            );
+            assert!(xf[0].abs() <= fc / kp + 1e-12, "x0={x0} v0={v0}: rest {}", xf[0]);
             assert_eq!(xf[1], 0.0);
         }
     }
@@ -137,11 +119,7 @@ fn free_coulomb_motion_follows_the_phase_plane_parabola_and_stops_exactly() {
     let xs = x0 + m * v0 * v0 / (2.0 * fc);
     let (x, v) = (sol.column("x").unwrap(), sol.column("v").unwrap());
     for k in 0..sol.t.len() {
-        assert!(
-            (x[k] - (xs - m * v[k] * v[k] / (2.0 * fc))).abs() < 1e-9,
-            "t={} off the parabola",
-            sol.t[k]
-        );
+        assert!((x[k] - (xs - m * v[k] * v[k] / (2.0 * fc))).abs() < 1e-9, "t={} off the parabola", sol.t[k]);
     }
     assert_eq!(sol.events.len(), 1);
     assert_eq!(sol.events[0].kind, "stick");
@@ -159,11 +137,7 @@ fn ramp_break_away_happens_when_the_force_reaches_fs() {
         Mass::new(m, 0.0).unwrap(),
         Box::new(Coulomb::new(fc, fs).unwrap()),
         Treatment::Exact,
-        Input::Ramp {
-            start: 0.0,
-            offset: 0.0,
-            rate: r,
-        },
+        Input::Ramp { start: 0.0, offset: 0.0, rate: r },
         [0.0, 0.0],
         5.0,
         tight(),
@@ -173,11 +147,7 @@ fn ramp_break_away_happens_when_the_force_reaches_fs() {
     assert!((sol.events[0].t - tb).abs() < 1e-12, "{}", sol.events[0].t);
     let v = sol.column("v").unwrap();
     for (k, &t) in sol.t.iter().enumerate() {
-        let want = if t <= tb {
-            0.0
-        } else {
-            (r * (t * t - tb * tb) / 2.0 - fc * (t - tb)) / m
-        };
+        let want = if t <= tb { 0.0 } else { (r * (t * t - tb * tb) / 2.0 - fc * (t - tb)) / m };
         assert!((v[k] - want).abs() < 1e-9, "t={t}: v={} want {want}", v[k]);
         if t < tb {
             assert_eq!(v[k], 0.0);
@@ -191,11 +161,7 @@ fn karnopp_model_and_karnopp_treatment_break_away_on_the_ramp() {
     // then v = r (t − tb)²/(2m) until it leaves the band.
     let (m, fc, fs, r, dv) = (1.0, 1.0, 1.5, 0.5, 1e-3);
     let tb = fs / r;
-    let u = Input::Ramp {
-        start: 0.0,
-        offset: 0.0,
-        rate: r,
-    };
+    let u = Input::Ramp { start: 0.0, offset: 0.0, rate: r };
     let model = run(
         Mass::new(m, 0.0).unwrap(),
         Box::new(Karnopp::new(fc, fs, 0.0, dv).unwrap()),
@@ -252,11 +218,7 @@ fn first_order_drive_with_sign_friction_sticks_when_the_input_is_inside_the_boun
         let w = sol.column("w").unwrap();
         for (k, &t) in sol.t.iter().enumerate() {
             let want = w_inf * (1.0 - (-d * t).exp());
-            assert!(
-                (w[k] - want).abs() < 1e-9,
-                "u={u} t={t}: {} vs {want}",
-                w[k]
-            );
+            assert!((w[k] - want).abs() < 1e-9, "u={u} t={t}: {} vs {want}", w[k]);
         }
     }
 }
@@ -272,10 +234,7 @@ fn stribeck_map_works_with_every_treatment_and_only_exact_sticks() {
             Input::Constant(0.0),
             [1.0, 0.0],
             10.0,
-            Options {
-                sampling: Sampling::None,
-                ..tight()
-            },
+            Options { sampling: Sampling::None, ..tight() },
         )
     };
     let exact = mk(Treatment::Exact);

@@ -22,9 +22,5 @@ pub fn from_crossings(times: &[f64], skip: usize) -> Option<Period> {
     let n = iv.len() as f64;
     let mean = iv.iter().sum::<f64>() / n;
     let var = iv.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / (n - 1.0);
-    Some(Period {
-        mean,
-        std: var.sqrt(),
-        cycles: iv.len(),
-    })
+    Some(Period { mean, std: var.sqrt(), cycles: iv.len() })
 }

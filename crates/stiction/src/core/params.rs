@@ -43,15 +43,7 @@ impl ParamSpec {
         max: f64,
         doc: &'static str,
     ) -> Self {
-        ParamSpec {
-            name: name.to_string(),
-            unit,
-            min,
-            min_open,
-            max,
-            max_open: max.is_infinite(),
-            doc,
-        }
+        ParamSpec { name: name.to_string(), unit, min, min_open, max, max_open: max.is_infinite(), doc }
     }
     /// Same spec with an open upper bound.
     pub fn below(mut self, max: f64) -> Self {
@@ -61,16 +53,8 @@ impl ParamSpec {
     }
     /// Does `value` lie in the allowed interval?
     pub fn contains(&self, value: f64) -> bool {
-        let lo = if self.min_open {
-            value > self.min
-        } else {
-            value >= self.min
-        };
-        let hi = if self.max_open {
-            value < self.max
-        } else {
-            value <= self.max
-        };
+        let lo = if self.min_open { value > self.min } else { value >= self.min };
+        let hi = if self.max_open { value < self.max } else { value <= self.max };
         value.is_finite() && lo && hi
     }
     /// The allowed interval in interval notation, e.g. `(0, inf)`.
@@ -102,27 +86,13 @@ fn fmt_bound(v: f64) -> String {
 pub enum ParamError {
     /// A value outside its interval (including NaN and infinities).
     #[error("parameter `{name}` = {value} is out of range: allowed {allowed} [{unit}]")]
-    OutOfRange {
-        name: String,
-        value: f64,
-        allowed: String,
-        unit: &'static str,
-    },
+    OutOfRange { name: String, value: f64, allowed: String, unit: &'static str },
     /// A relation between parameters fails, e.g. `fs >= fc`.
     #[error("parameter `{name}` = {value} violates `{relation}` (bound {bound})")]
-    Relation {
-        name: String,
-        value: f64,
-        relation: String,
-        bound: f64,
-    },
+    Relation { name: String, value: f64, relation: String, bound: f64 },
     /// The flat vector has the wrong length.
     #[error("{model}: expected {expected} parameters, got {got}")]
-    WrongLength {
-        model: &'static str,
-        expected: usize,
-        got: usize,
-    },
+    WrongLength { model: &'static str, expected: usize, got: usize },
 }
 
 /// A non-fatal remark on a parameter set, e.g. LuGre's passivity condition failing above
@@ -137,17 +107,9 @@ impl fmt::Display for ParamWarning {
 }
 
 /// Check a flat parameter vector against its specs: length, finiteness, bounds.
-pub fn validate(
-    model: &'static str,
-    specs: &[ParamSpec],
-    values: &[f64],
-) -> Result<(), ParamError> {
+pub fn validate(model: &'static str, specs: &[ParamSpec], values: &[f64]) -> Result<(), ParamError> {
     if specs.len() != values.len() {
-        return Err(ParamError::WrongLength {
-            model,
-            expected: specs.len(),
-            got: values.len(),
-        });
+        return Err(ParamError::WrongLength { model, expected: specs.len(), got: values.len() });
     }
     for (s, &v) in specs.iter().zip(values) {
         if !s.contains(v) {
@@ -167,12 +129,7 @@ pub fn require_ge(name: &str, value: f64, relation: &str, bound: f64) -> Result<
     if value >= bound {
         Ok(())
     } else {
-        Err(ParamError::Relation {
-            name: name.into(),
-            value,
-            relation: relation.into(),
-            bound,
-        })
+        Err(ParamError::Relation { name: name.into(), value, relation: relation.into(), bound })
     }
 }
 
@@ -191,11 +148,7 @@ mod tests {
         assert!(validate("test", &specs, &[1e-3]).is_ok());
         assert!(matches!(
             validate("test", &specs, &[1.0, 2.0]),
-            Err(ParamError::WrongLength {
-                expected: 1,
-                got: 2,
-                ..
-            })
+            Err(ParamError::WrongLength { expected: 1, got: 2, .. })
         ));
     }
 }

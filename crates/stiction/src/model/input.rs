@@ -12,12 +12,7 @@ pub enum Input {
     /// `u = offset + rate·max(0, t − start)`.
     Ramp { start: f64, offset: f64, rate: f64 },
     /// `u = offset + amplitude·sin(ω t + phase)`.
-    Sine {
-        offset: f64,
-        amplitude: f64,
-        omega: f64,
-        phase: f64,
-    },
+    Sine { offset: f64, amplitude: f64, omega: f64, phase: f64 },
     /// Piecewise-linear through `(t_k, u_k)` (times strictly increasing), constant outside.
     Pwl(Vec<(f64, f64)>),
 }
@@ -40,32 +35,19 @@ impl Input {
         };
         match self {
             Input::Constant(v) => fin("value", *v),
-            Input::Step { at, before, after } => fin("at", *at)
-                .and(fin("before", *before))
-                .and(fin("after", *after)),
-            Input::Ramp {
-                start,
-                offset,
-                rate,
-            } => fin("start", *start)
-                .and(fin("offset", *offset))
-                .and(fin("rate", *rate)),
-            Input::Sine {
-                offset,
-                amplitude,
-                omega,
-                phase,
-            } => fin("offset", *offset)
+            Input::Step { at, before, after } => {
+                fin("at", *at).and(fin("before", *before)).and(fin("after", *after))
+            }
+            Input::Ramp { start, offset, rate } => {
+                fin("start", *start).and(fin("offset", *offset)).and(fin("rate", *rate))
+            }
+            Input::Sine { offset, amplitude, omega, phase } => fin("offset", *offset)
                 .and(fin("amplitude", *amplitude))
                 .and(fin("omega", *omega))
                 .and(fin("phase", *phase)),
             Input::Pwl(pts) => {
                 if pts.is_empty() {
-                    return Err(ParamError::WrongLength {
-                        model: "pwl input",
-                        expected: 1,
-                        got: 0,
-                    });
+                    return Err(ParamError::WrongLength { model: "pwl input", expected: 1, got: 0 });
                 }
                 for (k, (t, u)) in pts.iter().enumerate() {
                     fin("points.t", *t)?;
@@ -95,17 +77,8 @@ impl Input {
                     *after
                 }
             }
-            Input::Ramp {
-                start,
-                offset,
-                rate,
-            } => offset + rate * (t - start).max(0.0),
-            Input::Sine {
-                offset,
-                amplitude,
-                omega,
-                phase,
-            } => offset + amplitude * (omega * t + phase).sin(),
+            Input::Ramp { start, offset, rate } => offset + rate * (t - start).max(0.0),
+            Input::Sine { offset, amplitude, omega, phase } => offset + amplitude * (omega * t + phase).sin(),
             Input::Pwl(pts) => {
                 let k = pts.partition_point(|p| p.0 <= t);
                 if k == 0 {

@@ -4,5 +4,6 @@ pub mod friction;
 pub mod input;
 pub mod kinematic;
 pub mod plant;
+pub mod presets;
 pub mod stick_slip;
 pub mod system;

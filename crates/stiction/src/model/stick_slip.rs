@@ -88,22 +88,13 @@ pub fn slip_force(map: &dyn FrictionModel, v: f64, d: f64) -> f64 {
 /// Friction force of a set-valued map under a treatment. `mode` is used by `Exact` only;
 /// `fs` is the map's static limit, `f_app` the applied force at the contact.
 #[inline]
-pub fn treated_force(
-    map: &dyn FrictionModel,
-    t: Treatment,
-    mode: Mode,
-    v: f64,
-    f_app: f64,
-    fs: f64,
-) -> f64 {
+pub fn treated_force(map: &dyn FrictionModel, t: Treatment, mode: Mode, v: f64, f_app: f64, fs: f64) -> f64 {
     match t {
         Treatment::Exact => match mode {
             Mode::Stuck => f_app,
             m => slip_force(map, v, m.direction()),
         },
-        Treatment::Tanh { eps } => {
-            (v / eps).tanh() * map.steady_force(v.abs().max(f64::MIN_POSITIVE)).abs()
-        }
+        Treatment::Tanh { eps } => (v / eps).tanh() * map.steady_force(v.abs().max(f64::MIN_POSITIVE)).abs(),
         Treatment::Karnopp { dv } => karnopp_band(v, f_app, fs, dv, map.steady_force(v)),
         Treatment::Sign => map.steady_force(v),
     }

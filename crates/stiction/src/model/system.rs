@@ -19,8 +19,10 @@ pub struct FrictionSystem {
     friction: Box<dyn FrictionModel>,
     treatment: Treatment,
     input: Input,
-    /// Static limit when the exact mode machine is active.
+    /// Static limit of a set-valued map.
     fs: Option<f64>,
+    /// Whether rhs evaluations need the applied force (set-valued map or Karnopp law).
+    needs_f_app: bool,
     mode: Mode,
     breakpoints: Vec<f64>,
 }
@@ -36,15 +38,8 @@ impl FrictionSystem {
     ) -> Self {
         let breakpoints = input.breakpoints();
         let fs = friction.static_limit();
-        FrictionSystem {
-            plant,
-            friction,
-            treatment,
-            input,
-            fs,
-            mode: Mode::Stuck,
-            breakpoints,
-        }
+        let needs_f_app = fs.is_some() || friction.needs_applied_force();
+        FrictionSystem { plant, friction, treatment, input, fs, needs_f_app, mode: Mode::Stuck, breakpoints }
     }
 
     /// Dimension of the plant part of the state.
@@ -86,8 +81,19 @@ impl FrictionSystem {
         }
     }
 
-    /// Applied force at the contact and the contact kinematics.
+    /// Contact kinematics (with the applied force where the law needs it) and the input.
     fn contact(&self, t: f64, x: &[f64]) -> (Contact, f64) {
+        if self.needs_f_app {
+            self.contact_with_f_app(t, x)
+        } else {
+            let np = self.plant.dim();
+            let c = Contact::moving(self.plant.contact_position(&x[..np]), x[self.plant.velocity_index()]);
+            (c, self.input.value(t))
+        }
+    }
+
+    /// Contact kinematics with the applied force `f_app = α/β` (see the module docs).
+    fn contact_with_f_app(&self, t: f64, x: &[f64]) -> (Contact, f64) {
         let np = self.plant.dim();
         let vi = self.plant.velocity_index();
         let u = self.input.value(t);
@@ -104,26 +110,12 @@ impl FrictionSystem {
         self.plant.rhs(t, &x[..np], u, 1.0, dx);
         let beta = a - dx[vi];
         let f_app = a / beta;
-        (
-            Contact {
-                x: self.plant.contact_position(&x[..np]),
-                v: x[vi],
-                f_app,
-            },
-            u,
-        )
+        (Contact { x: self.plant.contact_position(&x[..np]), v: x[vi], f_app }, u)
     }
 
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
         match self.fs {
-            Some(fs) => treated_force(
-                self.friction.as_ref(),
-                self.treatment,
-                self.mode,
-                c.v,
-                c.f_app,
-                fs,
-            ),
+            Some(fs) => treated_force(self.friction.as_ref(), self.treatment, self.mode, c.v, c.f_app, fs),
             None => self.friction.force(c, z),
         }
     }
@@ -199,24 +191,15 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn output_names(&self) -> Vec<String> {
-        vec![
-            "u".into(),
-            "friction".into(),
-            "f_applied".into(),
-            "mode".into(),
-        ]
+        vec!["u".into(), "friction".into(), "f_applied".into(), "mode".into()]
     }
 
     fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         let np = self.plant.dim();
-        let (c, u) = self.contact(t, x);
+        let (c, u) = self.contact_with_f_app(t, x);
         y[0] = u;
         y[1] = self.force(&c, &x[np..]);
         y[2] = c.f_app;
-        y[3] = if self.exact().is_some() {
-            self.mode.direction()
-        } else {
-            super::friction::sgn(c.v)
-        };
+        y[3] = if self.exact().is_some() { self.mode.direction() } else { super::friction::sgn(c.v) };
     }
 }

@@ -76,13 +76,7 @@ impl Simulator {
     }
 
     /// Run from `(t0, x0)` to `t_end`, keeping the samples in memory.
-    pub fn run<S: OdeSystem + ?Sized>(
-        &self,
-        sys: &mut S,
-        t0: f64,
-        x0: &[f64],
-        t_end: f64,
-    ) -> Solution {
+    pub fn run<S: OdeSystem + ?Sized>(&self, sys: &mut S, t0: f64, x0: &[f64], t_end: f64) -> Solution {
         let mut rec = MemoryRecorder::default();
         let rep = self.run_with(sys, t0, x0, t_end, &mut rec);
         let mut sol = rec.sol;
@@ -107,9 +101,7 @@ impl Simulator {
             Method::Rk4 => self.integrate(Erk::new(&tableau::RK4, n), sys, t0, x0, t_end, rec),
             Method::Bs3 => self.integrate(Erk::new(&tableau::BS3, n), sys, t0, x0, t_end, rec),
             Method::Dp5 => self.integrate(Erk::new(&tableau::DP5, n), sys, t0, x0, t_end, rec),
-            Method::Ros34pw2 => {
-                self.integrate(Rosenbrock::new(&ROS34PW2, n), sys, t0, x0, t_end, rec)
-            }
+            Method::Ros34pw2 => self.integrate(Rosenbrock::new(&ROS34PW2, n), sys, t0, x0, t_end, rec),
         }
     }
 
@@ -141,23 +133,11 @@ impl Simulator {
             rec.sample(t, x, y) == Flow::Continue
         };
         if !push(rec, sys, t, &x, &mut y) {
-            return Report {
-                stats,
-                status: Status::StoppedByRecorder { t },
-                t,
-                x,
-                n_events,
-            };
+            return Report { stats, status: Status::StoppedByRecorder { t }, t, x, n_events };
         }
         let mut next_sample = 1u64;
         if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
-            return Report {
-                stats,
-                status: s,
-                t,
-                x,
-                n_events,
-            };
+            return Report { stats, status: s, t, x, n_events };
         }
         st.restart(sys, t, &x, &mut stats);
 
@@ -311,13 +291,7 @@ impl Simulator {
                 push(rec, sys, t, &x, &mut y);
             }
         }
-        Report {
-            stats,
-            status,
-            t,
-            x,
-            n_events,
-        }
+        Report { stats, status, t, x, n_events }
     }
 }
 
@@ -366,10 +340,6 @@ fn initial_step<S: OdeSystem + ?Sized>(
     stats.rhs_evals += 1;
     let d0 = tol.norm(x, x, x);
     let d1 = tol.norm(&f, x, x);
-    let h = if d0 < 1e-5 || d1 < 1e-5 {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
+    let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
     h.min(span.abs()).max(1e-12 * span.abs())
 }

@@ -24,10 +24,7 @@ pub enum Status {
 impl Status {
     /// Did the run complete as asked?
     pub fn is_success(&self) -> bool {
-        matches!(
-            self,
-            Status::Success | Status::StoppedByRecorder { .. } | Status::StoppedByEvent { .. }
-        )
+        matches!(self, Status::Success | Status::StoppedByRecorder { .. } | Status::StoppedByEvent { .. })
     }
     /// Short machine-readable name.
     pub fn name(&self) -> &'static str {
@@ -87,24 +84,14 @@ impl Solution {
         if let Some(i) = self.state_names.iter().position(|n| n == name) {
             return Some(&self.x[i]);
         }
-        self.output_names
-            .iter()
-            .position(|n| n == name)
-            .map(|i| self.y[i].as_slice())
+        self.output_names.iter().position(|n| n == name).map(|i| self.y[i].as_slice())
     }
     /// Times of the events of a kind.
     pub fn event_times(&self, kind: &str) -> Vec<f64> {
-        self.events
-            .iter()
-            .filter(|e| e.kind == kind)
-            .map(|e| e.t)
-            .collect()
+        self.events.iter().filter(|e| e.kind == kind).map(|e| e.t).collect()
     }
     /// Final state.
     pub fn last_state(&self) -> Vec<f64> {
-        self.x
-            .iter()
-            .map(|c| *c.last().unwrap_or(&f64::NAN))
-            .collect()
+        self.x.iter().map(|c| *c.last().unwrap_or(&f64::NAN)).collect()
     }
 }

@@ -11,10 +11,7 @@ pub struct Tolerance {
 
 impl Default for Tolerance {
     fn default() -> Self {
-        Tolerance {
-            rtol: 1e-8,
-            atol: 1e-10,
-        }
+        Tolerance { rtol: 1e-8, atol: 1e-10 }
     }
 }
 
@@ -40,11 +37,7 @@ pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
     if !err.is_finite() {
         return 0.25;
     }
-    let f = if err == 0.0 {
-        FAC_MAX
-    } else {
-        SAFETY * err.powf(-1.0 / (q as f64 + 1.0))
-    };
+    let f = if err == 0.0 { FAC_MAX } else { SAFETY * err.powf(-1.0 / (q as f64 + 1.0)) };
     let max = if after_reject { 1.0 } else { FAC_MAX };
     f.clamp(FAC_MIN, max)
 }

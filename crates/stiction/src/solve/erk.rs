@@ -37,9 +37,7 @@ impl Erk {
 
 impl Stepper for Erk {
     fn error_order(&self) -> Option<u32> {
-        self.tab
-            .b_hat
-            .map(|_| self.tab.embedded_order.min(self.tab.order))
+        self.tab.b_hat.map(|_| self.tab.embedded_order.min(self.tab.order))
     }
 
     fn restart<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], stats: &mut Stats) {
@@ -96,13 +94,7 @@ impl Stepper for Erk {
         }
     }
 
-    fn accept<S: OdeSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        t_new: f64,
-        x_new: &[f64],
-        stats: &mut Stats,
-    ) {
+    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {
         if self.tab.fsal {
             self.f1.copy_from_slice(&self.k[self.tab.stages - 1]);
         } else {
@@ -134,8 +126,8 @@ impl Stepper for Erk {
                     let r3 = self.h * f_start[m] - r2;
                     let r4 = r2 - self.h * f_end[m] - r3;
                     let r5 = self.err[m];
-                    out[m] = self.x0[m]
-                        + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
+                    out[m] =
+                        self.x0[m] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
                 }
             }
             None => hermite(theta, self.h, &self.x0, f_start, &self.x1, f_end, out),

@@ -69,9 +69,7 @@ mod tests {
         let mut piv = [0; 3];
         assert!(lu_factor(&mut a, 3, &mut piv));
         let x = [1.0, -2.0, 0.5];
-        let mut b: Vec<f64> = (0..3)
-            .map(|i| (0..3).map(|j| orig[i * 3 + j] * x[j]).sum())
-            .collect();
+        let mut b: Vec<f64> = (0..3).map(|i| (0..3).map(|j| orig[i * 3 + j] * x[j]).sum()).collect();
         lu_solve(&a, 3, &piv, &mut b);
         for i in 0..3 {
             assert!((b[i] - x[i]).abs() < 1e-14);

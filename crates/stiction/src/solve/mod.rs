@@ -47,14 +47,8 @@ pub enum Method {
 
 impl Method {
     /// All methods, for listings and conformance tests.
-    pub const ALL: [Method; 6] = [
-        Method::Euler,
-        Method::Heun,
-        Method::Rk4,
-        Method::Bs3,
-        Method::Dp5,
-        Method::Ros34pw2,
-    ];
+    pub const ALL: [Method; 6] =
+        [Method::Euler, Method::Heun, Method::Rk4, Method::Bs3, Method::Dp5, Method::Ros34pw2];
 
     /// Name used in files.
     pub fn name(self) -> &'static str {
@@ -107,13 +101,7 @@ pub trait Stepper {
     ) -> f64;
 
     /// The last attempt is accepted; prepare dense output and the next step.
-    fn accept<S: OdeSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        t_new: f64,
-        x_new: &[f64],
-        stats: &mut Stats,
-    );
+    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats);
 
     /// Dense output at `t + θ h` (θ ∈ [0, 1]) of the last accepted step.
     fn dense(&self, theta: f64, out: &mut [f64]);
@@ -121,15 +109,7 @@ pub trait Stepper {
 
 /// Cubic Hermite interpolation from both ends of a step (order 3 in θ·h), the dense output
 /// of methods without a dedicated one.
-pub fn hermite(
-    theta: f64,
-    h: f64,
-    x0: &[f64],
-    f0: &[f64],
-    x1: &[f64],
-    f1: &[f64],
-    out: &mut [f64],
-) {
+pub fn hermite(theta: f64, h: f64, x0: &[f64], f0: &[f64], x1: &[f64], f1: &[f64], out: &mut [f64]) {
     let t = theta;
     let h00 = (1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t);
     let h10 = t * (1.0 - t) * (1.0 - t);

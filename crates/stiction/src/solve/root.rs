@@ -3,13 +3,7 @@
 /// Locate the zero of `g` in `[a, b]` where `g(a) >= 0 > g(b)`. Returns the point `b*` at the
 /// guard-violating side of a bracket no wider than `4 ε max(|a|, |b|, 1)`; `g` is assumed
 /// continuous (it is evaluated on the stepper's dense output).
-pub fn locate(
-    mut g: impl FnMut(f64) -> f64,
-    mut a: f64,
-    mut b: f64,
-    mut ga: f64,
-    mut gb: f64,
-) -> f64 {
+pub fn locate(mut g: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, mut ga: f64, mut gb: f64) -> f64 {
     debug_assert!(ga >= 0.0 && gb < 0.0);
     let tol = 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1.0);
     let mut side = 0i8;

@@ -71,7 +71,18 @@ pub struct Rosenbrock {
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
     h: f64,
+    /// Accepted steps since the Jacobian was evaluated (`None`: no valid Jacobian).
+    jac_age: Option<u32>,
+    /// Whether the Jacobian was evaluated at the current step's start point.
+    jac_here: bool,
+    /// An attempt is pending (not yet accepted): a further attempt is a retry.
+    pending: bool,
 }
+
+/// Accepted steps a Jacobian may be carried over before it is evaluated afresh. A W-method
+/// keeps its order with any Jacobian approximation; a rejected step with a carried-over
+/// Jacobian always re-evaluates it at the current point.
+pub const JACOBIAN_MAX_AGE: u32 = 2;
 
 impl Rosenbrock {
     /// A stepper for systems of dimension `n`.
@@ -91,6 +102,9 @@ impl Rosenbrock {
             tmp: vec![0.0; n],
             tmp2: vec![0.0; n],
             h: 0.0,
+            jac_age: None,
+            jac_here: false,
+            pending: false,
         }
     }
 
@@ -107,10 +121,7 @@ impl Rosenbrock {
         let sq = f64::EPSILON.sqrt();
         self.tmp.copy_from_slice(x);
         for j in 0..n {
-            let scale = x[j]
-                .abs()
-                .max(tol.atol / tol.rtol.max(f64::EPSILON))
-                .max(1e-12);
+            let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
             let d = sq * scale;
             self.tmp[j] = x[j] + d;
             let d = self.tmp[j] - x[j];
@@ -138,6 +149,9 @@ impl Stepper for Rosenbrock {
     fn restart<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], stats: &mut Stats) {
         sys.rhs(t, x, &mut self.f0);
         stats.rhs_evals += 1;
+        self.jac_age = None;
+        self.jac_here = false;
+        self.pending = false;
     }
 
     fn attempt<S: OdeSystem + ?Sized>(
@@ -152,7 +166,13 @@ impl Stepper for Rosenbrock {
     ) -> f64 {
         let (n, tab) = (self.n, self.tab);
         let s = tab.stages;
-        self.jacobian(sys, t, x, tol, stats);
+        let retry = std::mem::replace(&mut self.pending, true);
+        let stale = self.jac_age.map_or(true, |age| age > JACOBIAN_MAX_AGE);
+        if stale || (retry && !self.jac_here) {
+            self.jacobian(sys, t, x, tol, stats);
+            self.jac_age = Some(0);
+            self.jac_here = true;
+        }
         for i in 0..n {
             for j in 0..n {
                 self.w[i * n + j] = -h * tab.gamma * self.jac[i * n + j];
@@ -220,13 +240,10 @@ impl Stepper for Rosenbrock {
         tol.norm(&self.tmp, x, x_new)
     }
 
-    fn accept<S: OdeSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        t_new: f64,
-        x_new: &[f64],
-        stats: &mut Stats,
-    ) {
+    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {
+        self.pending = false;
+        self.jac_here = false;
+        self.jac_age = self.jac_age.map(|a| a + 1);
         // f at the step start moves to f1 for Hermite; f at the new point is next step's f0.
         std::mem::swap(&mut self.f0, &mut self.f1);
         sys.rhs(t_new, x_new, &mut self.f0);

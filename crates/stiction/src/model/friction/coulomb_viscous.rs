@@ -25,11 +25,7 @@ impl CoulombViscous {
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("coulomb_viscous", &Self::spec(), p)?;
         require_ge("fs", p[1], "fs >= fc", p[0])?;
-        Ok(CoulombViscous {
-            fc: p[0],
-            fs: p[1],
-            sigma2: p[2],
-        })
+        Ok(CoulombViscous { fc: p[0], fs: p[1], sigma2: p[2] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -43,11 +39,7 @@ impl CoulombViscous {
 
 impl Default for CoulombViscous {
     fn default() -> Self {
-        CoulombViscous {
-            fc: 1.0,
-            fs: 1.0,
-            sigma2: 0.4,
-        }
+        CoulombViscous { fc: 1.0, fs: 1.0, sigma2: 0.4 }
     }
 }
 

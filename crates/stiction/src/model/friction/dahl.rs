@@ -29,11 +29,7 @@ impl Dahl {
     /// From the flat vector `[sigma, fc, i]`.
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("dahl", &Self::spec(), p)?;
-        Ok(Dahl {
-            sigma: p[0],
-            fc: p[1],
-            i: p[2],
-        })
+        Ok(Dahl { sigma: p[0], fc: p[1], i: p[2] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -47,11 +43,7 @@ impl Dahl {
 
 impl Default for Dahl {
     fn default() -> Self {
-        Dahl {
-            sigma: 1e5,
-            fc: 1.0,
-            i: 1.0,
-        }
+        Dahl { sigma: 1e5, fc: 1.0, i: 1.0 }
     }
 }
 

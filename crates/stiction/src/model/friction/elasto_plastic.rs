@@ -134,15 +134,7 @@ impl FrictionModel for ElastoPlastic {
         Self::spec()
     }
     fn values(&self) -> Vec<f64> {
-        vec![
-            self.sigma0,
-            self.sigma1,
-            self.sigma2,
-            self.fc,
-            self.fs,
-            self.vs,
-            self.z_ba,
-        ]
+        vec![self.sigma0, self.sigma1, self.sigma2, self.fc, self.fs, self.vs, self.z_ba]
     }
     super::plumbing!();
 }

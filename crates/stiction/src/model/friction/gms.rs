@@ -80,21 +80,11 @@ impl Gms {
     }
     /// Parameter specifications for `n` elements.
     pub fn spec(n: usize) -> Vec<ParamSpec> {
-        let mut s: Vec<ParamSpec> = (1..=n)
-            .map(|i| ParamSpec::positive(&format!("k{i}"), "N/m", "element stiffness"))
-            .collect();
-        s.extend(
-            (1..=n).map(|i| ParamSpec::non_negative(&format!("b{i}"), "N*s/m", "element damping")),
-        );
+        let mut s: Vec<ParamSpec> =
+            (1..=n).map(|i| ParamSpec::positive(&format!("k{i}"), "N/m", "element stiffness")).collect();
+        s.extend((1..=n).map(|i| ParamSpec::non_negative(&format!("b{i}"), "N*s/m", "element damping")));
         s.extend((1..=n).map(|i| {
-            ParamSpec::range(
-                &format!("nu{i}"),
-                "-",
-                0.0,
-                true,
-                1.0,
-                "element weight, weights sum to 1",
-            )
+            ParamSpec::range(&format!("nu{i}"), "-", 0.0, true, 1.0, "element weight, weights sum to 1")
         }));
         s.extend([
             ParamSpec::positive("fc", "N", "Coulomb friction level"),
@@ -153,9 +143,7 @@ impl FrictionModel for Gms {
         el::spring_force(n, &self.k, z) + damping + self.sigma2 * c.v
     }
     fn derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) {
-        el::derivatives(self.n(), c.v, z, dz, |i, zi, d| {
-            self.slip_rate(i, zi, d, c.v)
-        });
+        el::derivatives(self.n(), c.v, z, dz, |i, zi, d| self.slip_rate(i, zi, d, c.v));
     }
     fn steady_force(&self, v: f64) -> f64 {
         sgn(v) * self.s(v) + self.sigma2 * v
@@ -181,15 +169,7 @@ impl FrictionModel for Gms {
         el::switches(self.n(), &self.k, c.v, z, g, |i| self.nu[i] * s);
     }
     fn on_switch(&self, i: usize, c: &Contact, z: &mut [f64]) {
-        el::toggle(
-            self.n(),
-            &self.k,
-            i,
-            c.v,
-            z,
-            self.nu[i] * self.s(c.v),
-            false,
-        );
+        el::toggle(self.n(), &self.k, i, c.v, z, self.nu[i] * self.s(c.v), false);
     }
     fn init_modes(&self, c: &Contact, z: &mut [f64]) {
         let s = self.s(c.v);

@@ -42,12 +42,7 @@ impl Karnopp {
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("karnopp", &Self::spec(), p)?;
         require_ge("fs", p[1], "fs >= fc", p[0])?;
-        Ok(Karnopp {
-            fc: p[0],
-            fs: p[1],
-            sigma2: p[2],
-            dv: p[3],
-        })
+        Ok(Karnopp { fc: p[0], fs: p[1], sigma2: p[2], dv: p[3] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -62,12 +57,7 @@ impl Karnopp {
 
 impl Default for Karnopp {
     fn default() -> Self {
-        Karnopp {
-            fc: 1.0,
-            fs: 1.5,
-            sigma2: 0.4,
-            dv: 1e-4,
-        }
+        Karnopp { fc: 1.0, fs: 1.5, sigma2: 0.4, dv: 1e-4 }
     }
 }
 
@@ -80,6 +70,9 @@ impl FrictionModel for Karnopp {
     }
     fn steady_force(&self, v: f64) -> f64 {
         self.fc * sgn(v) + self.sigma2 * v
+    }
+    fn needs_applied_force(&self) -> bool {
+        true
     }
     fn params(&self) -> Vec<ParamSpec> {
         Self::spec()

@@ -27,12 +27,7 @@ impl Lorentzian {
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("lorentzian", &Self::spec(), p)?;
         require_ge("fs", p[1], "fs >= fc", p[0])?;
-        Ok(Lorentzian {
-            fc: p[0],
-            fs: p[1],
-            vs: p[2],
-            sigma2: p[3],
-        })
+        Ok(Lorentzian { fc: p[0], fs: p[1], vs: p[2], sigma2: p[3] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -47,12 +42,7 @@ impl Lorentzian {
 
 impl Default for Lorentzian {
     fn default() -> Self {
-        Lorentzian {
-            fc: 1.0,
-            fs: 1.5,
-            vs: 0.001,
-            sigma2: 0.4,
-        }
+        Lorentzian { fc: 1.0, fs: 1.5, vs: 0.001, sigma2: 0.4 }
     }
 }
 

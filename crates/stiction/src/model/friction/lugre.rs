@@ -40,29 +40,13 @@ impl LuGre {
     /// The parameter set of Table I of the paper (used in all its examples, unit mass):
     /// `σ0 = 1e5`, `σ1 = √1e5`, `σ2 = 0.4`, `Fc = 1`, `Fs = 1.5`, `vs = 0.001`.
     pub fn table1() -> Self {
-        LuGre {
-            sigma0: 1e5,
-            sigma1: 1e5_f64.sqrt(),
-            sigma2: 0.4,
-            fc: 1.0,
-            fs: 1.5,
-            vs: 1e-3,
-            vd: 0.0,
-        }
+        LuGre { sigma0: 1e5, sigma1: 1e5_f64.sqrt(), sigma2: 0.4, fc: 1.0, fs: 1.5, vs: 1e-3, vd: 0.0 }
     }
     /// From the flat vector `[sigma0, sigma1, sigma2, fc, fs, vs, vd]`.
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("lugre", &Self::spec(), p)?;
         require_ge("fs", p[4], "fs >= fc", p[3])?;
-        Ok(LuGre {
-            sigma0: p[0],
-            sigma1: p[1],
-            sigma2: p[2],
-            fc: p[3],
-            fs: p[4],
-            vs: p[5],
-            vd: p[6],
-        })
+        Ok(LuGre { sigma0: p[0], sigma1: p[1], sigma2: p[2], fc: p[3], fs: p[4], vs: p[5], vd: p[6] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -73,11 +57,7 @@ impl LuGre {
             ParamSpec::positive("fc", "N", "Coulomb friction level"),
             ParamSpec::positive("fs", "N", "static friction level, fs >= fc"),
             ParamSpec::positive("vs", "m/s", "Stribeck velocity"),
-            ParamSpec::non_negative(
-                "vd",
-                "m/s",
-                "sigma1 roll-off velocity (0 = constant sigma1)",
-            ),
+            ParamSpec::non_negative("vd", "m/s", "sigma1 roll-off velocity (0 = constant sigma1)"),
         ]
     }
     /// Stribeck curve `g(v)` [N].
@@ -123,11 +103,7 @@ impl LuGre {
             0.5 * (a + b)
         };
         let mut out = Vec::new();
-        let mut start: Option<f64> = if self.passive_at(at(0)) {
-            None
-        } else {
-            Some(0.0)
-        };
+        let mut start: Option<f64> = if self.passive_at(at(0)) { None } else { Some(0.0) };
         for k in 1..=n {
             let (p0, p1) = (self.passive_at(at(k - 1)), self.passive_at(at(k)));
             if p0 && !p1 {
@@ -172,15 +148,7 @@ impl FrictionModel for LuGre {
         Self::spec()
     }
     fn values(&self) -> Vec<f64> {
-        vec![
-            self.sigma0,
-            self.sigma1,
-            self.sigma2,
-            self.fc,
-            self.fs,
-            self.vs,
-            self.vd,
-        ]
+        vec![self.sigma0, self.sigma1, self.sigma2, self.fc, self.fs, self.vs, self.vd]
     }
     fn warnings(&self) -> Vec<ParamWarning> {
         self.passivity_violations()

@@ -41,23 +41,14 @@ impl MaxwellSlip {
             });
         }
         validate("maxwell_slip", &Self::spec(n), p)?;
-        Ok(MaxwellSlip {
-            k: p[..n].to_vec(),
-            w: p[n..2 * n].to_vec(),
-            sigma2: p[2 * n],
-        })
+        Ok(MaxwellSlip { k: p[..n].to_vec(), w: p[n..2 * n].to_vec(), sigma2: p[2 * n] })
     }
     /// Parameter specifications for `n` elements.
     pub fn spec(n: usize) -> Vec<ParamSpec> {
-        let mut s: Vec<ParamSpec> = (1..=n)
-            .map(|i| ParamSpec::positive(&format!("k{i}"), "N/m", "element stiffness"))
-            .collect();
+        let mut s: Vec<ParamSpec> =
+            (1..=n).map(|i| ParamSpec::positive(&format!("k{i}"), "N/m", "element stiffness")).collect();
         s.extend((1..=n).map(|i| ParamSpec::positive(&format!("w{i}"), "N", "element slip force")));
-        s.push(ParamSpec::non_negative(
-            "sigma2",
-            "N*s/m",
-            "viscous friction coefficient",
-        ));
+        s.push(ParamSpec::non_negative("sigma2", "N*s/m", "viscous friction coefficient"));
         s
     }
     /// Number of elements.
@@ -66,23 +57,13 @@ impl MaxwellSlip {
     }
     /// Masing virgin curve `F_v(x) = Σ min(k_i |x|, w_i) sgn x` [N] (rate-independent part).
     pub fn virgin_curve(&self, x: f64) -> f64 {
-        sgn(x)
-            * self
-                .k
-                .iter()
-                .zip(&self.w)
-                .map(|(k, w)| (k * x.abs()).min(*w))
-                .sum::<f64>()
+        sgn(x) * self.k.iter().zip(&self.w).map(|(k, w)| (k * x.abs()).min(*w)).sum::<f64>()
     }
 }
 
 impl Default for MaxwellSlip {
     fn default() -> Self {
-        MaxwellSlip {
-            k: vec![2e5, 1e5, 5e4, 2.5e4],
-            w: vec![0.1, 0.2, 0.3, 0.4],
-            sigma2: 0.0,
-        }
+        MaxwellSlip { k: vec![2e5, 1e5, 5e4, 2.5e4], w: vec![0.1, 0.2, 0.3, 0.4], sigma2: 0.0 }
     }
 }
 

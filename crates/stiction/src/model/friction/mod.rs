@@ -113,6 +113,12 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
     /// A model of the same kind built from a flat parameter vector (validated).
     fn with_values(&self, values: &[f64]) -> Result<Box<dyn FrictionModel>, ParamError>;
 
+    /// Whether `force` reads `Contact::f_app` (Karnopp-type laws); the system skips computing
+    /// the applied force otherwise.
+    fn needs_applied_force(&self) -> bool {
+        false
+    }
+
     /// Non-fatal remarks on the parameter set (e.g. LuGre passivity).
     fn warnings(&self) -> Vec<ParamWarning> {
         Vec::new()

@@ -30,13 +30,7 @@ impl Rational {
     /// From the flat vector `[a1, a2, vs, alpha, sigma2]`.
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("rational", &Self::spec(), p)?;
-        Ok(Rational {
-            a1: p[0],
-            a2: p[1],
-            vs: p[2],
-            alpha: p[3],
-            sigma2: p[4],
-        })
+        Ok(Rational { a1: p[0], a2: p[1], vs: p[2], alpha: p[3], sigma2: p[4] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -52,13 +46,7 @@ impl Rational {
 
 impl Default for Rational {
     fn default() -> Self {
-        Rational {
-            a1: 1.0,
-            a2: 0.5,
-            vs: 0.001,
-            alpha: 2.0,
-            sigma2: 0.4,
-        }
+        Rational { a1: 1.0, a2: 0.5, vs: 0.001, alpha: 2.0, sigma2: 0.4 }
     }
 }
 

@@ -61,14 +61,7 @@ pub fn listing() -> String {
         };
         s += &format!("{:<16} [{kind}] {}\n", e.name, e.summary);
         for (p, v) in m.params().iter().zip(m.values()) {
-            s += &format!(
-                "    {:<8} = {:<12} [{}] {} {}\n",
-                p.name,
-                v,
-                p.unit,
-                p.doc,
-                p.interval()
-            );
+            s += &format!("    {:<8} = {:<12} [{}] {} {}\n", p.name, v, p.unit, p.doc, p.interval());
         }
     }
     s

@@ -19,10 +19,7 @@ pub(crate) fn mode(z: &[f64], n: usize, i: usize) -> f64 {
 
 /// State names `z_1 … z_n, mode_1 … mode_n` with a model prefix.
 pub(crate) fn names(prefix: &str, n: usize) -> Vec<String> {
-    (1..=n)
-        .map(|i| format!("{prefix}_z{i}"))
-        .chain((1..=n).map(|i| format!("{prefix}_mode{i}")))
-        .collect()
+    (1..=n).map(|i| format!("{prefix}_z{i}")).chain((1..=n).map(|i| format!("{prefix}_mode{i}"))).collect()
 }
 
 /// Element deflection rates; `slip_rate(i, z_i, d)` gives a slipping element's rate.
@@ -41,14 +38,7 @@ pub(crate) fn derivatives(
 }
 
 /// Guards for each element, given element stiffnesses `k` and limits `limit(i)` [N].
-pub(crate) fn switches(
-    n: usize,
-    k: &[f64],
-    v: f64,
-    z: &[f64],
-    g: &mut [f64],
-    limit: impl Fn(usize) -> f64,
-) {
+pub(crate) fn switches(n: usize, k: &[f64], v: f64, z: &[f64], g: &mut [f64], limit: impl Fn(usize) -> f64) {
     for i in 0..n {
         let m = mode(z, n, i);
         g[i] = if m == 0.0 {

@@ -41,13 +41,7 @@ impl Stribeck {
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("stribeck", &Self::spec(), p)?;
         require_ge("fs", p[1], "fs >= fc", p[0])?;
-        Ok(Stribeck {
-            fc: p[0],
-            fs: p[1],
-            vs: p[2],
-            delta: p[3],
-            sigma2: p[4],
-        })
+        Ok(Stribeck { fc: p[0], fs: p[1], vs: p[2], delta: p[3], sigma2: p[4] })
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
@@ -64,13 +58,7 @@ impl Stribeck {
 impl Default for Stribeck {
     /// LuGre paper Table I levels: `Fc = 1`, `Fs = 1.5`, `vs = 0.001`, `δ = 2`, `σ2 = 0.4`.
     fn default() -> Self {
-        Stribeck {
-            fc: 1.0,
-            fs: 1.5,
-            vs: 0.001,
-            delta: 2.0,
-            sigma2: 0.4,
-        }
+        Stribeck { fc: 1.0, fs: 1.5, vs: 0.001, delta: 2.0, sigma2: 0.4 }
     }
 }
 

@@ -22,11 +22,7 @@ impl Viscous {
     }
     /// Parameter specifications.
     pub fn spec() -> Vec<ParamSpec> {
-        vec![ParamSpec::non_negative(
-            "sigma2",
-            "N*s/m",
-            "viscous friction coefficient",
-        )]
+        vec![ParamSpec::non_negative("sigma2", "N*s/m", "viscous friction coefficient")]
     }
 }
 

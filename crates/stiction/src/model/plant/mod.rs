@@ -34,11 +34,7 @@ impl Clone for Box<dyn Plant> {
 }
 
 /// Refuse a non-positive or non-finite plant parameter.
-pub(crate) fn positive(
-    name: &str,
-    value: f64,
-    unit: &'static str,
-) -> Result<(), crate::core::ParamError> {
+pub(crate) fn positive(name: &str, value: f64, unit: &'static str) -> Result<(), crate::core::ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {

@@ -43,12 +43,7 @@ impl StickSlipRig {
     }
     /// The paper's rig: `m = 1`, `k = 2`, `vp = 0.1`.
     pub fn paper() -> Self {
-        StickSlipRig {
-            m: 1.0,
-            k: 2.0,
-            vp: 0.1,
-            y0: 0.0,
-        }
+        StickSlipRig { m: 1.0, k: 2.0, vp: 0.1, y0: 0.0 }
     }
     /// Spring end position `y(t)` [m].
     pub fn y(&self, t: f64) -> f64 {
