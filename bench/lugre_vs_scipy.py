@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""LuGre stick-slip rig (Canudas de Wit et al. 1995, Figs. 5-6, Table I; 30 s): stiction
+against scipy's solve_ivp in the same run.
+
+Reference: scipy Radau at rtol 1e-10 (atol 1e-12). For each tolerance the script measures the
+error of x(t) on a 0.1 s grid against the reference (max abs error / max |x|) and the median
+wall time of several runs; it then prints our wall-time ratio against scipy at matched error
+(scipy's time interpolated log-log at our error).
+
+Usage: python3 bench/lugre_vs_scipy.py [--repeat N]
+Installs numpy and scipy into bench/.venv if they are missing.
+"""
+import json, math, os, subprocess, sys, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def ensure_scipy():
+    try:
+        import scipy  # noqa: F401
+        return
+    except ImportError:
+        pass
+    venv = os.path.join(HERE, ".venv")
+    py = os.path.join(venv, "bin", "python")
+    if os.path.abspath(sys.executable) == os.path.abspath(py):
+        sys.exit("scipy is still missing inside bench/.venv")
+    if not os.path.exists(py):
+        subprocess.check_call([sys.executable, "-m", "venv", venv])
+    subprocess.check_call([py, "-m", "pip", "install", "--quiet", "numpy", "scipy"])
+    os.execv(py, [py] + sys.argv)
+
+
+ensure_scipy()
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+S0, S1, S2, FC, FS, VS = 1e5, math.sqrt(1e5), 0.4, 1.0, 1.5, 1e-3
+M, K, VP, T_END = 1.0, 2.0, 0.1, 30.0
+GRID = np.round(np.arange(0.0, T_END + 1e-9, 0.1), 10)
+
+
+def rhs(t, s):
+    x, v, z = s
+    g = FC + (FS - FC) * math.exp(-(v / VS) ** 2)
+    zd = v - S0 * abs(v) * z / g
+    f = S0 * z + S1 * zd + S2 * v
+    return [v, (K * (VP * t - x) - f) / M, zd]
+
+
+def scipy_run(method, rtol, atol, repeat):
+    walls = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, T_END), [0.0, 0.0, 0.0], method=method, rtol=rtol, atol=atol, dense_output=True)
+        walls.append(time.perf_counter() - t0)
+    return float(np.median(walls)), sol.sol(GRID)[0], sol.status
+
+
+def ours(rtol, repeat, method="ros34pw2"):
+    exe = os.path.join(ROOT, "target", "release", "examples", "lugre_rig_timing")
+    out = subprocess.check_output([exe, f"{rtol:e}", str(repeat), method], text=True)
+    d = json.loads(out)
+    t = np.array(d["t"])
+    if len(t) != len(GRID) or np.max(np.abs(t - GRID)) > 1e-9:
+        sys.exit("sample grids differ")
+    return d["wall_median_s"], np.array(d["x"]), d
+
+
+def err(x, ref):
+    return float(np.max(np.abs(x - ref)) / np.max(np.abs(ref)))
+
+
+def main():
+    repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 5
+    subprocess.check_call(["cargo", "build", "--release", "--quiet", "--example", "lugre_rig_timing"], cwd=ROOT)
+    print("reference: scipy Radau rtol 1e-10 atol 1e-12 ...", flush=True)
+    t_ref, ref, st = scipy_run("Radau", 1e-10, 1e-12, 1)
+    print(f"  {t_ref:.2f} s, status {st}")
+    _, x_tight, _ = ours(1e-12, 1)
+    print(f"stiction at rtol 1e-12 vs reference: error {err(x_tight, ref):.2e}\n")
+
+    rows = []
+    print(f"{'solver':<22}{'rtol':>8}{'error':>12}{'median wall [s]':>18}")
+    peers = {}
+    for method in ["Radau", "BDF", "LSODA"]:
+        pts = []
+        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8]:
+            w, x, st = scipy_run(method, rtol, rtol * 1e-2, max(1, repeat // 2))
+            e = err(x, ref)
+            pts.append((e, w))
+            print(f"{'scipy ' + method:<22}{rtol:>8.0e}{e:>12.2e}{w:>18.4f}", flush=True)
+        peers[method] = sorted(pts)
+    for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]:
+        w, x, d = ours(rtol, repeat)
+        e = err(x, ref)
+        rows.append((rtol, e, w))
+        print(f"{'stiction ros34pw2':<22}{rtol:>8.0e}{e:>12.2e}{w:>18.6f}   steps {d['steps']}", flush=True)
+
+    print("\nwall-time ratio scipy / stiction at matched error (log-log interpolation of scipy's curve):")
+    for method, pts in peers.items():
+        le = np.log([p[0] for p in pts])
+        lw = np.log([p[1] for p in pts])
+        order = np.argsort(le)
+        le, lw = le[order], lw[order]
+        for rtol, e, w in rows:
+            if le[0] <= math.log(e) <= le[-1]:
+                ws = math.exp(np.interp(math.log(e), le, lw))
+                print(f"  vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
+    print("\n(the scipy right-hand side is plain Python, as a user would write it)")
+
+
+if __name__ == "__main__":
+    main()
