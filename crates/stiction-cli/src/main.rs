@@ -1,28 +1,173 @@
 //! The `stiction` command line: a thin shell over the library (no numerics here).
+//!
+//! Exit codes: 0 success, 1 a run ended with a numerical failure status, 2 bad input.
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+mod starter;
 
 #[derive(Parser)]
-#[command(
-    name = "stiction",
-    version,
-    about = "Friction in feedback-controlled drives: models, exact simulation, analysis"
-)]
+#[command(name = "stiction", version, about = "Friction in feedback-controlled drives: models, exact simulation, analysis")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
-#[derive(Subcommand)]
-enum Command {
-    /// List every friction model with a one-line description and its default parameters.
-    Models,
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Csv,
+    Parquet,
+    Json,
 }
 
-fn main() -> anyhow::Result<()> {
+#[derive(Clone, Copy, ValueEnum)]
+enum PlotFormat {
+    Png,
+    Svg,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run an experiment file: data, a JSON summary and plots into the output folder.
+    Run {
+        /// The experiment file (TOML).
+        file: PathBuf,
+        /// Output folder [default: out/<experiment name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Data format(s), overriding the file's `output.formats` (repeatable).
+        #[arg(long, value_enum)]
+        format: Vec<Format>,
+        /// Plot format(s), overriding the file's `output.plots` (repeatable).
+        #[arg(long, value_enum)]
+        plot: Vec<PlotFormat>,
+        /// No progress bar, no summary lines.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Check an experiment file without running it.
+    Validate {
+        /// The experiment file (TOML).
+        file: PathBuf,
+    },
+    /// List every friction model with a one-line description and its default parameters.
+    Models,
+    /// Write a commented starter experiment `NAME.toml`.
+    New {
+        /// Experiment name (file `NAME.toml` in the current folder).
+        name: String,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+fn bad_input(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Models => print!("{}", stiction::model::friction::registry::listing()),
+        Command::Models => {
+            print!("{}", stiction::model::friction::registry::listing());
+            ExitCode::SUCCESS
+        }
+        Command::New { name, force } => {
+            let path = PathBuf::from(format!("{name}.toml"));
+            if path.exists() && !force {
+                return bad_input(format!("{} exists (use --force to overwrite)", path.display()));
+            }
+            match std::fs::write(&path, starter::text(&name)) {
+                Ok(()) => {
+                    println!("wrote {}; run it with `stiction run {}`", path.display(), path.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(format!("{}: {e}", path.display())),
+            }
+        }
+        Command::Validate { file } => match stiction::scenario::load(&file) {
+            Ok(runs) => {
+                for r in &runs {
+                    println!("ok: {} ({} model, {} s)", r.label, r.friction_name, r.t_end - r.t0);
+                    for w in &r.warnings {
+                        println!("  warning: {w}");
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => bad_input(format!("{}: {e}", file.display())),
+        },
+        Command::Run { file, out, format, plot, quiet } => {
+            let mut runs = match stiction::scenario::load(&file) {
+                Ok(r) => r,
+                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+            };
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&runs[0].name));
+            let name = |f: &Format| match f {
+                Format::Csv => "csv",
+                Format::Parquet => "parquet",
+                Format::Json => "json",
+            };
+            let opts = stiction::report::RunOptions {
+                out_dir,
+                formats: (!format.is_empty()).then(|| {
+                    let mut f: Vec<String> = format.iter().map(|f| name(f).to_string()).collect();
+                    if !f.iter().any(|x| x == "json") {
+                        f.push("json".into()); // the summary is always written
+                    }
+                    f
+                }),
+                plots: (!plot.is_empty()).then(|| {
+                    plot.iter().map(|p| if matches!(p, PlotFormat::Png) { "png" } else { "svg" }.to_string()).collect()
+                }),
+                progress: !quiet && std::io::stderr().is_terminal(),
+            };
+            let summaries = match stiction::report::execute(&mut runs, &opts) {
+                Ok(s) => s,
+                Err(e @ stiction::report::ReportError::Unsupported(_)) => return bad_input(e),
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            let mut failed = false;
+            for s in &summaries {
+                let st = &s.outcome.report.status;
+                failed |= !st.is_success();
+                if !quiet {
+                    println!(
+                        "{}: {} at t = {} ({} steps, {} events, {:.3} s)",
+                        s.label,
+                        st.name(),
+                        s.outcome.report.t,
+                        s.outcome.report.stats.accepted,
+                        s.events,
+                        s.wall_s
+                    );
+                    if let Some(p) = s.outcome.period {
+                        println!("  stick-slip period {:.9} s over {} cycles", p.mean, p.cycles);
+                    }
+                    if let Some((t, f)) = s.outcome.breakaway {
+                        println!("  break-away at t = {t:.6} s, applied force {f:.6}");
+                    }
+                    for w in &s.warnings {
+                        println!("  warning: {w}");
+                    }
+                    for f in &s.files {
+                        println!("  wrote {}", f.display());
+                    }
+                }
+            }
+            if failed {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
     }
-    Ok(())
 }

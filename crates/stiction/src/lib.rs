@@ -16,5 +16,7 @@
 pub mod analysis;
 pub mod core;
 pub mod model;
+pub mod report;
+pub mod scenario;
 pub mod sim;
 pub mod solve;

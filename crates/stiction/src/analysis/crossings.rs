@@ -21,12 +21,14 @@ pub struct Crossings<'a, S: OdeSystem + ?Sized> {
     pub up: Vec<f64>,
     /// Times of downward crossings [s].
     pub down: Vec<f64>,
+    /// Outputs of the wrapped system at each upward crossing.
+    pub up_outputs: Vec<Vec<f64>>,
 }
 
 impl<'a, S: OdeSystem + ?Sized> Crossings<'a, S> {
     /// Observe state `index` of `inner` crossing `level`.
     pub fn new(inner: &'a mut S, index: usize, level: f64) -> Self {
-        Crossings { inner, index, level, above: false, up: Vec::new(), down: Vec::new() }
+        Crossings { inner, index, level, above: false, up: Vec::new(), down: Vec::new(), up_outputs: Vec::new() }
     }
 }
 
@@ -54,6 +56,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Crossings<'_, S> {
         self.above = !self.above;
         if self.above {
             self.up.push(t);
+            let mut y = vec![0.0; self.inner.output_names().len()];
+            self.inner.outputs(t, x, &mut y);
+            self.up_outputs.push(y);
             (EventAction::Continue, "up_crossing")
         } else {
             self.down.push(t);

@@ -132,13 +132,14 @@ impl Simulator {
             sys.outputs(t, x, y);
             rec.sample(t, x, y) == Flow::Continue
         };
+        // Settle the start mode first, so the first sample is already a valid one.
+        if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
+            return Report { stats, status: s, t, x, n_events };
+        }
         if !push(rec, sys, t, &x, &mut y) {
             return Report { stats, status: Status::StoppedByRecorder { t }, t, x, n_events };
         }
         let mut next_sample = 1u64;
-        if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
-            return Report { stats, status: s, t, x, n_events };
-        }
         st.restart(sys, t, &x, &mut stats);
 
         let adaptive = if o.fixed_step { None } else { st.error_order() };

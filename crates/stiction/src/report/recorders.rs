@@ -1,0 +1,203 @@
+//! Recorders used by experiment runs: CSV streamed to disk (bounded memory), a decimating
+//! buffer for plots, an event log, a progress bar, and a tee over several of them.
+
+use crate::sim::{Event, Flow, Recorder};
+use std::io::Write;
+
+/// Streams every sample as a CSV row (`t`, states, outputs) through a buffered writer.
+pub struct CsvRecorder<W: Write> {
+    w: csv::Writer<W>,
+    row: Vec<String>,
+    /// First I/O error, if any (the run is stopped on it).
+    pub error: Option<std::io::Error>,
+}
+
+impl<W: Write> CsvRecorder<W> {
+    /// Write to `w`.
+    pub fn new(w: W) -> Self {
+        CsvRecorder { w: csv::Writer::from_writer(w), row: Vec::new(), error: None }
+    }
+    /// Flush and report the first error.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.w.flush()
+    }
+}
+
+impl<W: Write> Recorder for CsvRecorder<W> {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        let head: Vec<&str> = std::iter::once("t").chain(s.iter().map(String::as_str)).chain(o.iter().map(String::as_str)).collect();
+        if let Err(e) = self.w.write_record(&head) {
+            self.error = Some(e.into());
+        }
+    }
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        self.row.clear();
+        self.row.extend(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).map(|v| format!("{v:e}")));
+        match self.w.write_record(&self.row) {
+            Ok(()) => Flow::Continue,
+            Err(e) => {
+                self.error = Some(e.into());
+                Flow::Stop
+            }
+        }
+    }
+}
+
+/// Keeps at most `capacity` samples for plotting: when full, every other sample is dropped
+/// and the stride doubles, so a 10^8-step run still plots from bounded memory.
+pub struct PlotBuffer {
+    /// Column names: `t`, states, outputs.
+    pub names: Vec<String>,
+    /// Columns.
+    pub columns: Vec<Vec<f64>>,
+    capacity: usize,
+    stride: u64,
+    seen: u64,
+}
+
+impl PlotBuffer {
+    /// A buffer of at most `capacity` samples.
+    pub fn new(capacity: usize) -> Self {
+        PlotBuffer { names: Vec::new(), columns: Vec::new(), capacity: capacity.max(16), stride: 1, seen: 0 }
+    }
+    /// Column by name.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
+    }
+}
+
+impl Recorder for PlotBuffer {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        self.names = std::iter::once("t".to_string()).chain(s.iter().cloned()).chain(o.iter().cloned()).collect();
+        self.columns = vec![Vec::new(); self.names.len()];
+    }
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        self.seen += 1;
+        if (self.seen - 1) % self.stride != 0 {
+            return Flow::Continue;
+        }
+        for (c, v) in self.columns.iter_mut().zip(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied())) {
+            c.push(v);
+        }
+        if self.columns[0].len() >= self.capacity {
+            for c in &mut self.columns {
+                let kept: Vec<f64> = c.iter().copied().step_by(2).collect();
+                *c = kept;
+            }
+            self.stride *= 2;
+        }
+        Flow::Continue
+    }
+}
+
+/// Keeps the first `capacity` events and counts the rest.
+pub struct EventLog {
+    /// Kept events.
+    pub events: Vec<Event>,
+    /// All events seen.
+    pub count: u64,
+    capacity: usize,
+}
+
+impl EventLog {
+    /// A log keeping at most `capacity` events.
+    pub fn new(capacity: usize) -> Self {
+        EventLog { events: Vec::new(), count: 0, capacity }
+    }
+}
+
+impl Recorder for EventLog {
+    fn sample(&mut self, _t: f64, _x: &[f64], _y: &[f64]) -> Flow {
+        Flow::Continue
+    }
+    fn event(&mut self, e: &Event) -> Flow {
+        self.count += 1;
+        if self.events.len() < self.capacity {
+            self.events.push(e.clone());
+        }
+        Flow::Continue
+    }
+}
+
+/// A progress bar over simulated time, drawn only once a run has taken about a second and
+/// only on a terminal (indicatif hides itself otherwise).
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    started: std::time::Instant,
+    shown: bool,
+    t0: f64,
+    span: f64,
+}
+
+impl Progress {
+    /// Progress over `[t0, t_end]`; `enabled = false` (e.g. `--quiet`) draws nothing.
+    pub fn new(label: &str, t0: f64, t_end: f64, enabled: bool) -> Self {
+        let bar = enabled.then(|| {
+            let b = indicatif::ProgressBar::with_draw_target(Some(1000), indicatif::ProgressDrawTarget::hidden());
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed} / ~{duration})")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b.set_message(label.to_string());
+            b
+        });
+        Progress { bar, started: std::time::Instant::now(), shown: false, t0, span: (t_end - t0).max(f64::MIN_POSITIVE) }
+    }
+    fn update(&mut self, t: f64) {
+        let Some(b) = &self.bar else { return };
+        if !self.shown && self.started.elapsed().as_secs_f64() > 1.0 {
+            b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.shown = true;
+        }
+        b.set_position((((t - self.t0) / self.span) * 1000.0).clamp(0.0, 1000.0) as u64);
+    }
+    /// Remove the bar.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+impl Recorder for Progress {
+    fn sample(&mut self, t: f64, _x: &[f64], _y: &[f64]) -> Flow {
+        self.update(t);
+        Flow::Continue
+    }
+    fn event(&mut self, e: &Event) -> Flow {
+        self.update(e.t);
+        Flow::Continue
+    }
+}
+
+/// Pushes to several recorders; stops when any asks to.
+pub struct Tee<'a>(pub Vec<&'a mut dyn Recorder>);
+
+impl Recorder for Tee<'_> {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        for r in &mut self.0 {
+            r.begin(s, o);
+        }
+    }
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        let mut flow = Flow::Continue;
+        for r in &mut self.0 {
+            if r.sample(t, x, y) == Flow::Stop {
+                flow = Flow::Stop;
+            }
+        }
+        flow
+    }
+    fn event(&mut self, e: &Event) -> Flow {
+        let mut flow = Flow::Continue;
+        for r in &mut self.0 {
+            if r.event(e) == Flow::Stop {
+                flow = Flow::Stop;
+            }
+        }
+        flow
+    }
+}

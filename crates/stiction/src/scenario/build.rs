@@ -1,0 +1,293 @@
+//! `ScenarioSpec` → runnable [`Scenario`]: every value checked, every error naming its field.
+
+use super::error::{did_you_mean, SpecError};
+use super::spec::*;
+use super::Scenario;
+use crate::core::{OdeSystem, ParamError};
+use crate::model::friction::registry::{self, Entry};
+use crate::model::friction::FrictionModel;
+use crate::model::input::Input;
+use crate::model::kinematic::KinematicDrive;
+use crate::model::plant::{FirstOrderDrive, Mass, Plant, StickSlipRig};
+use crate::model::stick_slip::Treatment;
+use crate::model::system::FrictionSystem;
+use crate::sim::{Options, Sampling};
+use crate::solve::{Method, Tolerance};
+
+fn param_err(prefix: &str, e: ParamError) -> SpecError {
+    let (name, msg) = match &e {
+        ParamError::OutOfRange { name, value, allowed, unit } => {
+            (name.clone(), format!("value {value} is out of range: allowed {allowed} [{unit}]"))
+        }
+        ParamError::Relation { name, value, relation, bound } => {
+            (name.clone(), format!("value {value} violates `{relation}` (bound {bound})"))
+        }
+        ParamError::WrongLength { .. } => (String::new(), e.to_string()),
+    };
+    let name = name.strip_prefix(&format!("{prefix}.")).unwrap_or(&name).to_string();
+    let path = if name.is_empty() { prefix.to_string() } else { format!("{prefix}.{name}") };
+    SpecError::at(path, msg)
+}
+
+fn positive(path: &str, v: f64) -> Result<f64, SpecError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(SpecError::at(path, format!("value {v} is out of range: allowed (0, inf)")))
+    }
+}
+
+fn finite(path: &str, v: f64) -> Result<f64, SpecError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(SpecError::at(path, format!("value {v} is not a finite number")))
+    }
+}
+
+/// Resolve `[friction]` through the registry.
+pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError> {
+    let entry: &Entry = registry::find(&spec.model).ok_or_else(|| {
+        SpecError::at(
+            "friction.model",
+            format!(
+                "unknown friction model `{}`; known models: {}{}",
+                spec.model,
+                registry::names().join(", "),
+                did_you_mean(&spec.model, registry::names())
+            ),
+        )
+    })?;
+    let default = (entry.default)();
+    let default_n = default.n_switches();
+    let array_len = spec.params.values().find_map(|v| match v {
+        ParamValue::Array(a) => Some(a.len()),
+        _ => None,
+    });
+    let n = match (entry.has_elements, spec.elements, array_len) {
+        (false, Some(_), _) => {
+            return Err(SpecError::at("friction.elements", format!("model `{}` has no elements", entry.name)))
+        }
+        (true, Some(0), _) => return Err(SpecError::at("friction.elements", "value 0 is out of range: allowed [1, inf)")),
+        (true, Some(n), _) => n,
+        (true, None, Some(n)) => n,
+        _ => default_n,
+    };
+    let specs = (entry.spec)(n);
+    let mut values: Vec<f64> =
+        if n == default_n || !entry.has_elements { default.values() } else { vec![f64::NAN; specs.len()] };
+    let base = |s: &str| s.trim_end_matches(|c: char| c.is_ascii_digit()).to_string();
+    for (key, value) in &spec.params {
+        let path = format!("friction.{key}");
+        match value {
+            ParamValue::Scalar(v) => {
+                let Some(i) = specs.iter().position(|s| &s.name == key) else {
+                    let names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).chain(["model", "elements"]).collect();
+                    return Err(SpecError::at(
+                        path,
+                        format!(
+                            "unknown parameter `{key}` of model `{}`; its parameters: {}{}",
+                            entry.name,
+                            names[..names.len() - 2].join(", "),
+                            did_you_mean(key, names.iter().copied())
+                        ),
+                    ));
+                };
+                values[i] = *v;
+            }
+            ParamValue::Array(a) => {
+                let idx: Vec<usize> =
+                    (0..specs.len()).filter(|&i| entry.has_elements && base(&specs[i].name) == *key).collect();
+                if idx.is_empty() {
+                    return Err(SpecError::at(path, format!("`{key}` takes one number, not an array")));
+                }
+                if a.len() != idx.len() {
+                    return Err(SpecError::at(
+                        path,
+                        format!("array of length {} for {} elements (all per-element arrays must match)", a.len(), idx.len()),
+                    ));
+                }
+                for (j, i) in idx.into_iter().enumerate() {
+                    values[i] = a[j];
+                }
+            }
+        }
+    }
+    if let Some(i) = values.iter().position(|v| v.is_nan()) {
+        return Err(SpecError::at(
+            format!("friction.{}", base(&specs[i].name)),
+            format!("missing: `{}` with {n} elements needs every per-element array ({})", entry.name, specs[i].doc),
+        ));
+    }
+    (entry.build)(n, &values).map_err(|e| param_err("friction", e))
+}
+
+fn treatment(t: &TreatmentSpec) -> Result<Treatment, SpecError> {
+    Ok(match t {
+        TreatmentSpec::Exact => Treatment::Exact,
+        TreatmentSpec::Tanh { eps } => Treatment::Tanh { eps: positive("treatment.eps", *eps)? },
+        TreatmentSpec::Karnopp { dv } => Treatment::Karnopp { dv: positive("treatment.dv", *dv)? },
+        TreatmentSpec::Sign => Treatment::Sign,
+    })
+}
+
+fn input(i: &InputSpec) -> Result<Input, SpecError> {
+    let u = match i {
+        InputSpec::Constant { value } => Input::Constant(*value),
+        InputSpec::Step { at, before, after } => Input::Step { at: *at, before: *before, after: *after },
+        InputSpec::Ramp { start, offset, rate } => Input::Ramp { start: *start, offset: *offset, rate: *rate },
+        InputSpec::Sine { offset, amplitude, omega, phase } => {
+            Input::Sine { offset: *offset, amplitude: *amplitude, omega: *omega, phase: *phase }
+        }
+        InputSpec::Pwl { points } => Input::Pwl(points.iter().map(|p| (p[0], p[1])).collect()),
+    };
+    u.validate().map_err(|e| param_err("input", e))?;
+    Ok(u)
+}
+
+fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
+    let e = |e| param_err("plant", e);
+    Ok(Some(match p {
+        PlantSpec::Mass { m, k } => Box::new(Mass::new(*m, *k).map_err(e)?),
+        PlantSpec::StickSlipRig { m, k, vp, y0 } => Box::new(StickSlipRig::new(*m, *k, *vp, *y0).map_err(e)?),
+        PlantSpec::FirstOrderDrive { j, d } => Box::new(FirstOrderDrive::new(*j, *d).map_err(e)?),
+        PlantSpec::Kinematic {} => return Ok(None),
+    }))
+}
+
+fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecError> {
+    let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+    let method = Method::ALL.into_iter().find(|m| m.name() == s.method).ok_or_else(|| {
+        SpecError::at(
+            "solver.method",
+            format!("unknown method `{}`; known: {}{}", s.method, names.join(", "), did_you_mean(&s.method, names.clone())),
+        )
+    })?;
+    let h = s.h.map(|h| positive("solver.h", h)).transpose()?;
+    if (!method.is_adaptive() || s.fixed_step) && h.is_none() {
+        return Err(SpecError::at("solver.h", format!("a fixed step h [s] is required for `{}`", method.name())));
+    }
+    if let Some(h) = h {
+        if h > span {
+            return Err(SpecError::at("solver.h", format!("value {h} exceeds the time span {span}")));
+        }
+    }
+    let sampling = match o.interval {
+        Some(dt) => Sampling::Interval(positive("output.interval", dt)?),
+        None => Sampling::EverySteps,
+    };
+    Ok(Options {
+        method,
+        tol: Tolerance { rtol: positive("solver.rtol", s.rtol)?, atol: positive("solver.atol", s.atol)? },
+        h,
+        fixed_step: s.fixed_step,
+        h_max: s.h_max.map(|h| positive("solver.h_max", h)).transpose()?.unwrap_or(f64::INFINITY),
+        max_steps: s.max_steps,
+        sampling,
+    })
+}
+
+fn check_output(o: &OutputSpec) -> Result<(), SpecError> {
+    for f in &o.formats {
+        if !["csv", "json", "parquet"].contains(&f.as_str()) {
+            return Err(SpecError::at("output.formats", format!("unknown format `{f}`; allowed: csv, json, parquet")));
+        }
+    }
+    for f in &o.plots {
+        if !["png", "svg"].contains(&f.as_str()) {
+            return Err(SpecError::at("output.plots", format!("unknown plot format `{f}`; allowed: png, svg")));
+        }
+    }
+    Ok(())
+}
+
+/// Build one run from a parsed spec.
+pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> {
+    let ex = &spec.experiment;
+    let t0 = finite("experiment.t0", ex.t0)?;
+    let t_end = finite("experiment.t_end", ex.t_end)?;
+    if t_end <= t0 {
+        return Err(SpecError::at("experiment.t_end", format!("value {t_end} must exceed t0 = {t0}")));
+    }
+    let f = friction(&spec.friction)?;
+    let treat = treatment(&spec.treatment)?;
+    let u = input(&spec.input)?;
+    let options = options(&spec.solver, &spec.output, t_end - t0)?;
+    check_output(&spec.output)?;
+    let init = &spec.initial;
+    let z = match &init.z {
+        Some(z) if z.len() != f.n_states() => {
+            return Err(SpecError::at(
+                "initial.z",
+                format!("{} values given; model `{}` has {} internal states", z.len(), f.name(), f.n_states()),
+            ))
+        }
+        Some(z) => z.clone(),
+        None => vec![0.0; f.n_states()],
+    };
+    finite("initial.x", init.x)?;
+    finite("initial.v", init.v)?;
+    let mut warnings: Vec<String> = Vec::new();
+    let friction_params = f.params().into_iter().zip(f.values()).map(|(s, v)| (s.name, v, s.unit)).collect();
+    let friction_name = f.name().to_string();
+    let (system, x0, velocity_index): (Box<dyn OdeSystem + Send>, Vec<f64>, Option<usize>) =
+        match plant(&spec.plant)? {
+            None => {
+                if spec.analysis.period_velocity.is_some() || spec.analysis.breakaway_velocity.is_some() {
+                    return Err(SpecError::at("analysis", "a kinematic plant has no velocity state to analyse"));
+                }
+                warnings.extend(f.warnings().into_iter().map(|w| w.0));
+                let mut x0 = vec![init.x];
+                x0.extend(&z);
+                (Box::new(KinematicDrive::new(f, u)), x0, None)
+            }
+            Some(p) => {
+                let vi = p.velocity_index();
+                let sys = FrictionSystem::new(p, f, treat, u);
+                warnings.extend(sys.warnings().into_iter().map(|w| w.0));
+                let mut x0 = sys.initial_state(&[init.x, init.v]);
+                let np = sys.plant_dim();
+                x0[np..].copy_from_slice(&z);
+                (Box::new(sys), x0, Some(vi))
+            }
+        };
+    for (path, v) in [("analysis.period_velocity", spec.analysis.period_velocity), ("analysis.breakaway_velocity", spec.analysis.breakaway_velocity)] {
+        if let Some(v) = v {
+            positive(path, v)?;
+        }
+    }
+    let columns: Vec<String> =
+        std::iter::once("t".to_string()).chain(system.state_names()).chain(system.output_names()).collect();
+    for (k, p) in spec.output.plot.iter().enumerate() {
+        for c in std::iter::once(&p.x).chain(&p.y) {
+            if !columns.contains(c) {
+                return Err(SpecError::at(
+                    format!("output.plot[{k}]"),
+                    format!(
+                        "unknown column `{c}`; columns: {}{}",
+                        columns.join(", "),
+                        did_you_mean(c, columns.iter().map(String::as_str))
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(Scenario {
+        name: ex.name.clone(),
+        label,
+        description: ex.description.clone(),
+        source: ex.source.clone(),
+        system,
+        x0,
+        t0,
+        t_end,
+        options,
+        rotary: matches!(spec.plant, PlantSpec::FirstOrderDrive { .. }),
+        velocity_index,
+        friction_name,
+        friction_params,
+        warnings,
+        analysis: spec.analysis.clone(),
+        output: spec.output.clone(),
+    })
+}

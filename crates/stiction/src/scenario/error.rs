@@ -1,0 +1,131 @@
+//! Errors in experiment files: the field path, the line, the offending value and what is
+//! allowed, with a "did you mean" for misspelt names.
+
+use std::fmt;
+
+/// A refused experiment file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpecError {
+    /// Field path, e.g. `friction.sigma0` (empty for whole-file errors).
+    pub path: String,
+    /// 1-based line in the file, where known.
+    pub line: Option<usize>,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl SpecError {
+    /// An error at `path` with a message.
+    pub fn at(path: impl Into<String>, message: impl Into<String>) -> Self {
+        SpecError { path: path.into(), line: None, message: message.into() }
+    }
+    /// Attach the line of `path` in `src` (best effort), unless already known.
+    pub fn locate(mut self, src: Option<&str>) -> Self {
+        if self.line.is_none() {
+            if let Some(src) = src {
+                self.line = line_of(src, &self.path);
+            }
+        }
+        self
+    }
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.path.is_empty(), self.line) {
+            (true, _) => write!(f, "{}", self.message),
+            (false, Some(l)) => write!(f, "error in `{}` (line {l}): {}", self.path, self.message),
+            (false, None) => write!(f, "error in `{}`: {}", self.path, self.message),
+        }
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+/// 1-based line of the dotted `path` (`section.key`) in `src`: the key's line inside its
+/// `[section]`, or the section header when the key is not written. Best effort for the
+/// usual one-key-per-line layout.
+pub fn line_of(src: &str, path: &str) -> Option<usize> {
+    let (section, key) = match path.rsplit_once('.') {
+        Some((s, k)) => (s, k),
+        None => ("", path),
+    };
+    let mut current = String::new();
+    let mut header = None;
+    for (i, raw) in src.lines().enumerate() {
+        let line = raw.trim();
+        if line.starts_with('[') {
+            current = line.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            if current == section && header.is_none() {
+                header = Some(i + 1);
+            }
+            continue;
+        }
+        if current == section {
+            if let Some(rest) = line.strip_prefix(key) {
+                if rest.trim_start().starts_with('=') {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    header
+}
+
+/// Levenshtein distance (for suggestions).
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The closest candidate to `word`, if it is close enough to be a plausible misspelling.
+pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(2);
+    candidates.into_iter().map(|c| (distance(word, c), c)).filter(|(d, _)| *d <= limit).min().map(|(_, c)| c)
+}
+
+/// ` (did you mean `x`?)` or nothing.
+pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    suggest(word, candidates).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default()
+}
+
+/// Add a suggestion to serde's "unknown field/variant `x`, expected one of `a`, `b`" messages.
+pub fn with_suggestion(message: &str) -> String {
+    for marker in ["unknown field `", "unknown variant `"] {
+        if let Some(p) = message.find(marker) {
+            let rest = &message[p + marker.len()..];
+            let Some(end) = rest.find('`') else { continue };
+            let word = &rest[..end];
+            let expected: Vec<&str> = rest[end..].split('`').skip(1).step_by(2).collect();
+            let hint = did_you_mean(word, expected);
+            if !hint.is_empty() {
+                let msg = message.trim_end();
+                return format!("{msg}{hint}");
+            }
+        }
+    }
+    message.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn suggestions_and_lines() {
+        assert_eq!(suggest("sigm0", ["sigma0", "sigma1", "fc"]), Some("sigma0"));
+        assert_eq!(suggest("zzz", ["sigma0"]), None);
+        let src = "[a]\nx = 1\n[friction]\nmodel = \"lugre\"\n  sigma0 = 3\n";
+        assert_eq!(line_of(src, "friction.sigma0"), Some(5));
+        assert_eq!(line_of(src, "friction.fs"), Some(3));
+        let m = with_suggestion("unknown field `sigm0`, expected one of `sigma0`, `fc`");
+        assert!(m.ends_with("did you mean `sigma0`?"), "{m}");
+    }
+}

@@ -1,0 +1,348 @@
+//! The experiment file: a typed TOML spec (`deny_unknown_fields` everywhere but the friction
+//! parameters, which are checked against the model's own parameter table).
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A whole experiment file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Name, time span, description.
+    pub experiment: ExperimentSpec,
+    /// The mechanics.
+    pub plant: PlantSpec,
+    /// The friction law and its parameters.
+    pub friction: FrictionSpec,
+    /// Treatment of set-valued friction at rest (default exact).
+    #[serde(default)]
+    pub treatment: TreatmentSpec,
+    /// Applied force/torque (or prescribed velocity for a `kinematic` plant).
+    #[serde(default)]
+    pub input: InputSpec,
+    /// Initial state.
+    #[serde(default)]
+    pub initial: InitialSpec,
+    /// Integration method and tolerances.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Sampling, formats, plots.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// Derived figures computed on the run.
+    #[serde(default)]
+    pub analysis: AnalysisSpec,
+    /// Further runs, each overriding parts of the base (merged before parsing).
+    #[serde(default)]
+    pub variant: Vec<VariantSpec>,
+}
+
+/// `[experiment]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentSpec {
+    /// Name (output folder and file stem).
+    pub name: String,
+    /// What the experiment shows.
+    #[serde(default)]
+    pub description: String,
+    /// Where it comes from.
+    #[serde(default)]
+    pub source: String,
+    /// Start time [s].
+    #[serde(default)]
+    pub t0: f64,
+    /// End time [s].
+    pub t_end: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn two() -> f64 {
+    2.0
+}
+fn pull() -> f64 {
+    0.1
+}
+
+/// `[plant]`, tagged by `type`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PlantSpec {
+    /// `m ẍ = u − F − k x`.
+    Mass {
+        /// Mass [kg].
+        #[serde(default = "one")]
+        m: f64,
+        /// Spring to ground [N/m].
+        #[serde(default)]
+        k: f64,
+    },
+    /// `m ẍ = k (y0 + vp t − x) + u − F` (LuGre paper Figs. 5-6).
+    StickSlipRig {
+        /// Mass [kg].
+        #[serde(default = "one")]
+        m: f64,
+        /// Spring [N/m].
+        #[serde(default = "two")]
+        k: f64,
+        /// Pulling velocity [m/s].
+        #[serde(default = "pull")]
+        vp: f64,
+        /// Spring end at t = 0 [m].
+        #[serde(default)]
+        y0: f64,
+    },
+    /// `J ẇ + D w + F = u` (lecture).
+    FirstOrderDrive {
+        /// Inertia [kg·m²].
+        #[serde(default = "one")]
+        j: f64,
+        /// Damping [N·m·s/rad].
+        #[serde(default)]
+        d: f64,
+    },
+    /// No mechanics: the input is the prescribed velocity [m/s].
+    Kinematic {},
+}
+
+/// `[friction]`: `model = "<registry name>"`, `elements = N` for Maxwell-slip/GMS, and the
+/// model's parameters by name (scalars, or arrays for per-element parameters). Missing
+/// parameters take the registry defaults.
+#[derive(Debug, Clone, Deserialize)]
+pub struct FrictionSpec {
+    /// Registry name.
+    pub model: String,
+    /// Number of elements (Maxwell-slip, GMS).
+    #[serde(default)]
+    pub elements: Option<usize>,
+    /// Parameters by name.
+    #[serde(flatten)]
+    pub params: BTreeMap<String, ParamValue>,
+}
+
+/// A parameter value: a scalar or a per-element array.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum ParamValue {
+    /// One number.
+    Scalar(f64),
+    /// One number per element.
+    Array(Vec<f64>),
+}
+
+/// `[treatment]`, tagged by `type`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TreatmentSpec {
+    /// Exact stick/slip switching (default).
+    #[default]
+    Exact,
+    /// `tanh(v/eps)` regularisation, `eps` [m/s].
+    Tanh {
+        /// Velocity scale [m/s].
+        eps: f64,
+    },
+    /// Karnopp band `|v| < dv` [m/s].
+    Karnopp {
+        /// Band half-width [m/s].
+        dv: f64,
+    },
+    /// Plain `sgn(v)` map (naive).
+    Sign,
+}
+
+/// `[input]`, tagged by `type`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum InputSpec {
+    /// `u = value`.
+    Constant {
+        /// Value [N].
+        #[serde(default)]
+        value: f64,
+    },
+    /// Jump from `before` to `after` at `at`.
+    Step {
+        /// Switching time [s].
+        #[serde(default)]
+        at: f64,
+        /// Value before [N].
+        #[serde(default)]
+        before: f64,
+        /// Value after [N].
+        after: f64,
+    },
+    /// `offset + rate·max(0, t − start)`.
+    Ramp {
+        /// Start time [s].
+        #[serde(default)]
+        start: f64,
+        /// Offset [N].
+        #[serde(default)]
+        offset: f64,
+        /// Rate [N/s].
+        rate: f64,
+    },
+    /// `offset + amplitude·sin(omega t + phase)`.
+    Sine {
+        /// Offset [N].
+        #[serde(default)]
+        offset: f64,
+        /// Amplitude [N].
+        amplitude: f64,
+        /// Angular frequency [rad/s].
+        omega: f64,
+        /// Phase [rad].
+        #[serde(default)]
+        phase: f64,
+    },
+    /// Piecewise-linear through `[[t, u], …]`.
+    Pwl {
+        /// Points `[t, u]`.
+        points: Vec<[f64; 2]>,
+    },
+}
+
+impl Default for InputSpec {
+    fn default() -> Self {
+        InputSpec::Constant { value: 0.0 }
+    }
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Position [m or rad].
+    #[serde(default)]
+    pub x: f64,
+    /// Velocity [m/s or rad/s] (ignored by a kinematic plant).
+    #[serde(default)]
+    pub v: f64,
+    /// Internal friction states (default zeros).
+    #[serde(default)]
+    pub z: Option<Vec<f64>>,
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// `euler`, `heun`, `rk4`, `bs3`, `dp5`, `ros34pw2` (default).
+    #[serde(default = "default_method")]
+    pub method: String,
+    /// Relative tolerance.
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    /// Absolute tolerance.
+    #[serde(default = "default_atol")]
+    pub atol: f64,
+    /// Fixed step (fixed-step methods) or initial step [s].
+    #[serde(default)]
+    pub h: Option<f64>,
+    /// Run an adaptive method at the fixed step `h`.
+    #[serde(default)]
+    pub fixed_step: bool,
+    /// Largest step [s].
+    #[serde(default)]
+    pub h_max: Option<f64>,
+    /// Step budget.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+fn default_method() -> String {
+    "ros34pw2".into()
+}
+fn default_rtol() -> f64 {
+    1e-8
+}
+fn default_atol() -> f64 {
+    1e-10
+}
+fn default_max_steps() -> u64 {
+    50_000_000
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            method: default_method(),
+            rtol: default_rtol(),
+            atol: default_atol(),
+            h: None,
+            fixed_step: false,
+            h_max: None,
+            max_steps: default_max_steps(),
+        }
+    }
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Output interval [s]; absent: every accepted step (plus both sides of each event).
+    #[serde(default)]
+    pub interval: Option<f64>,
+    /// Data formats: `csv`, `json`, `parquet`.
+    #[serde(default = "default_formats")]
+    pub formats: Vec<String>,
+    /// Plot formats: `png`, `svg`.
+    #[serde(default)]
+    pub plots: Vec<String>,
+    /// Plots to draw (default: time series of the states and friction, and the phase portrait).
+    #[serde(default)]
+    pub plot: Vec<PlotSpec>,
+}
+
+fn default_formats() -> Vec<String> {
+    vec!["csv".into(), "json".into()]
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec { interval: None, formats: default_formats(), plots: Vec::new(), plot: Vec::new() }
+    }
+}
+
+/// One `[[output.plot]]`: `y` columns against column `x`, one panel per `y` unless `overlay`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlotSpec {
+    /// File stem.
+    pub name: String,
+    /// Column on the horizontal axis (`t`, a state or an output).
+    #[serde(default = "default_x")]
+    pub x: String,
+    /// Columns on the vertical axis.
+    pub y: Vec<String>,
+}
+
+fn default_x() -> String {
+    "t".into()
+}
+
+/// `[analysis]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisSpec {
+    /// Stick-slip period from upward crossings of this velocity [m/s] (located exactly).
+    #[serde(default)]
+    pub period_velocity: Option<f64>,
+    /// Break-away: the applied force when the velocity first exceeds this level [m/s].
+    #[serde(default)]
+    pub breakaway_velocity: Option<f64>,
+}
+
+/// One `[[variant]]`: a name and sections that override the base (see `merge`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct VariantSpec {
+    /// Variant name (file stem suffix).
+    pub name: String,
+    /// Overriding sections.
+    #[serde(flatten)]
+    pub sections: BTreeMap<String, toml::Value>,
+}
