@@ -10,7 +10,11 @@ use std::process::ExitCode;
 mod starter;
 
 #[derive(Parser)]
-#[command(name = "stiction", version, about = "Friction in feedback-controlled drives: models, exact simulation, analysis")]
+#[command(
+    name = "stiction",
+    version,
+    about = "Friction in feedback-controlled drives: models, exact simulation, analysis"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -123,7 +127,9 @@ fn main() -> ExitCode {
                     f
                 }),
                 plots: (!plot.is_empty()).then(|| {
-                    plot.iter().map(|p| if matches!(p, PlotFormat::Png) { "png" } else { "svg" }.to_string()).collect()
+                    plot.iter()
+                        .map(|p| if matches!(p, PlotFormat::Png) { "png" } else { "svg" }.to_string())
+                        .collect()
                 }),
                 progress: !quiet && std::io::stderr().is_terminal(),
             };
@@ -152,8 +158,11 @@ fn main() -> ExitCode {
                     if let Some(p) = s.outcome.period {
                         println!("  stick-slip period {:.9} s over {} cycles", p.mean, p.cycles);
                     }
-                    if let Some((t, f)) = s.outcome.breakaway {
-                        println!("  break-away at t = {t:.6} s, applied force {f:.6}");
+                    if let Some(b) = s.outcome.breakaway {
+                        println!(
+                            "  break-away at t = {:.6} s: applied {:.6}, friction {:.6}",
+                            b.t, b.applied, b.friction
+                        );
                     }
                     for w in &s.warnings {
                         println!("  warning: {w}");

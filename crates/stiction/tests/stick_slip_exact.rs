@@ -250,3 +250,21 @@ fn stribeck_map_works_with_every_treatment_and_only_exact_sticks() {
     let xt = tanh.last_state();
     assert!(xt[0].abs() < xe[0].abs() || xt[1] != 0.0);
 }
+
+#[test]
+fn regression_stuck_contact_under_a_sine_force_breaks_away_despite_long_steps() {
+    // Stuck, the state is constant and the error estimate allows huge steps; the guard
+    // Fs − |u(t)| dipped below zero and recovered inside one step and the break-away was
+    // missed. u = 1.5 sin t must break away at sin t = Fs/1.5.
+    let mut sys = FrictionSystem::new(
+        Box::new(FirstOrderDrive::new(1.0, 1.0).unwrap()),
+        Box::new(Coulomb::new(1.0, 1.0).unwrap()),
+        Treatment::Exact,
+        Input::Sine { offset: 0.0, amplitude: 1.5, omega: 1.0, phase: 0.0 },
+    );
+    let x = sys.initial_state(&[0.0, 0.0]);
+    let sol = Simulator::new(tight()).run(&mut sys, 0.0, &x, 4.0 * PI);
+    assert_eq!(sol.events[0].kind, "slip");
+    assert!((sol.events[0].t - (1.0f64 / 1.5).asin()).abs() < 1e-12, "{:?}", sol.events[0]);
+    assert!(sol.events.iter().filter(|e| e.kind == "stick").count() >= 3);
+}

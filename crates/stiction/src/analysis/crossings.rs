@@ -65,6 +65,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Crossings<'_, S> {
             (EventAction::Continue, "down_crossing")
         }
     }
+    fn max_step(&self) -> f64 {
+        self.inner.max_step()
+    }
     fn next_tstop(&self, t: f64) -> Option<f64> {
         self.inner.next_tstop(t)
     }

@@ -46,6 +46,12 @@ pub trait OdeSystem {
         None
     }
 
+    /// Largest step the system allows [s] (e.g. a fraction of an input's period, so no guard
+    /// crossing can hide inside one step).
+    fn max_step(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// Called when the integration reaches a scheduled instant.
     fn on_tstop(&mut self, _t: f64, _x: &mut [f64]) {}
 

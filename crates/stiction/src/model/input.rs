@@ -93,6 +93,17 @@ impl Input {
         }
     }
 
+    /// Largest step that resolves the input: 1/16 of a sine period, unbounded otherwise
+    /// (ramps and PWL segments are linear between their breakpoints).
+    pub fn max_step(&self) -> f64 {
+        match self {
+            Input::Sine { omega, amplitude, .. } if *omega != 0.0 && *amplitude != 0.0 => {
+                2.0 * std::f64::consts::PI / omega.abs() / 16.0
+            }
+            _ => f64::INFINITY,
+        }
+    }
+
     /// Instants where `u` or its slope jumps, in increasing order.
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {

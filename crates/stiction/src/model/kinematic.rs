@@ -53,6 +53,10 @@ impl OdeSystem for KinematicDrive {
         let c = self.contact(t, x);
         self.friction.init_modes(&c, &mut x[1..]);
     }
+    fn max_step(&self) -> f64 {
+        self.velocity.max_step()
+    }
+
     fn next_tstop(&self, t: f64) -> Option<f64> {
         self.velocity.breakpoints().into_iter().find(|&b| b > t)
     }

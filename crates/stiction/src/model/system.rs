@@ -180,6 +180,10 @@ impl OdeSystem for FrictionSystem {
         self.friction.init_modes(&c, &mut x[np..]);
     }
 
+    fn max_step(&self) -> f64 {
+        self.input.max_step()
+    }
+
     fn next_tstop(&self, t: f64) -> Option<f64> {
         self.breakpoints.iter().copied().find(|&b| b > t)
     }

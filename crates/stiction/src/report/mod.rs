@@ -181,7 +181,11 @@ fn draw_plots(sc: &Scenario, bufs: &[(&str, &PlotBuffer)], dir: &Path, ext: &str
     Ok(files)
 }
 
+/// The description shortened to a title (at most 100 characters, cut at a word).
 fn first_sentence(s: &str) -> &str {
-    let s = s.split(". ").next().unwrap_or(s);
-    if s.len() > 90 { &s[..s.char_indices().nth(90).map_or(s.len(), |(i, _)| i)] } else { s }
+    if s.chars().count() <= 100 {
+        return s;
+    }
+    let cut = s.char_indices().nth(100).map_or(s.len(), |(i, _)| i);
+    s[..cut].rsplit_once(' ').map_or(&s[..cut], |(a, _)| a)
 }

@@ -64,7 +64,7 @@ pub fn json(sc: &Scenario, r: &RunSummary, events: &[Event]) -> String {
         "analysis": {
             "period": o.period.map(|p| json!({ "mean_s": p.mean, "std_s": p.std, "cycles": p.cycles })),
             "slip_onsets": o.slip_onsets,
-            "breakaway": o.breakaway.map(|(t, f)| json!({ "t": t, "force": f })),
+            "breakaway": o.breakaway.map(|b| json!({ "t": b.t, "applied_force": b.applied, "friction_force": b.friction })),
         },
         "columns": columns,
         "files": r.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),

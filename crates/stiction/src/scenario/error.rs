@@ -104,7 +104,7 @@ pub fn with_suggestion(message: &str) -> String {
             let rest = &message[p + marker.len()..];
             let Some(end) = rest.find('`') else { continue };
             let word = &rest[..end];
-            let expected: Vec<&str> = rest[end..].split('`').skip(1).step_by(2).collect();
+            let expected: Vec<&str> = rest[end..].split('`').skip(2).step_by(2).collect();
             let hint = did_you_mean(word, expected);
             if !hint.is_empty() {
                 let msg = message.trim_end();

@@ -12,7 +12,7 @@ mod run;
 pub mod spec;
 
 pub use error::SpecError;
-pub use run::{run, Outcome};
+pub use run::{run, Breakaway, Outcome};
 
 use crate::core::OdeSystem;
 use crate::sim::Options;

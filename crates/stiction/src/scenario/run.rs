@@ -16,9 +16,19 @@ pub struct Outcome {
     pub period: Option<Period>,
     /// Times of velocity up-crossings used for the period [s].
     pub slip_onsets: Vec<f64>,
-    /// Break-away: `(time [s], applied force [N])` at the first velocity up-crossing of
-    /// `analysis.breakaway_velocity`.
-    pub breakaway: Option<(f64, f64)>,
+    /// Break-away at the first velocity up-crossing of `analysis.breakaway_velocity`.
+    pub breakaway: Option<Breakaway>,
+}
+
+/// The instant the contact breaks away (velocity crosses a level upwards).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Breakaway {
+    /// Time [s].
+    pub t: f64,
+    /// Applied force at that instant [N].
+    pub applied: f64,
+    /// Friction force at that instant [N].
+    pub friction: f64,
 }
 
 /// Run `sc` from its initial state, pushing samples to `rec`.
@@ -28,7 +38,9 @@ pub fn run(sc: &mut Scenario, rec: &mut dyn Recorder) -> Outcome {
     let sys: &mut dyn OdeSystem = sc.system.as_mut();
     let (t0, t_end, x0) = (sc.t0, sc.t_end, sc.x0.clone());
     let a = sc.analysis.clone();
-    let f_app_index = sys.output_names().iter().position(|n| n == "f_applied");
+    let names = sys.output_names();
+    let col = |name: &str| names.iter().position(|n| n == name);
+    let (ia, ifr) = (col("f_applied"), col("friction"));
     match (vi, a.period_velocity, a.breakaway_velocity) {
         (Some(vi), p, b) if p.is_some() || b.is_some() => {
             let level_p = p.unwrap_or(f64::INFINITY);
@@ -36,8 +48,11 @@ pub fn run(sc: &mut Scenario, rec: &mut dyn Recorder) -> Outcome {
             let mut cp = Crossings::new(sys, vi, level_p);
             let mut cb = Crossings::new(&mut cp, vi, level_b);
             let report = sim.run_with(&mut cb, t0, &x0, t_end, rec);
-            let breakaway = match (b, cb.up.first(), f_app_index) {
-                (Some(_), Some(&t), Some(k)) => Some((t, cb.up_outputs[0][k])),
+            let breakaway = match (b, cb.up.first(), ia, ifr) {
+                (Some(_), Some(&t), Some(ia), Some(ifr)) => {
+                    let y = &cb.up_outputs[0];
+                    Some(Breakaway { t, applied: y[ia], friction: y[ifr] })
+                }
                 _ => None,
             };
             drop(cb);

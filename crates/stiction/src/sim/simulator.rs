@@ -66,6 +66,9 @@ pub struct Simulator {
     pub opts: Options,
 }
 
+/// Sub-intervals of each step in which guards are checked for a sign change.
+const EVENT_SCAN: usize = 4;
+
 /// Most events allowed at one instant before the run is declared chattering.
 const MAX_EVENTS_AT_ONE_INSTANT: u32 = 64;
 
@@ -123,6 +126,7 @@ impl Simulator {
         let mut xs = vec![0.0; n];
         let mut y = vec![0.0; ny];
         let (mut g_prev, mut g_new, mut g_tmp) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
+        let (mut g_lo, mut g_hi) = (vec![0.0; ne], vec![0.0; ne]);
         let mut n_events = 0u64;
         rec.begin(&sys.state_names(), &sys.output_names());
 
@@ -150,6 +154,7 @@ impl Simulator {
             (Some(_), None) => initial_step(sys, t, &x, &o.tol, span, &mut stats),
         }
         .min(o.h_max);
+        let h_hint = sys.max_step();
         let mut after_reject = false;
         let mut steps = 0u64;
 
@@ -160,7 +165,7 @@ impl Simulator {
             }
             steps += 1;
             let t_target = sys.next_tstop(t).map_or(t_end, |s| s.min(t_end));
-            let mut h = h_nom.min(o.h_max);
+            let mut h = h_nom.min(o.h_max).min(h_hint);
             let lands = t + h >= t_target - 1e-12 * h.abs().max(f64::MIN_POSITIVE);
             if lands {
                 h = t_target - t;
@@ -200,20 +205,40 @@ impl Simulator {
             let t_new = if lands { t_target } else { t + h };
             st.accept(sys, t_new, &x_new, &mut stats);
 
-            // Event location on the dense output of this step.
+            // Event location on the dense output of this step, scanned in EVENT_SCAN
+            // sub-intervals so a guard that dips below zero and recovers within one long
+            // step (a stuck contact under a sine force takes long steps) is not missed.
             sys.events(t_new, &x_new, &mut g_new);
             let mut first: Option<(f64, usize)> = None;
-            for i in 0..ne {
-                if g_prev[i] >= 0.0 && g_new[i] < 0.0 {
-                    let gi = |tau: f64| {
-                        st.dense((tau - t) / h, &mut xs);
-                        sys.events(tau, &xs, &mut g_tmp);
-                        g_tmp[i]
-                    };
-                    let te = root::locate(gi, t, t_new, g_prev[i], g_new[i]);
-                    if first.map_or(true, |(tf, _)| te < tf) {
-                        first = Some((te, i));
+            if ne > 0 {
+                g_lo.copy_from_slice(&g_prev);
+                let mut ta = t;
+                for k in 1..=EVENT_SCAN {
+                    let tb = if k == EVENT_SCAN { t_new } else { t + h * k as f64 / EVENT_SCAN as f64 };
+                    if k == EVENT_SCAN {
+                        g_hi.copy_from_slice(&g_new);
+                    } else {
+                        st.dense((tb - t) / h, &mut xs);
+                        sys.events(tb, &xs, &mut g_hi);
                     }
+                    for i in 0..ne {
+                        if g_lo[i] >= 0.0 && g_hi[i] < 0.0 {
+                            let gi = |tau: f64| {
+                                st.dense((tau - t) / h, &mut xs);
+                                sys.events(tau, &xs, &mut g_tmp);
+                                g_tmp[i]
+                            };
+                            let te = root::locate(gi, ta, tb, g_lo[i], g_hi[i]);
+                            if first.map_or(true, |(tf, _)| te < tf) {
+                                first = Some((te, i));
+                            }
+                        }
+                    }
+                    if first.is_some() {
+                        break;
+                    }
+                    std::mem::swap(&mut g_lo, &mut g_hi);
+                    ta = tb;
                 }
             }
             let seg_end = first.map_or(t_new, |(te, _)| te);
