@@ -28,7 +28,10 @@ fn refused(tag: &str, content: &[u8], needles: &[&str]) {
     let f = dir.join("bad.toml");
     std::fs::write(&f, content).unwrap();
     for cmd in ["validate", "run"] {
-        let o = stiction(&[cmd, f.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()][..if cmd == "run" { 4 } else { 2 }]);
+        let o = stiction(
+            &[cmd, f.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]
+                [..if cmd == "run" { 4 } else { 2 }],
+        );
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{tag}/{cmd}: exit {:?}, stderr {err}", o.status.code());
         assert!(!err.contains("panicked"), "{tag}: {err}");
@@ -50,37 +53,76 @@ fn the_good_file_is_accepted() {
 
 #[test]
 fn wrong_type_names_line_and_type() {
-    refused("type", GOOD.replace("t_end = 1.0", "t_end = \"ten\"").as_bytes(), &["line 4", "invalid type", "string"]);
+    refused(
+        "type",
+        GOOD.replace("t_end = 1.0", "t_end = \"ten\"").as_bytes(),
+        &["line 4", "invalid type", "string"],
+    );
 }
 
 #[test]
 fn unknown_key_suggests_the_right_one() {
-    refused("key", GOOD.replace("rtol = 1e-6", "rtoll = 1e-6").as_bytes(), &["line 15", "unknown field `rtoll`", "did you mean `rtol`?"]);
+    refused(
+        "key",
+        GOOD.replace("rtol = 1e-6", "rtoll = 1e-6").as_bytes(),
+        &["line 15", "unknown field `rtoll`", "did you mean `rtol`?"],
+    );
 }
 
 #[test]
 fn misspelt_friction_parameter_names_path_line_and_suggestion() {
-    refused("param", GOOD.replace("sigma0 = 1e5", "sigm0 = 1e5").as_bytes(), &["friction.sigm0", "line 12", "did you mean `sigma0`?"]);
+    refused(
+        "param",
+        GOOD.replace("sigma0 = 1e5", "sigm0 = 1e5").as_bytes(),
+        &["friction.sigm0", "line 12", "did you mean `sigma0`?"],
+    );
 }
 
 #[test]
 fn unknown_model_lists_the_known_ones() {
-    refused("model", GOOD.replace("\"lugre\"", "\"lugr\"").as_bytes(), &["friction.model", "line 11", "unknown friction model `lugr`", "coulomb", "gms", "did you mean `lugre`?"]);
+    refused(
+        "model",
+        GOOD.replace("\"lugre\"", "\"lugr\"").as_bytes(),
+        &[
+            "friction.model",
+            "line 11",
+            "unknown friction model `lugr`",
+            "coulomb",
+            "gms",
+            "did you mean `lugre`?",
+        ],
+    );
 }
 
 #[test]
 fn out_of_range_value_names_field_value_and_range() {
-    refused("range", GOOD.replace("sigma0 = 1e5", "sigma0 = -1").as_bytes(), &["friction.sigma0", "line 12", "-1", "(0, inf)", "N/m"]);
-    refused("relation", GOOD.replace("sigma0 = 1e5", "fs = 0.5").as_bytes(), &["friction.fs", "0.5", "fs >= fc"]);
+    refused(
+        "range",
+        GOOD.replace("sigma0 = 1e5", "sigma0 = -1").as_bytes(),
+        &["friction.sigma0", "line 12", "-1", "(0, inf)", "N/m"],
+    );
+    refused(
+        "relation",
+        GOOD.replace("sigma0 = 1e5", "fs = 0.5").as_bytes(),
+        &["friction.fs", "0.5", "fs >= fc"],
+    );
     refused("plant", GOOD.replace("m = 1.0", "m = 0.0").as_bytes(), &["plant.m", "line 8", "(0, inf)"]);
-    refused("tend", GOOD.replace("t_end = 1.0", "t_end = -1.0").as_bytes(), &["experiment.t_end", "must exceed"]);
+    refused(
+        "tend",
+        GOOD.replace("t_end = 1.0", "t_end = -1.0").as_bytes(),
+        &["experiment.t_end", "must exceed"],
+    );
     refused("rtol", GOOD.replace("rtol = 1e-6", "rtol = 0").as_bytes(), &["solver.rtol", "line 15"]);
 }
 
 #[test]
 fn unknown_method_and_tag_suggest() {
     refused("method", format!("{GOOD}method = \"ros34\"\n").as_bytes(), &["solver.method", "ros34pw2"]);
-    refused("tag", GOOD.replace("\"mass\"", "\"mas\"").as_bytes(), &["unknown variant `mas`", "did you mean `mass`?"]);
+    refused(
+        "tag",
+        GOOD.replace("\"mass\"", "\"mas\"").as_bytes(),
+        &["unknown variant `mas`", "did you mean `mass`?"],
+    );
 }
 
 #[test]
@@ -90,7 +132,11 @@ fn truncated_empty_and_binary_files_are_refused() {
     refused("blank", b"  \n\n", &["empty"]);
     refused("binary", &[0x89, b'P', b'N', b'G', 0, 0xff, 0xfe, 0x00, 0x13], &["not UTF-8"]);
     refused("garbage", b"\x01\x02 = = [[[", &["line 1"]);
-    refused("missing", GOOD.replace("[plant]\ntype = \"mass\"\nm = 1.0\n", "").as_bytes(), &["missing field `plant`"]);
+    refused(
+        "missing",
+        GOOD.replace("[plant]\ntype = \"mass\"\nm = 1.0\n", "").as_bytes(),
+        &["missing field `plant`"],
+    );
 }
 
 #[test]
@@ -103,7 +149,11 @@ fn a_missing_file_is_bad_input() {
 #[test]
 fn new_writes_a_starter_that_runs() {
     let dir = temp_dir("new");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stiction")).args(["new", "starter"]).current_dir(&dir).output().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stiction"))
+        .args(["new", "starter"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
     assert!(o.status.success());
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_stiction"))
         .args(["run", "starter.toml", "--quiet", "--out", "o"])
@@ -113,14 +163,21 @@ fn new_writes_a_starter_that_runs() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_png(&dir.join("o"), "starter-timeseries.png");
     // and refuses to overwrite
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stiction")).args(["new", "starter"]).current_dir(&dir).output().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stiction"))
+        .args(["new", "starter"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]
 fn a_numerical_failure_exits_with_1() {
     // explicit Euler far beyond its stability limit on the stiff LuGre bristle: non-finite.
-    let bad = GOOD.replace("[solver]\nrtol = 1e-6", "[solver]\nmethod = \"euler\"\nh = 0.01\n\n[input]\ntype = \"constant\"\nvalue = 2.0");
+    let bad = GOOD.replace(
+        "[solver]\nrtol = 1e-6",
+        "[solver]\nmethod = \"euler\"\nh = 0.01\n\n[input]\ntype = \"constant\"\nvalue = 2.0",
+    );
     let dir = temp_dir("nonfinite");
     let f = dir.join("nf.toml");
     std::fs::write(&f, bad).unwrap();

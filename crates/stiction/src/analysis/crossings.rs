@@ -28,7 +28,15 @@ pub struct Crossings<'a, S: OdeSystem + ?Sized> {
 impl<'a, S: OdeSystem + ?Sized> Crossings<'a, S> {
     /// Observe state `index` of `inner` crossing `level`.
     pub fn new(inner: &'a mut S, index: usize, level: f64) -> Self {
-        Crossings { inner, index, level, above: false, up: Vec::new(), down: Vec::new(), up_outputs: Vec::new() }
+        Crossings {
+            inner,
+            index,
+            level,
+            above: false,
+            up: Vec::new(),
+            down: Vec::new(),
+            up_outputs: Vec::new(),
+        }
     }
 }
 

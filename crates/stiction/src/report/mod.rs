@@ -1,12 +1,12 @@
 //! Running experiment files to files: CSV/Parquet data streamed to disk, a JSON summary,
 //! PNG/SVG plots. The numerics live below; this layer only writes what they return.
 
+#[cfg(feature = "parquet")]
+pub mod parquet_out;
 pub mod plot;
 pub mod recorders;
 mod summary;
 pub mod units;
-#[cfg(feature = "parquet")]
-pub mod parquet_out;
 
 use crate::scenario::{self, Outcome, Scenario};
 use recorders::{CsvRecorder, EventLog, PlotBuffer, Progress, Tee};
@@ -119,7 +119,14 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
         for ext in &plots {
             files.extend(draw_plots(sc, &[(&sc.label, &buf)], &o.out_dir, ext, "")?);
         }
-        let summary = RunSummary { label: sc.label.clone(), outcome, files, events: log.count, wall_s, warnings: sc.warnings.clone() };
+        let summary = RunSummary {
+            label: sc.label.clone(),
+            outcome,
+            files,
+            events: log.count,
+            wall_s,
+            warnings: sc.warnings.clone(),
+        };
         if formats.iter().any(|f| f == "json") {
             let p = o.out_dir.join(format!("{}.json", sc.label));
             let text = summary::json(sc, &summary, &log.events);
@@ -140,15 +147,23 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
 }
 
 /// The plots of a run (or an overlay of several runs' buffers).
-fn draw_plots(sc: &Scenario, bufs: &[(&str, &PlotBuffer)], dir: &Path, ext: &str, suffix: &str) -> Result<Vec<PathBuf>, ReportError> {
+fn draw_plots(
+    sc: &Scenario,
+    bufs: &[(&str, &PlotBuffer)],
+    dir: &Path,
+    ext: &str,
+    suffix: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
     let b0 = bufs[0].1;
     let specs: Vec<(String, String, Vec<String>)> = if sc.output.plot.is_empty() {
-        let states: Vec<String> = b0.names.iter().skip(1).take_while(|n| n.as_str() != "u").cloned().collect();
+        let states: Vec<String> =
+            b0.names.iter().skip(1).take_while(|n| n.as_str() != "u").cloned().collect();
         let mut y: Vec<String> = states.iter().filter(|n| !n.contains("mode")).take(3).cloned().collect();
         if b0.column("friction").is_some() {
             y.push("friction".into());
         }
-        let phase_x = if states.iter().any(|s| s == "v" || s == "w") { states[0].clone() } else { "v".into() };
+        let phase_x =
+            if states.iter().any(|s| s == "v" || s == "w") { states[0].clone() } else { "v".into() };
         let phase_y = match states.get(1) {
             Some(s) if s == "v" || s == "w" => s.clone(),
             _ => "friction".into(),
@@ -169,11 +184,17 @@ fn draw_plots(sc: &Scenario, bufs: &[(&str, &PlotBuffer)], dir: &Path, ext: &str
                 ylabel: units::label(y, rotary),
                 series: bufs
                     .iter()
-                    .filter_map(|(label, b)| Some(plot::Series { label: label.to_string(), x: b.column(&x)?, y: b.column(y)? }))
+                    .filter_map(|(label, b)| {
+                        Some(plot::Series { label: label.to_string(), x: b.column(&x)?, y: b.column(y)? })
+                    })
                     .collect(),
             })
             .collect();
-        let title = if sc.description.is_empty() { sc.name.clone() } else { format!("{}: {}", sc.name, first_sentence(&sc.description)) };
+        let title = if sc.description.is_empty() {
+            sc.name.clone()
+        } else {
+            format!("{}: {}", sc.name, first_sentence(&sc.description))
+        };
         plot::panels(&path, &title, &units::label(&x, rotary), &panels)
             .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
         files.push(path);

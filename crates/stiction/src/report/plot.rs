@@ -46,7 +46,12 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, xlabel: &str, panels: &[Panel]) -> Result<(), String>
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    xlabel: &str,
+    panels: &[Panel],
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -75,7 +80,10 @@ where
         for (k, s) in panel.series.iter().enumerate() {
             let color = Palette99::pick(k).to_rgba();
             chart
-                .draw_series(LineSeries::new(s.x.iter().zip(s.y).map(|(a, b)| (*a, *b)), color.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    s.x.iter().zip(s.y).map(|(a, b)| (*a, *b)),
+                    color.stroke_width(2),
+                ))
                 .map_err(e)?
                 .label(s.label.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));

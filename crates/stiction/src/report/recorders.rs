@@ -28,14 +28,19 @@ impl<W: Write> CsvRecorder<W> {
 
 impl<W: Write> Recorder for CsvRecorder<W> {
     fn begin(&mut self, s: &[String], o: &[String]) {
-        let head: Vec<&str> = std::iter::once("t").chain(s.iter().map(String::as_str)).chain(o.iter().map(String::as_str)).collect();
+        let head: Vec<&str> = std::iter::once("t")
+            .chain(s.iter().map(String::as_str))
+            .chain(o.iter().map(String::as_str))
+            .collect();
         if let Err(e) = self.w.write_record(&head) {
             self.error = Some(e.into());
         }
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
         self.row.clear();
-        self.row.extend(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).map(|v| format!("{v:e}")));
+        self.row.extend(
+            std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).map(|v| format!("{v:e}")),
+        );
         match self.w.write_record(&self.row) {
             Ok(()) => Flow::Continue,
             Err(e) => {
@@ -71,7 +76,8 @@ impl PlotBuffer {
 
 impl Recorder for PlotBuffer {
     fn begin(&mut self, s: &[String], o: &[String]) {
-        self.names = std::iter::once("t".to_string()).chain(s.iter().cloned()).chain(o.iter().cloned()).collect();
+        self.names =
+            std::iter::once("t".to_string()).chain(s.iter().cloned()).chain(o.iter().cloned()).collect();
         self.columns = vec![Vec::new(); self.names.len()];
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
@@ -79,7 +85,9 @@ impl Recorder for PlotBuffer {
         if (self.seen - 1) % self.stride != 0 {
             return Flow::Continue;
         }
-        for (c, v) in self.columns.iter_mut().zip(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied())) {
+        for (c, v) in
+            self.columns.iter_mut().zip(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()))
+        {
             c.push(v);
         }
         if self.columns[0].len() >= self.capacity {
@@ -136,15 +144,24 @@ impl Progress {
     /// Progress over `[t0, t_end]`; `enabled = false` (e.g. `--quiet`) draws nothing.
     pub fn new(label: &str, t0: f64, t_end: f64, enabled: bool) -> Self {
         let bar = enabled.then(|| {
-            let b = indicatif::ProgressBar::with_draw_target(Some(1000), indicatif::ProgressDrawTarget::hidden());
+            let b =
+                indicatif::ProgressBar::with_draw_target(Some(1000), indicatif::ProgressDrawTarget::hidden());
             b.set_style(
-                indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed} / ~{duration})")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                indicatif::ProgressStyle::with_template(
+                    "{msg} [{bar:40}] {percent}% ({elapsed} / ~{duration})",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             b.set_message(label.to_string());
             b
         });
-        Progress { bar, started: std::time::Instant::now(), shown: false, t0, span: (t_end - t0).max(f64::MIN_POSITIVE) }
+        Progress {
+            bar,
+            started: std::time::Instant::now(),
+            shown: false,
+            t0,
+            span: (t_end - t0).max(f64::MIN_POSITIVE),
+        }
     }
     fn update(&mut self, t: f64) {
         let Some(b) = &self.bar else { return };

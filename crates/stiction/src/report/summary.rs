@@ -9,7 +9,9 @@ use serde_json::{json, Value};
 fn status(s: &Status) -> Value {
     let detail = match s {
         Status::StepSizeTooSmall { t, h } => json!({ "t": t, "h": h }),
-        Status::NonFinite { t } | Status::StoppedByRecorder { t } | Status::StoppedByEvent { t } => json!({ "t": t }),
+        Status::NonFinite { t } | Status::StoppedByRecorder { t } | Status::StoppedByEvent { t } => {
+            json!({ "t": t })
+        }
         Status::MaxSteps { t, steps } => json!({ "t": t, "steps": steps }),
         Status::EventChatter { t, count } => json!({ "t": t, "count": count }),
         Status::Success => Value::Null,

@@ -68,7 +68,9 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
         (false, Some(_), _) => {
             return Err(SpecError::at("friction.elements", format!("model `{}` has no elements", entry.name)))
         }
-        (true, Some(0), _) => return Err(SpecError::at("friction.elements", "value 0 is out of range: allowed [1, inf)")),
+        (true, Some(0), _) => {
+            return Err(SpecError::at("friction.elements", "value 0 is out of range: allowed [1, inf)"))
+        }
         (true, Some(n), _) => n,
         (true, None, Some(n)) => n,
         _ => default_n,
@@ -82,7 +84,8 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
         match value {
             ParamValue::Scalar(v) => {
                 let Some(i) = specs.iter().position(|s| &s.name == key) else {
-                    let names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).chain(["model", "elements"]).collect();
+                    let names: Vec<&str> =
+                        specs.iter().map(|s| s.name.as_str()).chain(["model", "elements"]).collect();
                     return Err(SpecError::at(
                         path,
                         format!(
@@ -96,15 +99,20 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
                 values[i] = *v;
             }
             ParamValue::Array(a) => {
-                let idx: Vec<usize> =
-                    (0..specs.len()).filter(|&i| entry.has_elements && base(&specs[i].name) == *key).collect();
+                let idx: Vec<usize> = (0..specs.len())
+                    .filter(|&i| entry.has_elements && base(&specs[i].name) == *key)
+                    .collect();
                 if idx.is_empty() {
                     return Err(SpecError::at(path, format!("`{key}` takes one number, not an array")));
                 }
                 if a.len() != idx.len() {
                     return Err(SpecError::at(
                         path,
-                        format!("array of length {} for {} elements (all per-element arrays must match)", a.len(), idx.len()),
+                        format!(
+                            "array of length {} for {} elements (all per-element arrays must match)",
+                            a.len(),
+                            idx.len()
+                        ),
                     ));
                 }
                 for (j, i) in idx.into_iter().enumerate() {
@@ -116,7 +124,10 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
     if let Some(i) = values.iter().position(|v| v.is_nan()) {
         return Err(SpecError::at(
             format!("friction.{}", base(&specs[i].name)),
-            format!("missing: `{}` with {n} elements needs every per-element array ({})", entry.name, specs[i].doc),
+            format!(
+                "missing: `{}` with {n} elements needs every per-element array ({})",
+                entry.name, specs[i].doc
+            ),
         ));
     }
     (entry.build)(n, &values).map_err(|e| param_err("friction", e))
@@ -135,7 +146,9 @@ fn input(i: &InputSpec) -> Result<Input, SpecError> {
     let u = match i {
         InputSpec::Constant { value } => Input::Constant(*value),
         InputSpec::Step { at, before, after } => Input::Step { at: *at, before: *before, after: *after },
-        InputSpec::Ramp { start, offset, rate } => Input::Ramp { start: *start, offset: *offset, rate: *rate },
+        InputSpec::Ramp { start, offset, rate } => {
+            Input::Ramp { start: *start, offset: *offset, rate: *rate }
+        }
         InputSpec::Sine { offset, amplitude, omega, phase } => {
             Input::Sine { offset: *offset, amplitude: *amplitude, omega: *omega, phase: *phase }
         }
@@ -160,12 +173,20 @@ fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecErr
     let method = Method::ALL.into_iter().find(|m| m.name() == s.method).ok_or_else(|| {
         SpecError::at(
             "solver.method",
-            format!("unknown method `{}`; known: {}{}", s.method, names.join(", "), did_you_mean(&s.method, names.clone())),
+            format!(
+                "unknown method `{}`; known: {}{}",
+                s.method,
+                names.join(", "),
+                did_you_mean(&s.method, names.clone())
+            ),
         )
     })?;
     let h = s.h.map(|h| positive("solver.h", h)).transpose()?;
     if (!method.is_adaptive() || s.fixed_step) && h.is_none() {
-        return Err(SpecError::at("solver.h", format!("a fixed step h [s] is required for `{}`", method.name())));
+        return Err(SpecError::at(
+            "solver.h",
+            format!("a fixed step h [s] is required for `{}`", method.name()),
+        ));
     }
     if let Some(h) = h {
         if h > span {
@@ -190,12 +211,18 @@ fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecErr
 fn check_output(o: &OutputSpec) -> Result<(), SpecError> {
     for f in &o.formats {
         if !["csv", "json", "parquet"].contains(&f.as_str()) {
-            return Err(SpecError::at("output.formats", format!("unknown format `{f}`; allowed: csv, json, parquet")));
+            return Err(SpecError::at(
+                "output.formats",
+                format!("unknown format `{f}`; allowed: csv, json, parquet"),
+            ));
         }
     }
     for f in &o.plots {
         if !["png", "svg"].contains(&f.as_str()) {
-            return Err(SpecError::at("output.plots", format!("unknown plot format `{f}`; allowed: png, svg")));
+            return Err(SpecError::at(
+                "output.plots",
+                format!("unknown plot format `{f}`; allowed: png, svg"),
+            ));
         }
     }
     Ok(())
@@ -219,7 +246,12 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         Some(z) if z.len() != f.n_states() => {
             return Err(SpecError::at(
                 "initial.z",
-                format!("{} values given; model `{}` has {} internal states", z.len(), f.name(), f.n_states()),
+                format!(
+                    "{} values given; model `{}` has {} internal states",
+                    z.len(),
+                    f.name(),
+                    f.n_states()
+                ),
             ))
         }
         Some(z) => z.clone(),
@@ -234,7 +266,10 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         match plant(&spec.plant)? {
             None => {
                 if spec.analysis.period_velocity.is_some() || spec.analysis.breakaway_velocity.is_some() {
-                    return Err(SpecError::at("analysis", "a kinematic plant has no velocity state to analyse"));
+                    return Err(SpecError::at(
+                        "analysis",
+                        "a kinematic plant has no velocity state to analyse",
+                    ));
                 }
                 warnings.extend(f.warnings().into_iter().map(|w| w.0));
                 let mut x0 = vec![init.x];
@@ -251,7 +286,10 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
                 (Box::new(sys), x0, Some(vi))
             }
         };
-    for (path, v) in [("analysis.period_velocity", spec.analysis.period_velocity), ("analysis.breakaway_velocity", spec.analysis.breakaway_velocity)] {
+    for (path, v) in [
+        ("analysis.period_velocity", spec.analysis.period_velocity),
+        ("analysis.breakaway_velocity", spec.analysis.breakaway_velocity),
+    ] {
         if let Some(v) = v {
             positive(path, v)?;
         }

@@ -16,7 +16,8 @@ pub fn apply(base: &Table, variant: &Table) -> Table {
         }
         match (doc.get_mut(section), value) {
             (Some(Value::Table(b)), Value::Table(v)) => {
-                let kind_changes = ["model", "type"].iter().any(|k| v.get(*k).is_some_and(|nv| b.get(*k) != Some(nv)));
+                let kind_changes =
+                    ["model", "type"].iter().any(|k| v.get(*k).is_some_and(|nv| b.get(*k) != Some(nv)));
                 if kind_changes {
                     *b = v.clone();
                 } else {

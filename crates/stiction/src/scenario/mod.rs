@@ -89,11 +89,12 @@ pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
             let ctx = format!("variant[{k}] `{name}`");
             let table = v.as_table().ok_or_else(|| SpecError::at(ctx.clone(), "must be a table"))?;
             let merged = merge::apply(&doc, table);
-            let vs: ScenarioSpec = toml::Value::Table(merged)
-                .try_into()
-                .map_err(|e: toml::de::Error| SpecError::at(ctx.clone(), error::with_suggestion(e.message())))?;
+            let vs: ScenarioSpec = toml::Value::Table(merged).try_into().map_err(|e: toml::de::Error| {
+                SpecError::at(ctx.clone(), error::with_suggestion(e.message()))
+            })?;
             let label = format!("{}-{name}", spec.experiment.name);
-            let run = build::build(&vs, label).map_err(|e| SpecError::at(format!("{ctx}: {}", e.path), e.message))?;
+            let run = build::build(&vs, label)
+                .map_err(|e| SpecError::at(format!("{ctx}: {}", e.path), e.message))?;
             runs.push(run);
         }
     }
@@ -102,9 +103,17 @@ pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
 
 /// Read and parse an experiment file. Non-UTF-8 (binary) content is refused with a message.
 pub fn load(path: &std::path::Path) -> Result<Vec<Scenario>, SpecError> {
-    let bytes = std::fs::read(path).map_err(|e| SpecError::at("", format!("cannot read {}: {e}", path.display())))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| SpecError::at("", format!("cannot read {}: {e}", path.display())))?;
     let src = String::from_utf8(bytes).map_err(|e| {
-        SpecError::at("", format!("{} is not UTF-8 text (byte {}): not an experiment file", path.display(), e.utf8_error().valid_up_to()))
+        SpecError::at(
+            "",
+            format!(
+                "{} is not UTF-8 text (byte {}): not an experiment file",
+                path.display(),
+                e.utf8_error().valid_up_to()
+            ),
+        )
     })?;
     parse(&src)
 }

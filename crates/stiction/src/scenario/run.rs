@@ -57,8 +57,18 @@ pub fn run(sc: &mut Scenario, rec: &mut dyn Recorder) -> Outcome {
             };
             drop(cb);
             let period = p.and_then(|_| from_crossings(&cp.up, 1));
-            Outcome { report, period, slip_onsets: if p.is_some() { cp.up.clone() } else { Vec::new() }, breakaway }
+            Outcome {
+                report,
+                period,
+                slip_onsets: if p.is_some() { cp.up.clone() } else { Vec::new() },
+                breakaway,
+            }
         }
-        _ => Outcome { report: sim.run_with(sys, t0, &x0, t_end, rec), period: None, slip_onsets: Vec::new(), breakaway: None },
+        _ => Outcome {
+            report: sim.run_with(sys, t0, &x0, t_end, rec),
+            period: None,
+            slip_onsets: Vec::new(),
+            breakaway: None,
+        },
     }
 }

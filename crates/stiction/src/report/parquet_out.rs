@@ -1,0 +1,103 @@
+//! Parquet output (feature `parquet`): samples are buffered in row groups of 8192 rows and
+//! written through arrow's `ArrowWriter`, so memory stays bounded on long runs. Columns are
+//! `Float64`, named as in the CSV; pandas and polars read the file directly.
+
+use crate::sim::{Flow, Recorder};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use parquet::arrow::ArrowWriter;
+use std::fs::File;
+use std::path::Path;
+use std::sync::Arc;
+
+const BATCH: usize = 8192;
+
+/// Streams samples to a Parquet file.
+pub struct ParquetRecorder {
+    file: Option<File>,
+    writer: Option<ArrowWriter<File>>,
+    schema: Option<Arc<Schema>>,
+    columns: Vec<Vec<f64>>,
+    error: Option<std::io::Error>,
+}
+
+fn io_err(e: impl std::fmt::Display) -> std::io::Error {
+    std::io::Error::other(e.to_string())
+}
+
+impl ParquetRecorder {
+    /// Create the file at `path`.
+    pub fn create(path: &Path) -> std::io::Result<Self> {
+        Ok(ParquetRecorder {
+            file: Some(File::create(path)?),
+            writer: None,
+            schema: None,
+            columns: Vec::new(),
+            error: None,
+        })
+    }
+
+    fn flush_batch(&mut self) -> std::io::Result<()> {
+        let (Some(w), Some(schema)) = (self.writer.as_mut(), self.schema.as_ref()) else { return Ok(()) };
+        if self.columns.first().is_none_or(|c| c.is_empty()) {
+            return Ok(());
+        }
+        let arrays: Vec<ArrayRef> = self
+            .columns
+            .iter_mut()
+            .map(|c| Arc::new(Float64Array::from(std::mem::take(c))) as ArrayRef)
+            .collect();
+        let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(io_err)?;
+        w.write(&batch).map_err(io_err)
+    }
+
+    /// Write the last rows and the footer.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.flush_batch()?;
+        if let Some(w) = self.writer.take() {
+            w.close().map_err(io_err)?;
+        }
+        Ok(())
+    }
+}
+
+impl Recorder for ParquetRecorder {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        let names: Vec<&str> = std::iter::once("t")
+            .chain(s.iter().map(String::as_str))
+            .chain(o.iter().map(String::as_str))
+            .collect();
+        let schema = Arc::new(Schema::new(
+            names.iter().map(|n| Field::new(*n, DataType::Float64, false)).collect::<Vec<_>>(),
+        ));
+        self.columns = vec![Vec::with_capacity(BATCH); names.len()];
+        match self.file.take().map(|f| ArrowWriter::try_new(f, schema.clone(), None)) {
+            Some(Ok(w)) => {
+                self.writer = Some(w);
+                self.schema = Some(schema);
+            }
+            Some(Err(e)) => self.error = Some(io_err(e)),
+            None => {}
+        }
+    }
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        if self.error.is_some() {
+            return Flow::Stop;
+        }
+        for (c, v) in
+            self.columns.iter_mut().zip(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()))
+        {
+            c.push(v);
+        }
+        if self.columns[0].len() >= BATCH {
+            if let Err(e) = self.flush_batch() {
+                self.error = Some(e);
+                return Flow::Stop;
+            }
+        }
+        Flow::Continue
+    }
+}
