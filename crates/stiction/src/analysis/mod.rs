@@ -1,4 +1,7 @@
-//! Analyses on top of the simulator: exact level crossings, stick-slip periods.
+//! Analyses: exact level crossings, stick-slip periods, the exact sampled-data map with dry
+//! friction and its stability.
 
 pub mod crossings;
 pub mod period;
+pub mod sampled_map;
+pub mod sampled_stability;

@@ -1,5 +1,6 @@
 //! Models: friction laws, plants, inputs, and the system that joins them.
 
+pub mod control;
 pub mod friction;
 pub mod input;
 pub mod kinematic;

@@ -1,11 +1,13 @@
-//! [`FrictionSystem`]: a plant, one friction contact, an applied input and a treatment,
-//! joined into an [`OdeSystem`]. State `[plant states…, friction internal states…]`.
+//! [`FrictionSystem`]: a plant, one friction contact, its actuation (open-loop input or
+//! feedback, see `model::control`) and a treatment, joined into an [`OdeSystem`]. State
+//! `[plant states…, friction internal states…, continuous controller states…]`.
 //!
 //! The applied force at the contact, `f_app` (what friction must balance to hold it at
 //! rest), is obtained from the plant itself: the velocity row of the plant is affine in the
 //! friction force, `v̇ = α − β F` with `β > 0`, so `f_app = α/β` from two evaluations. This
 //! keeps the mode machine independent of the plant's equations.
 
+use super::control::Actuation;
 use super::friction::{Contact, FrictionModel, ParamWarning};
 use super::input::Input;
 use super::plant::Plant;
@@ -18,7 +20,7 @@ pub struct FrictionSystem {
     plant: Box<dyn Plant>,
     friction: Box<dyn FrictionModel>,
     treatment: Treatment,
-    input: Input,
+    act: Actuation,
     /// Static limit of a set-valued map.
     fs: Option<f64>,
     /// Whether rhs evaluations need the applied force (set-valued map or Karnopp law).
@@ -28,18 +30,29 @@ pub struct FrictionSystem {
 }
 
 impl FrictionSystem {
-    /// Join the parts. The treatment applies to set-valued maps only; laws that are
-    /// single-valued at rest (dynamic models, viscous, Karnopp) are used as they are.
+    /// Join the parts with an open-loop input. The treatment applies to set-valued maps
+    /// only; laws that are single-valued at rest (dynamic models, viscous, Karnopp) are used
+    /// as they are.
     pub fn new(
         plant: Box<dyn Plant>,
         friction: Box<dyn FrictionModel>,
         treatment: Treatment,
         input: Input,
     ) -> Self {
-        let breakpoints = input.breakpoints();
+        Self::with_actuation(plant, friction, treatment, Actuation::Open(input))
+    }
+
+    /// Join the parts with any actuation (feedback control included).
+    pub fn with_actuation(
+        plant: Box<dyn Plant>,
+        friction: Box<dyn FrictionModel>,
+        treatment: Treatment,
+        act: Actuation,
+    ) -> Self {
+        let breakpoints = act.breakpoints();
         let fs = friction.static_limit();
         let needs_f_app = fs.is_some() || friction.needs_applied_force();
-        FrictionSystem { plant, friction, treatment, input, fs, needs_f_app, mode: Mode::Stuck, breakpoints }
+        FrictionSystem { plant, friction, treatment, act, fs, needs_f_app, mode: Mode::Stuck, breakpoints }
     }
 
     /// Dimension of the plant part of the state.
@@ -49,6 +62,10 @@ impl FrictionSystem {
     /// The friction model.
     pub fn friction(&self) -> &dyn FrictionModel {
         self.friction.as_ref()
+    }
+    /// The actuation (input or feedback, with its sampled state).
+    pub fn actuation(&self) -> &Actuation {
+        &self.act
     }
     /// The current stick/slip mode (exact treatment of set-valued maps).
     pub fn mode(&self) -> Mode {
@@ -81,14 +98,24 @@ impl FrictionSystem {
         }
     }
 
+    /// Contact position and velocity.
+    fn kinematics(&self, x: &[f64]) -> (f64, f64) {
+        (self.plant.contact_position(&x[..self.plant.dim()]), x[self.plant.velocity_index()])
+    }
+
+    /// Actuator force at `(t, x)`.
+    fn u(&self, t: f64, x: &[f64]) -> f64 {
+        let (pos, v) = self.kinematics(x);
+        self.act.u(t, pos, v, &x[self.plant.dim() + self.friction.n_states()..])
+    }
+
     /// Contact kinematics (with the applied force where the law needs it) and the input.
     fn contact(&self, t: f64, x: &[f64]) -> (Contact, f64) {
         if self.needs_f_app {
             self.contact_with_f_app(t, x)
         } else {
-            let np = self.plant.dim();
-            let c = Contact::moving(self.plant.contact_position(&x[..np]), x[self.plant.velocity_index()]);
-            (c, self.input.value(t))
+            let (pos, v) = self.kinematics(x);
+            (Contact::moving(pos, v), self.u(t, x))
         }
     }
 
@@ -96,7 +123,7 @@ impl FrictionSystem {
     fn contact_with_f_app(&self, t: f64, x: &[f64]) -> (Contact, f64) {
         let np = self.plant.dim();
         let vi = self.plant.velocity_index();
-        let u = self.input.value(t);
+        let u = self.u(t, x);
         let mut d = [0.0; 16];
         let mut buf;
         let dx: &mut [f64] = if np <= 16 {
@@ -123,19 +150,23 @@ impl FrictionSystem {
 
 impl OdeSystem for FrictionSystem {
     fn dim(&self) -> usize {
-        self.plant.dim() + self.friction.n_states()
+        self.plant.dim() + self.friction.n_states() + self.act.n_states()
     }
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         let np = self.plant.dim();
         let (c, u) = self.contact(t, x);
-        let z = &x[np..];
+        let z = &x[np..np + self.friction.n_states()];
         let f = self.force(&c, z);
         self.plant.rhs(t, &x[..np], u, f, &mut dx[..np]);
         if self.exact().is_some() && self.mode == Mode::Stuck {
             dx[self.plant.velocity_index()] = 0.0;
         }
-        self.friction.derivatives(&c, z, &mut dx[np..]);
+        let nz = self.friction.n_states();
+        self.friction.derivatives(&c, &z[..nz], &mut dx[np..np + nz]);
+        if self.act.n_states() > 0 {
+            self.act.derivatives(t, c.x, c.v, &x[np + nz..], &mut dx[np + nz..]);
+        }
     }
 
     fn n_events(&self) -> usize {
@@ -150,7 +181,7 @@ impl OdeSystem for FrictionSystem {
             g[0] = guard(self.mode, c.v, c.f_app, fs);
             k = 1;
         }
-        self.friction.switches(&c, &x[np..], &mut g[k..]);
+        self.friction.switches(&c, &x[np..np + self.friction.n_states()], &mut g[k..]);
     }
 
     fn on_event(&mut self, t: f64, x: &mut [f64], index: usize) -> (EventAction, &'static str) {
@@ -169,41 +200,61 @@ impl OdeSystem for FrictionSystem {
             index -= 1;
         }
         let (c, _) = self.contact(t, x);
-        self.friction.on_switch(index, &c, &mut x[np..]);
+        let nz = self.friction.n_states();
+        self.friction.on_switch(index, &c, &mut x[np..np + nz]);
         (EventAction::Continue, "element_switch")
     }
 
     fn init(&mut self, t: f64, x: &mut [f64]) {
-        let np = self.plant.dim();
+        let (np, nz) = (self.plant.dim(), self.friction.n_states());
+        let (pos, v) = self.kinematics(x);
+        self.act.on_instant(t, pos, v); // a sample due at the start time
         let (c, _) = self.contact(t, x);
         self.mode = Mode::from_velocity(c.v);
-        self.friction.init_modes(&c, &mut x[np..]);
+        self.friction.init_modes(&c, &mut x[np..np + nz]);
     }
 
     fn max_step(&self) -> f64 {
-        self.input.max_step()
+        self.act.max_step()
     }
 
     fn next_tstop(&self, t: f64) -> Option<f64> {
-        self.breakpoints.iter().copied().find(|&b| b > t)
+        let b = self.breakpoints.iter().copied().find(|&b| b > t);
+        match (b, self.act.next_sample(t)) {
+            (Some(a), Some(s)) => Some(a.min(s)),
+            (a, s) => a.or(s),
+        }
+    }
+
+    fn on_tstop(&mut self, t: f64, x: &mut [f64]) {
+        let (pos, v) = self.kinematics(x);
+        self.act.on_instant(t, pos, v);
     }
 
     fn state_names(&self) -> Vec<String> {
         let mut n = self.plant.state_names();
         n.extend(self.friction.state_names());
+        n.extend(self.act.state_names());
         n
     }
 
     fn output_names(&self) -> Vec<String> {
-        vec!["u".into(), "friction".into(), "f_applied".into(), "mode".into()]
+        let mut n: Vec<String> = ["u", "friction", "f_applied", "mode"].map(String::from).to_vec();
+        if matches!(self.act, Actuation::Feedback(_)) {
+            n.push("r".into());
+        }
+        n
     }
 
     fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         let np = self.plant.dim();
         let (c, u) = self.contact_with_f_app(t, x);
         y[0] = u;
-        y[1] = self.force(&c, &x[np..]);
+        y[1] = self.force(&c, &x[np..np + self.friction.n_states()]);
         y[2] = c.f_app;
         y[3] = if self.exact().is_some() { self.mode.direction() } else { super::friction::sgn(c.v) };
+        if y.len() > 4 {
+            y[4] = self.act.reference(t);
+        }
     }
 }

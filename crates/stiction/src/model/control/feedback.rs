@@ -1,0 +1,247 @@
+//! The actuation path: open-loop input, or feedback through a controller — continuous, or
+//! sampled with zero-order hold, a computation delay of `d` samples, encoder quantisation,
+//! actuator saturation and PWM duty-cycle quantisation.
+//!
+//! Sample instants are `t_j = t_first + j·ts` computed from the integer `j` (never by
+//! accumulation), and the simulator lands on them exactly: updates stay on the sample grid to
+//! the last bit over any number of samples.
+
+use super::{Controller, Reference, Signals};
+use crate::model::input::Input;
+use std::collections::VecDeque;
+
+/// Actuator limits on the controller output.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Actuator {
+    /// `|u| ≤ u_max` [N or V].
+    pub saturation: Option<f64>,
+    /// Duty-cycle resolution: `u = round(u/u_max · N)/N · u_max` (needs `saturation`),
+    /// e.g. 794 levels in the dissertation's drive.
+    pub pwm_levels: Option<u32>,
+}
+
+impl Actuator {
+    /// The applied output for a commanded `u`.
+    pub fn apply(&self, u: f64) -> f64 {
+        let Some(m) = self.saturation else { return u };
+        let u = u.clamp(-m, m);
+        match self.pwm_levels {
+            Some(n) if n > 0 => (u / m * n as f64).round() / n as f64 * m,
+            _ => u,
+        }
+    }
+}
+
+/// Sample-and-hold of a digital controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sampler {
+    /// Sample period `ts` [s].
+    pub ts: f64,
+    /// Computation delay in samples: `u_j` is applied from `t_{j+d}` on (zeros before).
+    pub delay: usize,
+    /// Encoder resolution [counts per m or rad]: the position is quantised to it and the
+    /// velocity is the backward difference of quantised positions.
+    pub counts_per_unit: Option<f64>,
+    /// First sample instant `t_first` [s].
+    pub t_first: f64,
+}
+
+/// Feedback through a controller, with its discrete state when sampled.
+#[derive(Debug, Clone)]
+pub struct Feedback {
+    /// The control law.
+    pub controller: Box<dyn Controller>,
+    /// Position reference.
+    pub reference: Reference,
+    /// Actuator limits.
+    pub actuator: Actuator,
+    /// `None`: continuous control.
+    pub sampler: Option<Sampler>,
+    /// Force added after the actuator (load disturbance) [N].
+    pub disturbance: Input,
+    xc: Vec<f64>,
+    held: f64,
+    pipeline: VecDeque<f64>,
+    j: u64,
+    last_x: Option<f64>,
+    late: u64,
+}
+
+impl Feedback {
+    /// Feedback with the given parts; the sampled state starts at rest.
+    pub fn new(
+        controller: Box<dyn Controller>,
+        reference: Reference,
+        actuator: Actuator,
+        sampler: Option<Sampler>,
+    ) -> Self {
+        let n = controller.n_states();
+        Feedback {
+            controller,
+            reference,
+            actuator,
+            sampler,
+            disturbance: Input::Constant(0.0),
+            xc: vec![0.0; n],
+            held: 0.0,
+            pipeline: VecDeque::new(),
+            j: 0,
+            last_x: None,
+            late: 0,
+        }
+    }
+    /// Number of samples taken so far.
+    pub fn samples(&self) -> u64 {
+        self.j
+    }
+    /// Samples taken after their instant (the integration did not land on it); 0 in every
+    /// correct run — tested over 10^6 samples.
+    pub fn late_samples(&self) -> u64 {
+        self.late
+    }
+    fn signals(&self, t: f64, x: f64, v: f64) -> Signals {
+        let (r, r_dot, r_ddot) = self.reference.eval(t);
+        Signals { t, x, v, r, r_dot, r_ddot }
+    }
+    fn instant(&self, s: &Sampler, j: u64) -> f64 {
+        s.t_first + j as f64 * s.ts
+    }
+    /// One controller update at sample instant `t`.
+    fn sample(&mut self, t: f64, x: f64, v: f64) {
+        let Some(s) = self.sampler.clone() else { return };
+        let (xm, vm) = match s.counts_per_unit {
+            Some(c) => {
+                let xq = (x * c).round() / c;
+                let vq = self.last_x.map_or(0.0, |p| (xq - p) / s.ts);
+                self.last_x = Some(xq);
+                (xq, vq)
+            }
+            None => (x, v),
+        };
+        let sig = self.signals(t, xm, vm);
+        let raw = self.controller.output(&sig, &self.xc);
+        let applied = self.actuator.apply(raw);
+        let mut d = vec![0.0; self.xc.len()];
+        self.controller.derivatives(&sig, &self.xc, raw, applied, &mut d);
+        for (xc, dx) in self.xc.iter_mut().zip(&d) {
+            *xc += s.ts * dx;
+        }
+        if self.pipeline.is_empty() && self.j == 0 {
+            self.pipeline.extend(std::iter::repeat_n(0.0, s.delay));
+        }
+        self.pipeline.push_back(applied);
+        self.held = self.pipeline.pop_front().unwrap_or(applied);
+        self.j += 1;
+    }
+}
+
+/// What drives the plant.
+#[derive(Debug, Clone)]
+pub enum Actuation {
+    /// A prescribed input `u(t)`.
+    Open(Input),
+    /// Feedback control.
+    Feedback(Feedback),
+}
+
+impl Actuation {
+    /// Continuous controller states carried in the ODE state.
+    pub fn n_states(&self) -> usize {
+        match self {
+            Actuation::Feedback(f) if f.sampler.is_none() => f.controller.n_states(),
+            _ => 0,
+        }
+    }
+    /// Their names.
+    pub fn state_names(&self) -> Vec<String> {
+        match self {
+            Actuation::Feedback(f) if f.sampler.is_none() => f.controller.state_names(),
+            _ => Vec::new(),
+        }
+    }
+    /// Applied force `u` at `t` for measured position `x`, velocity `v`, controller states `xc`.
+    pub fn u(&self, t: f64, x: f64, v: f64, xc: &[f64]) -> f64 {
+        match self {
+            Actuation::Open(i) => i.value(t),
+            Actuation::Feedback(f) => {
+                let u = match &f.sampler {
+                    Some(_) => f.held,
+                    None => f.actuator.apply(f.controller.output(&f.signals(t, x, v), xc)),
+                };
+                u + f.disturbance.value(t)
+            }
+        }
+    }
+    /// Reference position (0 in open loop).
+    pub fn reference(&self, t: f64) -> f64 {
+        match self {
+            Actuation::Open(_) => 0.0,
+            Actuation::Feedback(f) => f.reference.eval(t).0,
+        }
+    }
+    /// Continuous controller state rates.
+    pub fn derivatives(&self, t: f64, x: f64, v: f64, xc: &[f64], dxc: &mut [f64]) {
+        if let Actuation::Feedback(f) = self {
+            if f.sampler.is_none() {
+                let sig = f.signals(t, x, v);
+                let raw = f.controller.output(&sig, xc);
+                f.controller.derivatives(&sig, xc, raw, f.actuator.apply(raw), dxc);
+            }
+        }
+    }
+    /// Breakpoints of inputs and references.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        let mut b = match self {
+            Actuation::Open(i) => i.breakpoints(),
+            Actuation::Feedback(f) => {
+                let mut b = f.reference.breakpoints();
+                b.extend(f.disturbance.breakpoints());
+                b
+            }
+        };
+        b.sort_by(f64::total_cmp);
+        b.dedup();
+        b
+    }
+    /// Step bound from periodic inputs.
+    pub fn max_step(&self) -> f64 {
+        match self {
+            Actuation::Open(i) => i.max_step(),
+            Actuation::Feedback(f) => f.disturbance.max_step(),
+        }
+    }
+    /// The next sample instant strictly after `t`.
+    pub fn next_sample(&self, t: f64) -> Option<f64> {
+        match self {
+            Actuation::Feedback(Feedback { sampler: Some(s), j, .. }) => {
+                let f = self.as_feedback()?;
+                let tj = f.instant(s, *j);
+                (tj > t).then_some(tj)
+            }
+            _ => None,
+        }
+    }
+    fn as_feedback(&self) -> Option<&Feedback> {
+        match self {
+            Actuation::Feedback(f) => Some(f),
+            _ => None,
+        }
+    }
+    /// At start (`t = t_first`, the first sample) and at every stop instant: take a sample if
+    /// `t` is the next sample instant. Returns whether one was taken.
+    pub fn on_instant(&mut self, t: f64, x: f64, v: f64) -> bool {
+        if let Actuation::Feedback(f) = self {
+            if let Some(s) = &f.sampler {
+                let tj = f.instant(s, f.j);
+                if t >= tj {
+                    if t != tj {
+                        f.late += 1;
+                    }
+                    f.sample(t, x, v);
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}

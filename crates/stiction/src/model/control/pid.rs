@@ -1,0 +1,116 @@
+//! P, PD, PI and PID control with a filtered derivative and anti-windup:
+//!
+//! `u = Kp e + Ki ∫e dt + Kd ė_f`, `e = r − x`, with the derivative of the error either
+//! ideal (`Tf = 0`: `ė = ṙ − v` from the measured velocity) or filtered,
+//! `ė_f = (e − x_f)/Tf`, `ẋ_f = (e − x_f)/Tf` (first-order filter `s/(Tf s + 1)`).
+//!
+//! Anti-windup (Åström & Hägglund, *Advanced PID Control*, 2006, §3.5): by clamping
+//! (conditional integration: the integrator stops while the actuator saturates and the error
+//! would drive it further) or by back-calculation, `İ = e + (u_applied − u)/(Ki Tt)`.
+//! The LuGre paper's PID (`u = −Kv ẋ − Kp e − Ki ∫e`, `e = x − xd`) is `Kd = Kv` with a
+//! constant reference.
+
+use super::{Controller, Signals};
+
+/// Anti-windup scheme.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AntiWindup {
+    /// No protection.
+    None,
+    /// Conditional integration.
+    Clamping,
+    /// Back-calculation with tracking time constant `tt` [s].
+    BackCalculation { tt: f64 },
+}
+
+/// PID family. `ki = 0` gives P/PD (no integrator state), `kd = 0` P/PI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pid {
+    /// Proportional gain `Kp` [N/m].
+    pub kp: f64,
+    /// Integral gain `Ki` [N/(m·s)].
+    pub ki: f64,
+    /// Derivative gain `Kd` [N·s/m].
+    pub kd: f64,
+    /// Derivative filter time constant `Tf` [s] (0: ideal derivative from measured velocity).
+    pub tf: f64,
+    /// Anti-windup scheme.
+    pub anti_windup: AntiWindup,
+}
+
+impl Pid {
+    /// P control.
+    pub fn p(kp: f64) -> Self {
+        Pid { kp, ki: 0.0, kd: 0.0, tf: 0.0, anti_windup: AntiWindup::None }
+    }
+    /// PD control with ideal derivative.
+    pub fn pd(kp: f64, kd: f64) -> Self {
+        Pid { kd, ..Pid::p(kp) }
+    }
+    /// PID control with ideal derivative.
+    pub fn pid(kp: f64, ki: f64, kd: f64) -> Self {
+        Pid { ki, ..Pid::pd(kp, kd) }
+    }
+    fn has_integrator(&self) -> bool {
+        self.ki != 0.0
+    }
+    fn has_filter(&self) -> bool {
+        self.kd != 0.0 && self.tf > 0.0
+    }
+}
+
+impl Controller for Pid {
+    fn name(&self) -> &'static str {
+        "pid"
+    }
+    fn n_states(&self) -> usize {
+        usize::from(self.has_integrator()) + usize::from(self.has_filter())
+    }
+    fn state_names(&self) -> Vec<String> {
+        let mut n = Vec::new();
+        if self.has_integrator() {
+            n.push("integral_e".into());
+        }
+        if self.has_filter() {
+            n.push("deriv_filter".into());
+        }
+        n
+    }
+    fn output(&self, s: &Signals, xc: &[f64]) -> f64 {
+        let e = s.e();
+        let mut u = self.kp * e;
+        let mut k = 0;
+        if self.has_integrator() {
+            u += self.ki * xc[0];
+            k = 1;
+        }
+        if self.kd != 0.0 {
+            u += self.kd * if self.has_filter() { (e - xc[k]) / self.tf } else { s.e_dot() };
+        }
+        u
+    }
+    fn derivatives(&self, s: &Signals, xc: &[f64], u: f64, u_applied: f64, dxc: &mut [f64]) {
+        let e = s.e();
+        let mut k = 0;
+        if self.has_integrator() {
+            dxc[0] = match self.anti_windup {
+                AntiWindup::None => e,
+                AntiWindup::Clamping => {
+                    if u != u_applied && e * u > 0.0 {
+                        0.0
+                    } else {
+                        e
+                    }
+                }
+                AntiWindup::BackCalculation { tt } => e + (u_applied - u) / (self.ki * tt),
+            };
+            k = 1;
+        }
+        if self.has_filter() {
+            dxc[k] = (e - xc[k]) / self.tf;
+        }
+    }
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
