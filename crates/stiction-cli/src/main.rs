@@ -52,6 +52,28 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Evaluate a chart file (a parameter grid over the sampled-data drive) in parallel.
+    Sweep {
+        /// The chart file (TOML).
+        file: PathBuf,
+        /// Output folder [default: out/<chart name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Evaluate only slice k of n (1-based, e.g. 3/8) for job arrays; join with `merge`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// No progress bar, no summary lines.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join the shard files of a chart into exactly the unsharded result, and plot it.
+    Merge {
+        /// The chart file (TOML).
+        file: PathBuf,
+        /// Folder holding the shards [default: out/<chart name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Check an experiment file without running it.
     Validate {
         /// The experiment file (TOML).
@@ -92,6 +114,52 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 }
                 Err(e) => bad_input(format!("{}: {e}", path.display())),
+            }
+        }
+        Command::Sweep { file, out, shard, quiet } => {
+            let chart = match stiction::scenario::load_chart(&file) {
+                Ok(c) => c,
+                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+            };
+            let shard = match shard.map(|s| stiction::analysis::sweep::Shard::parse(&s)).transpose() {
+                Ok(s) => s,
+                Err(e) => return bad_input(e),
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
+            match stiction::report::chart::sweep(
+                &chart,
+                &out,
+                shard,
+                !quiet && std::io::stderr().is_terminal(),
+            ) {
+                Ok(files) => {
+                    if !quiet {
+                        for f in files {
+                            println!("wrote {}", f.display());
+                        }
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Merge { file, out } => {
+            let chart = match stiction::scenario::load_chart(&file) {
+                Ok(c) => c,
+                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
+            match stiction::report::chart::merge(&chart, &out) {
+                Ok(files) => {
+                    for f in files {
+                        println!("wrote {}", f.display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
             }
         }
         Command::Validate { file } => match stiction::scenario::load(&file) {

@@ -171,3 +171,50 @@ fn refuses_bad_parameters() {
     assert!(drive(1.0, 1.0, 0.0, 1.0, 0.0, f64::NAN, 0).validate().is_err());
     assert!(drive(1.0, 1.0, 0.0, 1.0, 0.0, 0.1, 2).validate().is_err());
 }
+
+mod friction {
+    use stiction::analysis::sampled_friction::*;
+    use stiction::analysis::sampled_map::SampledDrive;
+    use stiction::analysis::sampled_stability::{effective_damping, spectral_radius};
+
+    /// Linearly unstable (c − kp ts/2 < 0) sampled P loop with dry friction.
+    fn unstable() -> SampledDrive {
+        SampledDrive { m: 1.0, c: 0.1, f: 0.05, kp: 10.0, kd: 0.0, ts: 0.05, delay: 0 }
+    }
+
+    #[test]
+    fn dry_friction_stabilises_small_amplitudes_of_an_unstable_loop() {
+        let d = unstable();
+        assert!(spectral_radius(&d) > 1.0 && effective_damping(&d) < 0.0);
+        match classify(&d, 0.05, 20000, 100.0) {
+            Outcome::Settled { x, .. } => assert!(x.abs() <= d.f / d.kp, "rest {x} outside the dead zone"),
+            o => panic!("{o:?}"),
+        }
+        assert!(matches!(classify(&d, 1.0, 20000, 100.0), Outcome::Diverged { .. }));
+        // without friction the same start diverges
+        let free = SampledDrive { f: 0.0, ..d };
+        assert!(matches!(classify(&free, 0.05, 20000, 100.0), Outcome::Diverged { .. }));
+    }
+
+    #[test]
+    fn critical_amplitude_separates_settling_from_divergence() {
+        let d = unstable();
+        let xc = critical_amplitude(&d, 0.006, 2.0, 20000, 100.0, 50).expect("bracket");
+        assert!(xc > 0.05 && xc < 1.0, "{xc}");
+        assert!(matches!(classify(&d, xc * 0.99, 20000, 100.0), Outcome::Settled { .. }));
+        assert!(!matches!(classify(&d, xc * 1.01, 20000, 100.0), Outcome::Settled { .. }));
+        // a stable loop has no critical amplitude in the bracket: everything settles
+        let stable = SampledDrive { kp: 1.0, ..d };
+        assert!(critical_amplitude(&stable, 0.006, 2.0, 20000, 100.0, 30).is_none());
+    }
+
+    #[test]
+    fn the_decay_into_the_dead_zone_has_a_concave_envelope() {
+        let e = envelope(&unstable(), 0.1, 2000);
+        assert!(e.peaks.len() > 5, "{:?}", e.peaks);
+        assert!(e.concave, "{:?}", e.peaks);
+        // a stable linear loop with friction decays convexly (exponential-like), not concave
+        let conv = envelope(&SampledDrive { kp: 1.0, c: 0.5, f: 0.001, ..unstable() }, 0.1, 4000);
+        assert!(!conv.concave, "{:?}", &conv.peaks[..conv.peaks.len().min(10)]);
+    }
+}

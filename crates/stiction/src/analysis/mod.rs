@@ -3,5 +3,7 @@
 
 pub mod crossings;
 pub mod period;
+pub mod sampled_friction;
 pub mod sampled_map;
 pub mod sampled_stability;
+pub mod sweep;

@@ -1,6 +1,7 @@
 //! Running experiment files to files: CSV/Parquet data streamed to disk, a JSON summary,
 //! PNG/SVG plots. The numerics live below; this layer only writes what they return.
 
+pub mod chart;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
 pub mod plot;
@@ -56,7 +57,7 @@ pub enum ReportError {
     Unsupported(String),
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
+pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
     move |source| ReportError::Io { path: path.display().to_string(), source }
 }
 

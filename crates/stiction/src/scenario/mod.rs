@@ -6,6 +6,7 @@
 //! vectors all come from one table.
 
 pub mod build;
+pub mod chart;
 pub mod error;
 pub mod merge;
 mod run;
@@ -101,19 +102,22 @@ pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
     Ok(runs)
 }
 
-/// Read and parse an experiment file. Non-UTF-8 (binary) content is refused with a message.
-pub fn load(path: &std::path::Path) -> Result<Vec<Scenario>, SpecError> {
+/// Read a text file; non-UTF-8 (binary) content is refused with a message.
+pub fn read_text(path: &std::path::Path) -> Result<String, SpecError> {
     let bytes =
         std::fs::read(path).map_err(|e| SpecError::at("", format!("cannot read {}: {e}", path.display())))?;
-    let src = String::from_utf8(bytes).map_err(|e| {
-        SpecError::at(
-            "",
-            format!(
-                "{} is not UTF-8 text (byte {}): not an experiment file",
-                path.display(),
-                e.utf8_error().valid_up_to()
-            ),
-        )
-    })?;
-    parse(&src)
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        SpecError::at("", format!("{} is not UTF-8 text (byte {at}): not an experiment file", path.display()))
+    })
+}
+
+/// Read and parse an experiment file.
+pub fn load(path: &std::path::Path) -> Result<Vec<Scenario>, SpecError> {
+    parse(&read_text(path)?)
+}
+
+/// Read and parse a chart file.
+pub fn load_chart(path: &std::path::Path) -> Result<chart::Chart, SpecError> {
+    chart::Chart::parse(&read_text(path)?)
 }

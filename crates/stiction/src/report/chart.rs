@@ -1,0 +1,311 @@
+//! Running chart files: the parallel sweep to CSV (whole or one shard), the merge of shards
+//! into exactly the unsharded file, a JSON summary, and heat maps with the closed-form
+//! stability boundaries drawn over them.
+
+use super::{io, ReportError};
+use crate::analysis::sampled_stability::{p_flip, p_neimark_sacker};
+use crate::analysis::sweep::{self, Shard};
+use crate::scenario::chart::Chart;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// File stem of a shard.
+fn shard_stem(name: &str, s: Shard) -> String {
+    format!("{name}.shard-{}-of-{}", s.k + 1, s.n)
+}
+
+fn format_row(i: usize, vals: &[f64]) -> String {
+    std::iter::once(i.to_string()).chain(vals.iter().map(|v| format!("{v:e}"))).collect::<Vec<_>>().join(",")
+}
+
+/// Evaluate the chart (or one shard) and write `<name>.csv` (or the shard file), the JSON
+/// summary and, when unsharded, the plots. Returns the files written.
+pub fn sweep(
+    chart: &Chart,
+    out: &Path,
+    shard: Option<Shard>,
+    progress: bool,
+) -> Result<Vec<PathBuf>, ReportError> {
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    let total = (chart.x.values.len() * chart.y.values.len()) as u64;
+    let bar = progress.then(|| {
+        let b = indicatif::ProgressBar::new(total);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_message(chart.spec.chart.name.clone());
+        b
+    });
+    let started = std::time::Instant::now();
+    let rows = sweep::run(
+        &chart.x,
+        &chart.y,
+        shard,
+        |x, y| chart.evaluate(x, y),
+        || {
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+        },
+    );
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let name = &chart.spec.chart.name;
+    let stem = shard.map_or(name.clone(), |s| shard_stem(name, s));
+    let mut text = chart.columns().join(",") + "\n";
+    for (i, vals) in &rows {
+        text += &format_row(*i, vals);
+        text.push('\n');
+    }
+    let csv = out.join(format!("{stem}.csv"));
+    std::fs::write(&csv, &text).map_err(io(&csv))?;
+    let mut files = vec![csv];
+    let json = out.join(format!("{stem}.json"));
+    let summary = serde_json::json!({
+        "stiction_version": env!("CARGO_PKG_VERSION"),
+        "chart": name,
+        "kind": chart.spec.chart.kind,
+        "description": chart.spec.chart.description,
+        "source": chart.spec.chart.source,
+        "points": rows.len(),
+        "grid_points": total,
+        "shard": shard.map(|s| format!("{}/{}", s.k + 1, s.n)),
+        "threads": rayon::current_num_threads(),
+        "wall_s": wall,
+        "x": { "param": chart.x.name, "from": chart.x.values.first(), "to": chart.x.values.last(), "n": chart.x.values.len() },
+        "y": { "param": chart.y.name, "from": chart.y.values.first(), "to": chart.y.values.last(), "n": chart.y.values.len() },
+        "classes": chart.friction.then(|| {
+            let col = chart.columns().iter().position(|c| c == "class").unwrap() - 1;
+            let count = |k: f64| rows.iter().filter(|(_, v)| v[col] == k).count();
+            serde_json::json!({ "settled": count(0.0), "bounded": count(1.0), "diverged": count(2.0) })
+        }),
+    });
+    std::fs::write(&json, serde_json::to_string_pretty(&summary).unwrap_or_default()).map_err(io(&json))?;
+    files.push(json);
+    if shard.is_none() {
+        files.extend(plots(chart, &text, out)?);
+    }
+    Ok(files)
+}
+
+/// Join the shard files of `chart` in `out` into `<name>.csv` — byte for byte the file an
+/// unsharded run writes — and draw the plots.
+pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let name = &chart.spec.chart.name;
+    let prefix = format!("{name}.shard-");
+    let mut shards: Vec<(usize, usize, PathBuf)> = Vec::new();
+    for e in std::fs::read_dir(out).map_err(io(out))? {
+        let p = e.map_err(io(out))?.path();
+        let f = p.file_name().and_then(|f| f.to_str()).unwrap_or("").to_string();
+        if let Some(rest) = f.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".csv")) {
+            if let Some((k, n)) = rest.split_once("-of-") {
+                if let (Ok(k), Ok(n)) = (k.parse(), n.parse()) {
+                    shards.push((k, n, p));
+                }
+            }
+        }
+    }
+    let n = shards.first().map(|s| s.1).ok_or_else(|| {
+        ReportError::Unsupported(format!("no shard files {prefix}*.csv in {}", out.display()))
+    })?;
+    if shards.iter().any(|s| s.1 != n) || shards.len() != n {
+        return Err(ReportError::Unsupported(format!(
+            "found {} shard files with mixed or missing counts (need {n} of {n})",
+            shards.len()
+        )));
+    }
+    let header = chart.columns().join(",");
+    let total = chart.x.values.len() * chart.y.values.len();
+    let mut rows: Vec<Option<String>> = vec![None; total];
+    for (_, _, p) in &shards {
+        let text = std::fs::read_to_string(p).map_err(io(p))?;
+        let mut lines = text.lines();
+        if lines.next() != Some(header.as_str()) {
+            return Err(ReportError::Unsupported(format!(
+                "{}: header does not match the chart",
+                p.display()
+            )));
+        }
+        for l in lines {
+            let i: usize = l
+                .split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .filter(|&i| i < total)
+                .ok_or_else(|| ReportError::Unsupported(format!("{}: bad row `{l}`", p.display())))?;
+            if rows[i].replace(l.to_string()).is_some() {
+                return Err(ReportError::Unsupported(format!("point {i} appears twice")));
+            }
+        }
+    }
+    let mut text = header + "\n";
+    for (i, r) in rows.iter().enumerate() {
+        text += r
+            .as_deref()
+            .ok_or_else(|| ReportError::Unsupported(format!("point {i} missing from the shards")))?;
+        text.push('\n');
+    }
+    let csv = out.join(format!("{name}.csv"));
+    std::fs::write(&csv, &text).map_err(io(&csv))?;
+    let mut files = vec![csv];
+    files.extend(plots(chart, &text, out)?);
+    Ok(files)
+}
+
+fn plots(chart: &Chart, csv: &str, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let mut files = Vec::new();
+    for ext in &chart.spec.output.plots {
+        let p = out.join(format!("{}-chart.{ext}", chart.spec.chart.name));
+        heat_map(chart, csv, &p)
+            .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
+        files.push(p);
+    }
+    Ok(files)
+}
+
+/// Closed-form boundaries in axis coordinates, where the axes allow it (P control, no delay,
+/// axes (ts, kp) or (theta, P), c > 0).
+fn boundaries(chart: &Chart) -> Vec<(&'static str, Vec<(f64, f64)>)> {
+    let d = &chart.spec.drive;
+    let (xn, yn) = (chart.x.name.as_str(), chart.y.name.as_str());
+    let ok = d.delay == 0 && d.kd == 0.0 && d.c > 0.0 && matches!((xn, yn), ("ts", "kp") | ("theta", "P"));
+    if !ok {
+        return Vec::new();
+    }
+    let (m, c) = (d.m, d.c);
+    let to_theta = |x: f64| if xn == "ts" { c * x / m } else { x };
+    let from_p = |p: f64| if yn == "kp" { p * c * c / m } else { p };
+    let xs: Vec<f64> = (0..400)
+        .map(|k| {
+            let (a, b) = (chart.x.values[0], *chart.x.values.last().unwrap());
+            a + (b - a) * k as f64 / 399.0
+        })
+        .filter(|&x| to_theta(x) > 0.0)
+        .collect();
+    vec![
+        ("Neimark-Sacker", xs.iter().map(|&x| (x, from_p(p_neimark_sacker(to_theta(x))))).collect()),
+        ("flip", xs.iter().map(|&x| (x, from_p(p_flip(to_theta(x))))).collect()),
+    ]
+}
+
+/// Cell colour: the friction class, or the spectral radius (green shades < 1, red > 1).
+fn cell_color(friction: bool, v: f64) -> RGBColor {
+    if friction {
+        match v as i64 {
+            0 => RGBColor(60, 110, 200),
+            1 => RGBColor(240, 160, 40),
+            _ => RGBColor(210, 50, 50),
+        }
+    } else if v < 1.0 {
+        let s = (v.clamp(0.0, 1.0) * 180.0) as u8;
+        RGBColor(20, 120 + s / 3, 20 + s / 2)
+    } else {
+        let s = ((v - 1.0).min(1.0) * 150.0) as u8;
+        RGBColor(255, 180 - s, 160 - s)
+    }
+}
+
+fn axis_label(name: &str, log: bool) -> String {
+    let unit = match name {
+        "ts" => " [s]",
+        "kp" => " [N/m]",
+        "kd" | "c" => " [N*s/m]",
+        "f" => " [N]",
+        "m" => " [kg]",
+        _ => " [-]",
+    };
+    if log {
+        format!("log10 {name}{unit}")
+    } else {
+        format!("{name}{unit}")
+    }
+}
+
+/// Axis extent (in plotted coordinates) and half cell width.
+fn extent(values: &[f64], log: bool) -> (f64, f64, f64) {
+    let t = |v: f64| if log { v.log10() } else { v };
+    let (lo, hi) = (t(values[0]), t(*values.last().unwrap()));
+    let h = if values.len() > 1 { (hi - lo).abs() / (values.len() - 1) as f64 / 2.0 } else { 0.5 };
+    (lo.min(hi) - h, lo.max(hi) + h, h)
+}
+
+fn render<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+    rows: &[Vec<f64>],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let cols = chart.columns();
+    let iv = cols.iter().position(|c| c == if chart.friction { "class" } else { "spectral_radius" }).unwrap();
+    let (lx, ly) = (chart.spec.grid.x.log, chart.spec.grid.y.log);
+    let tx = |v: f64| if lx { v.log10() } else { v };
+    let ty = |v: f64| if ly { v.log10() } else { v };
+    let (x0, x1, hx) = extent(&chart.x.values, lx);
+    let (y0, y1, hy) = extent(&chart.y.values, ly);
+    root.fill(&WHITE).map_err(e)?;
+    let title = if chart.friction {
+        format!("{}: settled (blue) / bounded (orange) / diverged (red)", chart.spec.chart.name)
+    } else {
+        format!("{}: spectral radius (green: < 1, stable)", chart.spec.chart.name)
+    };
+    let mut ch = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    ch.configure_mesh()
+        .x_desc(axis_label(&chart.x.name, lx))
+        .y_desc(axis_label(&chart.y.name, ly))
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .disable_mesh()
+        .draw()
+        .map_err(e)?;
+    ch.draw_series(rows.iter().map(|r| {
+        let (x, y) = (tx(r[1]), ty(r[2]));
+        Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], cell_color(chart.friction, r[iv]).filled())
+    }))
+    .map_err(e)?;
+    let bounds = boundaries(chart);
+    for (k, (name, pts)) in bounds.iter().enumerate() {
+        let style = if k == 0 { BLACK.stroke_width(2) } else { RGBColor(120, 0, 160).stroke_width(2) };
+        let pts: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| p.1.is_finite() && p.1 > 0.0)
+            .map(|&(x, y)| (tx(x), ty(y)))
+            .filter(|p| p.1 >= y0 && p.1 <= y1)
+            .collect();
+        ch.draw_series(LineSeries::new(pts, style))
+            .map_err(e)?
+            .label(*name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+    }
+    if !bounds.is_empty() {
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(e)?;
+    }
+    root.present().map_err(e)
+}
+
+fn heat_map(chart: &Chart, csv: &str, path: &Path) -> Result<(), String> {
+    super::plot::register_font();
+    let rows: Vec<Vec<f64>> =
+        csv.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect();
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => render(BitMapBackend::new(path, (900, 760)).into_drawing_area(), chart, &rows),
+        Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), chart, &rows),
+        other => Err(format!("unknown plot format {other:?}")),
+    }
+}

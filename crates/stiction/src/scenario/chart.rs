@@ -1,0 +1,345 @@
+//! Chart files: a two-parameter grid over the sampled-data drive, evaluated per point
+//! (frictionless stability, or the dry-friction outcome from `x(0) = x0`).
+//!
+//! ```toml
+//! [chart]
+//! name = "ts_kp_friction"
+//! kind = "friction"            # "linear" | "friction"
+//! [drive]                      # values of the parameters not on the grid
+//! m = 1.0                      # [kg]
+//! c = 0.1                      # [N*s/m]
+//! f = 0.05                     # dry friction [N]
+//! kp = 10.0                    # [N/m]
+//! ts = 0.05                    # [s]
+//! [grid]                       # params: ts kp kd c f m theta P (theta = c ts/m, P = kp m/c^2)
+//! x = { param = "ts", from = 0.001, to = 0.1, n = 100 }
+//! y = { param = "kp", from = 0.1, to = 50, n = 100, log = true }
+//! [classify]
+//! x0 = 0.1
+//! ```
+
+use super::error::{did_you_mean, SpecError};
+use crate::analysis::sampled_friction::{classify, critical_amplitude, Outcome};
+use crate::analysis::sampled_map::SampledDrive;
+use crate::analysis::sampled_stability::{dominant_damping_ratio, effective_damping, spectral_radius};
+use crate::analysis::sweep::Axis;
+use serde::Deserialize;
+
+/// A chart file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChartSpec {
+    /// Name and kind.
+    pub chart: ChartHead,
+    /// Fixed drive parameters.
+    pub drive: DriveSpec,
+    /// The two axes.
+    pub grid: GridSpec,
+    /// Settings of the friction classification.
+    #[serde(default)]
+    pub classify: ClassifySpec,
+    /// Plot formats.
+    #[serde(default)]
+    pub output: ChartOutput,
+}
+
+/// `[chart]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChartHead {
+    /// Name (file stem).
+    pub name: String,
+    /// `linear` or `friction`.
+    pub kind: String,
+    /// What it shows.
+    #[serde(default)]
+    pub description: String,
+    /// Where it comes from.
+    #[serde(default)]
+    pub source: String,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[drive]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveSpec {
+    /// Mass [kg].
+    #[serde(default = "one")]
+    pub m: f64,
+    /// Viscous damping [N·s/m].
+    #[serde(default)]
+    pub c: f64,
+    /// Dry friction [N].
+    #[serde(default)]
+    pub f: f64,
+    /// Proportional gain [N/m].
+    #[serde(default = "one")]
+    pub kp: f64,
+    /// Derivative gain [N·s/m].
+    #[serde(default)]
+    pub kd: f64,
+    /// Sample period [s].
+    #[serde(default = "ts_default")]
+    pub ts: f64,
+    /// Delay [samples] (0 or 1).
+    #[serde(default)]
+    pub delay: u8,
+}
+
+fn ts_default() -> f64 {
+    0.01
+}
+
+/// `[grid]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Horizontal axis.
+    pub x: AxisSpec,
+    /// Vertical axis.
+    pub y: AxisSpec,
+}
+
+/// One axis.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisSpec {
+    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `m`, `theta`, `P`.
+    pub param: String,
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of values.
+    pub n: usize,
+    /// Geometric spacing.
+    #[serde(default)]
+    pub log: bool,
+}
+
+/// `[classify]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClassifySpec {
+    /// Initial amplitude `x0` [m] (start at rest).
+    #[serde(default = "x0_default")]
+    pub x0: f64,
+    /// Sample budget per point.
+    #[serde(default = "samples_default")]
+    pub samples: usize,
+    /// Divergence when `|x| > blowup·x0`.
+    #[serde(default = "blowup_default")]
+    pub blowup: f64,
+    /// Also bisect the critical initial amplitude per point, up to `critical_hi` [m].
+    #[serde(default)]
+    pub critical: bool,
+    /// Upper end of the bisection bracket [m].
+    #[serde(default = "hi_default")]
+    pub critical_hi: f64,
+}
+
+fn x0_default() -> f64 {
+    0.1
+}
+fn samples_default() -> usize {
+    5000
+}
+fn blowup_default() -> f64 {
+    100.0
+}
+fn hi_default() -> f64 {
+    10.0
+}
+
+impl Default for ClassifySpec {
+    fn default() -> Self {
+        ClassifySpec {
+            x0: x0_default(),
+            samples: samples_default(),
+            blowup: blowup_default(),
+            critical: false,
+            critical_hi: hi_default(),
+        }
+    }
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChartOutput {
+    /// `png`, `svg`.
+    #[serde(default)]
+    pub plots: Vec<String>,
+}
+
+const PARAMS: [&str; 8] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P"];
+
+/// A validated chart, ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    /// The spec.
+    pub spec: ChartSpec,
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
+    /// Friction classification (else linear stability only).
+    pub friction: bool,
+}
+
+fn axis(path: &str, a: &AxisSpec) -> Result<Axis, SpecError> {
+    if !PARAMS.contains(&a.param.as_str()) {
+        return Err(SpecError::at(
+            format!("{path}.param"),
+            format!(
+                "unknown parameter `{}`; allowed: {}{}",
+                a.param,
+                PARAMS.join(", "),
+                did_you_mean(&a.param, PARAMS)
+            ),
+        ));
+    }
+    let ok = a.from.is_finite() && a.to.is_finite() && (!a.log || (a.from > 0.0 && a.to > 0.0));
+    if !ok {
+        return Err(SpecError::at(
+            path,
+            format!("range {}..{} must be finite (and positive for log)", a.from, a.to),
+        ));
+    }
+    if a.n == 0 || a.n > 10_000 {
+        return Err(SpecError::at(
+            format!("{path}.n"),
+            format!("value {} is out of range: allowed [1, 10000]", a.n),
+        ));
+    }
+    Ok(Axis::new(&a.param, a.from, a.to, a.n, a.log))
+}
+
+impl Chart {
+    /// Parse and validate a chart file.
+    pub fn parse(src: &str) -> Result<Chart, SpecError> {
+        let spec: ChartSpec = toml::from_str(src).map_err(|e| {
+            let line = e.span().map(|s| src[..s.start.min(src.len())].matches('\n').count() + 1);
+            let msg = super::error::with_suggestion(e.message());
+            SpecError::at(
+                "",
+                match line {
+                    Some(l) => format!("error at line {l}: {msg}"),
+                    None => msg,
+                },
+            )
+        })?;
+        let friction = match spec.chart.kind.as_str() {
+            "linear" => false,
+            "friction" => true,
+            k => {
+                return Err(SpecError::at(
+                    "chart.kind",
+                    format!("unknown kind `{k}`; allowed: linear, friction"),
+                )
+                .locate(Some(src)))
+            }
+        };
+        let x = axis("grid.x", &spec.grid.x).map_err(|e| e.locate(Some(src)))?;
+        let y = axis("grid.y", &spec.grid.y).map_err(|e| e.locate(Some(src)))?;
+        let chart = Chart { spec, x, y, friction };
+        // every grid corner must give a valid drive
+        for (px, py) in [(0, 0), (chart.x.values.len() - 1, chart.y.values.len() - 1)] {
+            chart
+                .drive(chart.x.values[px], chart.y.values[py])
+                .validate()
+                .map_err(|e| SpecError::at("drive", e.to_string()).locate(Some(src)))?;
+        }
+        let c = &chart.spec.classify;
+        if !(c.x0.is_finite() && c.x0 > 0.0 && c.blowup > 1.0 && c.samples > 0 && c.critical_hi > c.x0) {
+            return Err(SpecError::at("classify", "need x0 > 0, blowup > 1, samples > 0, critical_hi > x0")
+                .locate(Some(src)));
+        }
+        Ok(chart)
+    }
+
+    /// The drive at grid values `(x, y)`.
+    pub fn drive(&self, x: f64, y: f64) -> SampledDrive {
+        let s = &self.spec.drive;
+        let mut d = SampledDrive { m: s.m, c: s.c, f: s.f, kp: s.kp, kd: s.kd, ts: s.ts, delay: s.delay };
+        let mut dimless = Vec::new();
+        for (name, v) in [(&self.x.name, x), (&self.y.name, y)] {
+            match name.as_str() {
+                "ts" => d.ts = v,
+                "kp" => d.kp = v,
+                "kd" => d.kd = v,
+                "c" => d.c = v,
+                "f" => d.f = v,
+                "m" => d.m = v,
+                _ => dimless.push((name.clone(), v)),
+            }
+        }
+        for (name, v) in dimless {
+            if name == "theta" {
+                d.ts = v * d.m / d.c;
+            } else {
+                d.kp = v * d.c * d.c / d.m;
+            }
+        }
+        d
+    }
+
+    /// Whether `ts` and `kp` get columns of their own (they are not both axes already).
+    fn derived(&self) -> [bool; 2] {
+        let axes = [self.x.name.as_str(), self.y.name.as_str()];
+        [!axes.contains(&"ts"), !axes.contains(&"kp")]
+    }
+
+    /// Column names of one result row.
+    pub fn columns(&self) -> Vec<String> {
+        let [ts, kp] = self.derived();
+        let mut c = vec!["index".to_string(), self.x.name.clone(), self.y.name.clone()];
+        if ts {
+            c.push("ts".into());
+        }
+        if kp {
+            c.push("kp".into());
+        }
+        c.extend(["spectral_radius", "damping_ratio", "effective_damping"].map(String::from));
+        if self.friction {
+            c.extend(["class", "samples", "final", "critical_amplitude"].map(String::from));
+        }
+        c
+    }
+
+    /// Evaluate point `(x, y)` into the values of one row (after `index`).
+    pub fn evaluate(&self, x: f64, y: f64) -> Vec<f64> {
+        let d = self.drive(x, y);
+        let [ts, kp] = self.derived();
+        let mut row = vec![x, y];
+        if ts {
+            row.push(d.ts);
+        }
+        if kp {
+            row.push(d.kp);
+        }
+        row.extend([spectral_radius(&d), dominant_damping_ratio(&d), effective_damping(&d)]);
+        if self.friction {
+            let c = &self.spec.classify;
+            let o = classify(&d, c.x0, c.samples, c.blowup);
+            let (samples, last) = match o {
+                Outcome::Settled { samples, x } => (samples as f64, x),
+                Outcome::Diverged { samples } => (samples as f64, f64::NAN),
+                Outcome::Bounded { amplitude } => (c.samples as f64, amplitude),
+            };
+            let crit = if c.critical {
+                let lo = (d.f / d.kp.max(f64::MIN_POSITIVE)).min(c.x0) * 0.999;
+                critical_amplitude(&d, lo.max(1e-12), c.critical_hi, c.samples, c.blowup, 40)
+                    .unwrap_or(f64::NAN)
+            } else {
+                f64::NAN
+            };
+            row.extend([o.code() as f64, samples, last, crit]);
+        }
+        row
+    }
+}
