@@ -109,6 +109,7 @@ impl SampledDrive {
     }
 
     /// Exact motion over one sample interval from `(x, v)` under the held force `u`.
+    #[inline]
     pub fn interval(&self, mut x: f64, mut v: f64, u: f64) -> (f64, f64, Interval) {
         let mut rem = self.ts;
         let mut info = Interval { u, ..Interval::default() };
@@ -152,6 +153,7 @@ impl SampledDrive {
     }
 
     /// One sample period of the closed loop.
+    #[inline]
     pub fn step(&self, s: &mut MapState) -> Interval {
         let now = self.control(s.x, s.v);
         let u = if self.delay == 0 { now } else { std::mem::replace(&mut s.pending, now) };
@@ -163,6 +165,7 @@ impl SampledDrive {
 
     /// Whether the loop rests for good: stuck, and every force it will apply from here on is
     /// inside the friction bound (the position no longer changes, so neither do they).
+    #[inline]
     pub fn settled(&self, s: &MapState) -> bool {
         s.v == 0.0 && self.control(s.x, 0.0).abs() <= self.f && (self.delay == 0 || s.pending.abs() <= self.f)
     }
