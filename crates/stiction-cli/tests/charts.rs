@@ -91,3 +91,18 @@ fn bad_shards_and_chart_files_are_refused() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("grid.x.param") && err.contains("did you mean `ts`?"), "{err}");
 }
+
+#[cfg(feature = "parquet")]
+#[test]
+fn chart_results_can_be_written_as_parquet() {
+    let d = temp_dir("chart-parquet");
+    let f = d.join("c.toml");
+    let src = std::fs::read_to_string(chart("dimensionless_friction"))
+        .unwrap()
+        .replace("plots = [\"png\"]", "plots = []\nformats = [\"parquet\"]");
+    std::fs::write(&f, src).unwrap();
+    let o = stiction(&["sweep", f.to_str().unwrap(), "--out", d.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(d.join("dimensionless_friction.parquet")).unwrap();
+    assert!(bytes.starts_with(b"PAR1") && bytes.ends_with(b"PAR1"));
+}

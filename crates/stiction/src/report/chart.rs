@@ -157,6 +157,9 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
 
 fn plots(chart: &Chart, csv: &str, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
+    if chart.spec.output.formats.iter().any(|f| f == "parquet") {
+        files.push(parquet(chart, csv, out)?);
+    }
     for ext in &chart.spec.output.plots {
         let p = out.join(format!("{}-chart.{ext}", chart.spec.chart.name));
         heat_map(chart, csv, &p)
@@ -308,4 +311,26 @@ fn heat_map(chart: &Chart, csv: &str, path: &Path) -> Result<(), String> {
         Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), chart, &rows),
         other => Err(format!("unknown plot format {other:?}")),
     }
+}
+
+/// The merged/unsharded table as Parquet (feature `parquet`).
+#[cfg(feature = "parquet")]
+fn parquet(chart: &Chart, csv: &str, out: &Path) -> Result<PathBuf, ReportError> {
+    let names = chart.columns();
+    let mut cols = vec![Vec::new(); names.len()];
+    for l in csv.lines().skip(1) {
+        for (c, v) in cols.iter_mut().zip(l.split(',')) {
+            c.push(v.parse::<f64>().unwrap_or(f64::NAN));
+        }
+    }
+    let p = out.join(format!("{}.parquet", chart.spec.chart.name));
+    super::parquet_out::write_table(&p, &names, cols).map_err(io(&p))?;
+    Ok(p)
+}
+
+#[cfg(not(feature = "parquet"))]
+fn parquet(_: &Chart, _: &str, _: &Path) -> Result<PathBuf, ReportError> {
+    Err(ReportError::Unsupported(
+        "this build has no Parquet support: rebuild with `--features parquet`".into(),
+    ))
 }

@@ -101,3 +101,17 @@ impl Recorder for ParquetRecorder {
         Flow::Continue
     }
 }
+
+/// Write a whole table of `f64` columns to a Parquet file (chart results).
+pub fn write_table(path: &Path, names: &[String], columns: Vec<Vec<f64>>) -> std::io::Result<()> {
+    let schema = Arc::new(Schema::new(
+        names.iter().map(|n| Field::new(n.as_str(), DataType::Float64, true)).collect::<Vec<_>>(),
+    ));
+    let arrays: Vec<ArrayRef> =
+        columns.into_iter().map(|c| Arc::new(Float64Array::from(c)) as ArrayRef).collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(io_err)?;
+    let mut w = ArrowWriter::try_new(File::create(path)?, schema, None).map_err(io_err)?;
+    w.write(&batch).map_err(io_err)?;
+    w.close().map_err(io_err)?;
+    Ok(())
+}

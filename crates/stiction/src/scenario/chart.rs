@@ -19,7 +19,7 @@
 //! ```
 
 use super::error::{did_you_mean, SpecError};
-use crate::analysis::sampled_friction::{classify, critical_amplitude, Outcome};
+use crate::analysis::sampled_friction::{classify, critical_amplitude, envelope, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
 use crate::analysis::sampled_stability::{dominant_damping_ratio, effective_damping, spectral_radius};
 use crate::analysis::sweep::Axis;
@@ -171,9 +171,12 @@ impl Default for ClassifySpec {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ChartOutput {
-    /// `png`, `svg`.
+    /// Plot formats: `png`, `svg`.
     #[serde(default)]
     pub plots: Vec<String>,
+    /// Extra data formats besides CSV: `parquet`.
+    #[serde(default)]
+    pub formats: Vec<String>,
 }
 
 const PARAMS: [&str; 8] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P"];
@@ -254,6 +257,24 @@ impl Chart {
                 .validate()
                 .map_err(|e| SpecError::at("drive", e.to_string()).locate(Some(src)))?;
         }
+        for f in &chart.spec.output.formats {
+            if f != "parquet" && f != "csv" {
+                return Err(SpecError::at(
+                    "output.formats",
+                    format!("unknown format `{f}`; allowed: csv, parquet"),
+                )
+                .locate(Some(src)));
+            }
+        }
+        for f in &chart.spec.output.plots {
+            if f != "png" && f != "svg" {
+                return Err(SpecError::at(
+                    "output.plots",
+                    format!("unknown plot format `{f}`; allowed: png, svg"),
+                )
+                .locate(Some(src)));
+            }
+        }
         let c = &chart.spec.classify;
         if !(c.x0.is_finite() && c.x0 > 0.0 && c.blowup > 1.0 && c.samples > 0 && c.critical_hi > c.x0) {
             return Err(SpecError::at("classify", "need x0 > 0, blowup > 1, samples > 0, critical_hi > x0")
@@ -306,7 +327,9 @@ impl Chart {
         }
         c.extend(["spectral_radius", "damping_ratio", "effective_damping"].map(String::from));
         if self.friction {
-            c.extend(["class", "samples", "final", "critical_amplitude"].map(String::from));
+            c.extend(
+                ["class", "samples", "final", "critical_amplitude", "concave_envelope"].map(String::from),
+            );
         }
         c
     }
@@ -338,7 +361,19 @@ impl Chart {
             } else {
                 f64::NAN
             };
-            row.extend([o.code() as f64, samples, last, crit]);
+            // envelope of the settling decay: 1 concave, 0 not, NaN when it does not settle
+            let concave = match o {
+                Outcome::Settled { samples, .. } if samples > 0 => {
+                    let e = envelope(&d, c.x0, samples);
+                    if e.peaks.len() >= 3 {
+                        f64::from(u8::from(e.concave))
+                    } else {
+                        f64::NAN
+                    }
+                }
+                _ => f64::NAN,
+            };
+            row.extend([o.code() as f64, samples, last, crit, concave]);
         }
         row
     }
