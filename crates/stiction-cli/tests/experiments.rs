@@ -13,9 +13,15 @@ fn every_shipped_experiment_has_a_test() {
         "karnopp_ramp",
         "lugre_breakaway",
         "lugre_hysteresis",
+        "lugre_observer_compensation",
+        "lugre_pid_hunting",
         "lugre_presliding",
         "lugre_stick_slip",
+        "pd_coulomb",
+        "pi_velocity_viscous",
+        "pid_coulomb_stick_slip",
         "solver_dependence",
+        "tsmc_time_optimal",
     ];
     let dir = format!("{}/../../experiments", env!("CARGO_MANIFEST_DIR"));
     let mut shipped: Vec<String> = std::fs::read_dir(dir)
@@ -179,4 +185,71 @@ fn solver_dependence_shows_three_answers() {
     assert!((euler[0] - exact[0]).abs() > 0.1, "naive Euler: {euler:?}");
     assert!((tanh[0] - exact[0]).abs() > 0.1, "tanh creeps: {tanh:?}");
     assert_png(&d, "solver_dependence-timeseries-compare.png");
+}
+
+#[test]
+fn lugre_pid_hunting_cycles_and_fs_eq_fc_does_not() {
+    let d = run_experiment("lugre_pid_hunting");
+    let s = summary(&d, "lugre_pid_hunting");
+    let p = s["analysis"]["period"]["mean_s"].as_f64().unwrap();
+    assert!(p > 20.0 && p < 27.0, "hunting period {p}");
+    let x = csv(&d, "lugre_pid_hunting").col("x");
+    let late_err = x[x.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
+    assert!(late_err > 0.03, "the limit cycle persists: {late_err}");
+    let x2 = csv(&d, "lugre_pid_hunting-fs_eq_fc").col("x");
+    let late_err2 = x2[x2.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
+    assert!(late_err2 < 0.02, "Fs = Fc converges slowly without hunting: {late_err2}");
+}
+
+#[test]
+fn lugre_observer_compensation_drives_the_error_to_zero() {
+    let d = run_experiment("lugre_observer_compensation");
+    let x = csv(&d, "lugre_observer_compensation").col("x");
+    assert!(x[x.len() / 4..].iter().all(|v| (v - 1.0).abs() < 1e-6), "compensated: e -> 0");
+    let xn = csv(&d, "lugre_observer_compensation-no_compensation").col("x");
+    assert!(xn[xn.len() / 2..].iter().any(|v| (v - 1.0).abs() > 0.03), "uncompensated: hunting");
+}
+
+#[test]
+fn pid_coulomb_rest_errors_shrink_by_a_constant_ratio() {
+    let d = run_experiment("pid_coulomb_stick_slip");
+    let s = summary(&d, "pid_coulomb_stick_slip");
+    let sticks: Vec<f64> = s["events"]["list"].as_array().unwrap().iter().filter(|e| e["kind"] == "stick").map(|e| e["t"].as_f64().unwrap()).collect();
+    assert!(sticks.len() >= 6);
+    let c = csv(&d, "pid_coulomb_stick_slip");
+    let (t, x) = (c.col("t"), c.col("x"));
+    let rest: Vec<f64> = sticks.iter().map(|ts| 1.0 - x[t.iter().position(|v| v == ts).unwrap()]).collect();
+    let q: Vec<f64> = rest.windows(2).map(|r| r[1] / r[0]).collect();
+    assert!(q[..4].iter().all(|v| (v / q[0] - 1.0).abs() < 1e-6), "{q:?}");
+}
+
+#[test]
+fn pd_coulomb_rests_in_the_equilibrium_set_from_both_starts() {
+    let d = run_experiment("pd_coulomb");
+    for label in ["pd_coulomb", "pd_coulomb-from_far"] {
+        let f = summary(&d, label)["final_state"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect::<Vec<_>>();
+        assert!((1.0 - f[0]).abs() <= 0.15 + 1e-12 && f[1] == 0.0, "{label}: {f:?}");
+    }
+}
+
+#[test]
+fn tsmc_converges_near_the_closed_form_time_exactly_and_with_euler() {
+    let d = run_experiment("tsmc_time_optimal");
+    let t_conv = 2.0 * (1.1f64 * 0.1).sqrt();
+    for label in ["tsmc_time_optimal", "tsmc_time_optimal-euler", "tsmc_time_optimal-coulomb"] {
+        let c = csv(&d, label);
+        let (t, x) = (c.col("t"), c.col("x"));
+        let first = t[x.iter().position(|v| v.abs() < 1e-3).unwrap()];
+        let tol = if label.ends_with("coulomb") { 0.1 } else { 0.03 };
+        assert!((first - t_conv).abs() < tol, "{label}: reaches the origin at {first}, T = {t_conv}");
+        assert!(x.last().unwrap().abs() < 1e-4, "{label}");
+    }
+}
+
+#[test]
+fn pi_velocity_damping_follows_kp_plus_sigma() {
+    let d = run_experiment("pi_velocity_viscous");
+    let peak = |label: &str| csv(&d, label).col("v").iter().fold(0.0f64, |m, v| m.max(*v));
+    assert!(peak("pi_velocity_viscous-under_damped") > 1.02);
+    assert!(peak("pi_velocity_viscous-over_damped") < peak("pi_velocity_viscous"));
 }

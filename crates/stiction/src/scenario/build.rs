@@ -265,6 +265,9 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     let (system, x0, velocity_index): (Box<dyn OdeSystem + Send>, Vec<f64>, Option<usize>) =
         match plant(&spec.plant)? {
             None => {
+                if spec.controller.is_some() {
+                    return Err(SpecError::at("controller", "a kinematic plant cannot be controlled: its motion is prescribed"));
+                }
                 if spec.analysis.period_velocity.is_some() || spec.analysis.breakaway_velocity.is_some() {
                     return Err(SpecError::at(
                         "analysis",
@@ -278,11 +281,21 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
             }
             Some(p) => {
                 let vi = p.velocity_index();
-                let sys = FrictionSystem::new(p, f, treat, u);
+                let act = super::control_spec::actuation(
+                    spec.controller.as_ref(),
+                    spec.compensation.as_ref(),
+                    &spec.reference,
+                    spec.sampling.as_ref(),
+                    &spec.actuator,
+                    u,
+                    f.as_ref(),
+                    t0,
+                )?;
+                let sys = FrictionSystem::with_actuation(p, f, treat, act);
                 warnings.extend(sys.warnings().into_iter().map(|w| w.0));
                 let mut x0 = sys.initial_state(&[init.x, init.v]);
                 let np = sys.plant_dim();
-                x0[np..].copy_from_slice(&z);
+                x0[np..np + z.len()].copy_from_slice(&z);
                 (Box::new(sys), x0, Some(vi))
             }
         };

@@ -7,6 +7,7 @@
 
 pub mod build;
 pub mod chart;
+pub mod control_spec;
 pub mod error;
 pub mod merge;
 mod run;

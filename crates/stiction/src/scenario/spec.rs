@@ -23,6 +23,21 @@ pub struct ScenarioSpec {
     /// Initial state.
     #[serde(default)]
     pub initial: InitialSpec,
+    /// Feedback law (absent: open loop).
+    #[serde(default)]
+    pub controller: Option<super::control_spec::ControllerSpec>,
+    /// Friction compensation added to the feedback law.
+    #[serde(default)]
+    pub compensation: Option<super::control_spec::CompensationSpec>,
+    /// Position (or velocity, for PI velocity control) reference.
+    #[serde(default)]
+    pub reference: super::control_spec::ReferenceSpec,
+    /// Digital controller: sample period, delay, encoder.
+    #[serde(default)]
+    pub sampling: Option<super::control_spec::SamplingSpec>,
+    /// Actuator limits.
+    #[serde(default)]
+    pub actuator: super::control_spec::ActuatorSpec,
     /// Integration method and tolerances.
     #[serde(default)]
     pub solver: SolverSpec,

@@ -4,13 +4,19 @@
 //! Sign convention: the error is `e = r − x` (reference minus measured position) and the
 //! controller output `u` is the force/torque (or voltage) applied to the plant.
 
+mod compensation;
 mod feedback;
 mod pid;
 mod reference;
+mod smc;
+mod velocity;
 
+pub use compensation::{Feedforward, LuGreObserver};
 pub use feedback::{Actuation, Actuator, Feedback, Sampler};
 pub use pid::{AntiWindup, Pid};
 pub use reference::Reference;
+pub use smc::{SlidingMode, Surface};
+pub use velocity::PiVelocity;
 
 /// What a controller sees at an instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

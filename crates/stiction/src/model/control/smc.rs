@@ -1,0 +1,71 @@
+//! Sliding-mode laws (use them sampled, as implemented in practice: continuous `sgn(s)`
+//! feedback is a Filippov sliding mode that an ODE integrator can only chatter through).
+//!
+//! With the tracking error `ε = x − r` and its rate `ε̇ = v − ṙ`:
+//! * relay: `u = −k sgn(s)`, `s = ε̇ + λ ε`;
+//! * terminal: `u = −k sgn(s)`, `s = ε̇ + β |ε|^{q/p} sgn ε` (`0 < q/p < 1`: finite-time);
+//! * time-optimal terminal (M. Ruderman, lecture seeds/000 Part III): `u = −U sgn(s)`,
+//!   `s = ε + α m U^{−1} ε̇² sgn(ε̇)`; sliding mode for `α > 1/2`, twisting for
+//!   `0 < α ≤ 1/2`; from rest at `ε0` the exact system reaches the origin at
+//!   `T = 2 sqrt((α + 1/2) m |ε0| / U)`.
+
+use super::{Controller, Signals};
+
+#[inline]
+fn sgn(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Which sliding surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Surface {
+    /// `s = ε̇ + λ ε`.
+    Linear { lambda: f64 },
+    /// `s = ε̇ + β |ε|^{q/p} sgn ε`.
+    Terminal { beta: f64, q_over_p: f64 },
+    /// `s = ε + α m/U ε̇² sgn ε̇` (with `U = k`).
+    TimeOptimal { alpha: f64, m: f64 },
+}
+
+/// `u = −k sgn(s(ε, ε̇))`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlidingMode {
+    /// Relay amplitude `k` (`U`) [N].
+    pub k: f64,
+    /// The surface.
+    pub surface: Surface,
+}
+
+impl SlidingMode {
+    /// The surface value at the signals.
+    pub fn s(&self, sig: &Signals) -> f64 {
+        let (e, de) = (sig.x - sig.r, sig.v - sig.r_dot);
+        match self.surface {
+            Surface::Linear { lambda } => de + lambda * e,
+            Surface::Terminal { beta, q_over_p } => de + beta * e.abs().powf(q_over_p) * sgn(e),
+            Surface::TimeOptimal { alpha, m } => e + alpha * m / self.k * de * de * sgn(de),
+        }
+    }
+}
+
+impl Controller for SlidingMode {
+    fn name(&self) -> &'static str {
+        match self.surface {
+            Surface::Linear { .. } => "relay_smc",
+            Surface::Terminal { .. } => "terminal_smc",
+            Surface::TimeOptimal { .. } => "time_optimal_smc",
+        }
+    }
+    fn output(&self, s: &Signals, _xc: &[f64]) -> f64 {
+        -self.k * sgn(self.s(s))
+    }
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}

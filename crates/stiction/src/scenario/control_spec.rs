@@ -1,0 +1,305 @@
+//! Feedback sections of an experiment file: `[controller]`, `[compensation]`, `[reference]`,
+//! `[sampling]`, `[actuator]`, and their build into `model::control::Actuation`. With a
+//! controller, `[input]` becomes a load disturbance added to the actuator force.
+
+use super::error::SpecError;
+use crate::model::control::{
+    Actuation, Actuator, AntiWindup, Controller, Feedback, Feedforward, LuGreObserver, PiVelocity, Pid, Reference,
+    Sampler, SlidingMode, Surface,
+};
+use crate::model::friction::{FrictionModel, LuGre};
+use crate::model::input::Input;
+use serde::Deserialize;
+
+/// `[controller]`, tagged by `type`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// PID family (`ki = 0`: P/PD, `kd = 0`: P/PI).
+    Pid {
+        /// [N/m]
+        kp: f64,
+        /// [N/(m s)]
+        #[serde(default)]
+        ki: f64,
+        /// [N s/m]
+        #[serde(default)]
+        kd: f64,
+        /// Derivative filter time constant [s] (0: measured velocity).
+        #[serde(default)]
+        tf: f64,
+        /// `none`, `clamping`, `back_calculation`.
+        #[serde(default = "none")]
+        anti_windup: String,
+        /// Back-calculation tracking time [s].
+        #[serde(default = "one")]
+        tt: f64,
+    },
+    /// PI velocity control (the reference is a velocity).
+    PiVelocity {
+        /// [N s/m]
+        kp: f64,
+        /// [N/m]
+        ki: f64,
+    },
+    /// `u = −k sgn(ε̇ + λ ε)`.
+    RelaySmc {
+        /// [N]
+        k: f64,
+        /// [1/s]
+        lambda: f64,
+    },
+    /// `u = −k sgn(ε̇ + β |ε|^{q/p} sgn ε)`.
+    TerminalSmc {
+        /// [N]
+        k: f64,
+        /// surface gain
+        beta: f64,
+        /// exponent q/p in (0, 1)
+        q_over_p: f64,
+    },
+    /// `u = −U sgn(ε + α m/U ε̇² sgn ε̇)`.
+    TimeOptimalSmc {
+        /// `U` [N]
+        u_max: f64,
+        /// α (> 0.5 sliding, ≤ 0.5 twisting)
+        alpha: f64,
+        /// the mass the law assumes [kg]
+        m: f64,
+    },
+}
+
+fn none() -> String {
+    "none".into()
+}
+fn one() -> f64 {
+    1.0
+}
+
+/// `[compensation]`: uses the `[friction]` model (a perfect-model compensator).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CompensationSpec {
+    /// No compensation (lets a variant switch it off).
+    None,
+    /// `u += F̂(ṙ) + m r̈`.
+    Feedforward {
+        /// Inertia feedforward [kg].
+        #[serde(default)]
+        mass: f64,
+    },
+    /// LuGre observer, `k` on the position error (paper: 10).
+    LugreObserver {
+        /// Observer gain.
+        k: f64,
+        /// Inertia feedforward [kg].
+        #[serde(default)]
+        mass: f64,
+    },
+}
+
+/// `[reference]`, tagged by `type`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ReferenceSpec {
+    /// `r = value`.
+    Constant {
+        /// [m]
+        #[serde(default)]
+        value: f64,
+    },
+    /// Step at `at`.
+    Step {
+        /// [s]
+        #[serde(default)]
+        at: f64,
+        /// [m]
+        #[serde(default)]
+        before: f64,
+        /// [m]
+        after: f64,
+    },
+    /// Ramp.
+    Ramp {
+        /// [s]
+        #[serde(default)]
+        start: f64,
+        /// [m]
+        #[serde(default)]
+        offset: f64,
+        /// [m/s]
+        rate: f64,
+    },
+    /// Sine.
+    Sine {
+        /// [m]
+        #[serde(default)]
+        offset: f64,
+        /// [m]
+        amplitude: f64,
+        /// [rad/s]
+        omega: f64,
+        /// [rad]
+        #[serde(default)]
+        phase: f64,
+    },
+    /// Quintic point-to-point move.
+    PointToPoint {
+        /// [m]
+        #[serde(default)]
+        from: f64,
+        /// [m]
+        to: f64,
+        /// [s]
+        #[serde(default)]
+        start: f64,
+        /// [s]
+        duration: f64,
+    },
+}
+
+impl Default for ReferenceSpec {
+    fn default() -> Self {
+        ReferenceSpec::Constant { value: 0.0 }
+    }
+}
+
+/// `[sampling]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SamplingSpec {
+    /// Sample period [s].
+    pub ts: f64,
+    /// Computation delay [samples].
+    #[serde(default)]
+    pub delay: usize,
+    /// Encoder resolution [counts per m or rad].
+    #[serde(default)]
+    pub counts_per_unit: Option<f64>,
+}
+
+/// `[actuator]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// `|u| ≤ saturation`.
+    #[serde(default)]
+    pub saturation: Option<f64>,
+    /// PWM duty-cycle levels over ±saturation.
+    #[serde(default)]
+    pub pwm_levels: Option<u32>,
+}
+
+fn pos(path: &str, v: f64) -> Result<f64, SpecError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(SpecError::at(path, format!("value {v} is out of range: allowed (0, inf)")))
+    }
+}
+
+fn nonneg(path: &str, v: f64) -> Result<f64, SpecError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(SpecError::at(path, format!("value {v} is out of range: allowed [0, inf)")))
+    }
+}
+
+fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
+    Ok(match c {
+        ControllerSpec::Pid { kp, ki, kd, tf, anti_windup, tt } => {
+            let aw = match anti_windup.as_str() {
+                "none" => AntiWindup::None,
+                "clamping" => AntiWindup::Clamping,
+                "back_calculation" => AntiWindup::BackCalculation { tt: pos("controller.tt", *tt)? },
+                o => return Err(SpecError::at("controller.anti_windup", format!("unknown `{o}`; allowed: none, clamping, back_calculation"))),
+            };
+            Box::new(Pid {
+                kp: nonneg("controller.kp", *kp)?,
+                ki: nonneg("controller.ki", *ki)?,
+                kd: nonneg("controller.kd", *kd)?,
+                tf: nonneg("controller.tf", *tf)?,
+                anti_windup: aw,
+            })
+        }
+        ControllerSpec::PiVelocity { kp, ki } => {
+            Box::new(PiVelocity { kp: nonneg("controller.kp", *kp)?, ki: nonneg("controller.ki", *ki)? })
+        }
+        ControllerSpec::RelaySmc { k, lambda } => Box::new(SlidingMode {
+            k: pos("controller.k", *k)?,
+            surface: Surface::Linear { lambda: nonneg("controller.lambda", *lambda)? },
+        }),
+        ControllerSpec::TerminalSmc { k, beta, q_over_p } => {
+            if !(*q_over_p > 0.0 && *q_over_p < 1.0) {
+                return Err(SpecError::at("controller.q_over_p", format!("value {q_over_p} is out of range: allowed (0, 1)")));
+            }
+            Box::new(SlidingMode {
+                k: pos("controller.k", *k)?,
+                surface: Surface::Terminal { beta: pos("controller.beta", *beta)?, q_over_p: *q_over_p },
+            })
+        }
+        ControllerSpec::TimeOptimalSmc { u_max, alpha, m } => Box::new(SlidingMode {
+            k: pos("controller.u_max", *u_max)?,
+            surface: Surface::TimeOptimal { alpha: pos("controller.alpha", *alpha)?, m: pos("controller.m", *m)? },
+        }),
+    })
+}
+
+fn reference(r: &ReferenceSpec) -> Result<Reference, SpecError> {
+    let fin = |p: &str, v: f64| if v.is_finite() { Ok(v) } else { Err(SpecError::at(p, format!("value {v} is not finite"))) };
+    Ok(match r {
+        ReferenceSpec::Constant { value } => Reference::Constant(fin("reference.value", *value)?),
+        ReferenceSpec::Step { at, before, after } => Reference::Step { at: fin("reference.at", *at)?, before: fin("reference.before", *before)?, after: fin("reference.after", *after)? },
+        ReferenceSpec::Ramp { start, offset, rate } => Reference::Ramp { start: fin("reference.start", *start)?, offset: fin("reference.offset", *offset)?, rate: fin("reference.rate", *rate)? },
+        ReferenceSpec::Sine { offset, amplitude, omega, phase } => Reference::Sine { offset: fin("reference.offset", *offset)?, amplitude: fin("reference.amplitude", *amplitude)?, omega: fin("reference.omega", *omega)?, phase: fin("reference.phase", *phase)? },
+        ReferenceSpec::PointToPoint { from, to, start, duration } => Reference::PointToPoint { from: fin("reference.from", *from)?, to: fin("reference.to", *to)?, start: fin("reference.start", *start)?, duration: pos("reference.duration", *duration)? },
+    })
+}
+
+/// Build the actuation: feedback if `[controller]` is given (then `input` is a disturbance).
+#[allow(clippy::too_many_arguments)]
+pub fn actuation(
+    ctrl: Option<&ControllerSpec>,
+    comp: Option<&CompensationSpec>,
+    r: &ReferenceSpec,
+    sampling: Option<&SamplingSpec>,
+    act: &ActuatorSpec,
+    input: Input,
+    friction: &dyn FrictionModel,
+    t0: f64,
+) -> Result<Actuation, SpecError> {
+    let Some(c) = ctrl else {
+        if comp.is_some() || sampling.is_some() {
+            return Err(SpecError::at("controller", "missing: [compensation] and [sampling] need a [controller]"));
+        }
+        return Ok(Actuation::Open(input));
+    };
+    let mut law = controller(c)?;
+    match comp {
+        None | Some(CompensationSpec::None) => {}
+        Some(CompensationSpec::Feedforward { mass }) => {
+            law = Box::new(Feedforward { inner: law, model: friction.clone_box(), mass: nonneg("compensation.mass", *mass)? });
+        }
+        Some(CompensationSpec::LugreObserver { k, mass }) => {
+            let model = LuGre::from_values(&friction.values())
+                .ok()
+                .filter(|_| friction.name() == "lugre")
+                .ok_or_else(|| SpecError::at("compensation.type", "the LuGre observer needs `model = \"lugre\"` in [friction]"))?;
+            law = Box::new(LuGreObserver { inner: law, model, k: nonneg("compensation.k", *k)?, mass: nonneg("compensation.mass", *mass)? });
+        }
+    }
+    let sampler = sampling
+        .map(|s| -> Result<Sampler, SpecError> {
+            let counts = s.counts_per_unit.map(|c| pos("sampling.counts_per_unit", c)).transpose()?;
+            Ok(Sampler { ts: pos("sampling.ts", s.ts)?, delay: s.delay, counts_per_unit: counts, t_first: t0 })
+        })
+        .transpose()?;
+    if act.pwm_levels.is_some() && act.saturation.is_none() {
+        return Err(SpecError::at("actuator.pwm_levels", "needs `saturation` (the full-scale force)"));
+    }
+    let actuator = Actuator { saturation: act.saturation.map(|s| pos("actuator.saturation", s)).transpose()?, pwm_levels: act.pwm_levels };
+    let mut fb = Feedback::new(law, reference(r)?, actuator, sampler);
+    fb.disturbance = input;
+    Ok(Actuation::Feedback(fb))
+}
