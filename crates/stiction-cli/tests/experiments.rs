@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 fn every_shipped_experiment_has_a_test() {
     let tested = [
         "coulomb_oscillator",
+        "dc_motor_p_zoh",
         "first_order_drive_sine",
         "first_order_drive_step",
         "karnopp_ramp",
@@ -214,7 +215,13 @@ fn lugre_observer_compensation_drives_the_error_to_zero() {
 fn pid_coulomb_rest_errors_shrink_by_a_constant_ratio() {
     let d = run_experiment("pid_coulomb_stick_slip");
     let s = summary(&d, "pid_coulomb_stick_slip");
-    let sticks: Vec<f64> = s["events"]["list"].as_array().unwrap().iter().filter(|e| e["kind"] == "stick").map(|e| e["t"].as_f64().unwrap()).collect();
+    let sticks: Vec<f64> = s["events"]["list"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "stick")
+        .map(|e| e["t"].as_f64().unwrap())
+        .collect();
     assert!(sticks.len() >= 6);
     let c = csv(&d, "pid_coulomb_stick_slip");
     let (t, x) = (c.col("t"), c.col("x"));
@@ -227,7 +234,12 @@ fn pid_coulomb_rest_errors_shrink_by_a_constant_ratio() {
 fn pd_coulomb_rests_in_the_equilibrium_set_from_both_starts() {
     let d = run_experiment("pd_coulomb");
     for label in ["pd_coulomb", "pd_coulomb-from_far"] {
-        let f = summary(&d, label)["final_state"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect::<Vec<_>>();
+        let f = summary(&d, label)["final_state"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect::<Vec<_>>();
         assert!((1.0 - f[0]).abs() <= 0.15 + 1e-12 && f[1] == 0.0, "{label}: {f:?}");
     }
 }
@@ -252,4 +264,22 @@ fn pi_velocity_damping_follows_kp_plus_sigma() {
     let peak = |label: &str| csv(&d, label).col("v").iter().fold(0.0f64, |m, v| m.max(*v));
     assert!(peak("pi_velocity_viscous-under_damped") > 1.02);
     assert!(peak("pi_velocity_viscous-over_damped") < peak("pi_velocity_viscous"));
+}
+
+#[test]
+fn dc_motor_settles_in_the_dead_zone_with_and_without_delay() {
+    let d = run_experiment("dc_motor_p_zoh");
+    let dead_zone = 1.4844e-3 * 4.0 / (10.0 * 0.02);
+    for label in ["dc_motor_p_zoh", "dc_motor_p_zoh-delay1"] {
+        let s = summary(&d, label);
+        let f: Vec<f64> = s["final_state"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        assert!(f[0].abs() <= dead_zone && f[1] == 0.0, "{label}: {f:?}");
+        let cols = s["columns"].as_array().unwrap();
+        let unit = |n: &str| cols.iter().find(|c| c["name"] == n).unwrap()["unit"].clone();
+        assert_eq!(unit("u"), "V", "the input is the armature voltage");
+        assert_eq!(unit("friction"), "N*m");
+        let u = csv(&d, label).col("u");
+        // PWM: every applied voltage is a multiple of 12 V / 794
+        assert!(u.iter().all(|v| ((v / (12.0 / 794.0)).round() - v / (12.0 / 794.0)).abs() < 1e-9));
+    }
 }

@@ -10,9 +10,23 @@ use stiction::model::system::FrictionSystem;
 use stiction::sim::{Options, Sampling, Simulator, Solution, Status};
 use stiction::solve::Tolerance;
 
-fn closed_loop(m: f64, f: Box<dyn FrictionModel>, law: Box<dyn Controller>, r: Reference, sampler: Option<Sampler>, x0: f64, t_end: f64, sampling: Sampling) -> (Solution, FrictionSystem) {
+fn closed_loop(
+    m: f64,
+    f: Box<dyn FrictionModel>,
+    law: Box<dyn Controller>,
+    r: Reference,
+    sampler: Option<Sampler>,
+    x0: f64,
+    t_end: f64,
+    sampling: Sampling,
+) -> (Solution, FrictionSystem) {
     let fb = Feedback::new(law, r, Actuator::default(), sampler);
-    let mut sys = FrictionSystem::with_actuation(Box::new(Mass::new(m, 0.0).unwrap()), f, Treatment::Exact, Actuation::Feedback(fb));
+    let mut sys = FrictionSystem::with_actuation(
+        Box::new(Mass::new(m, 0.0).unwrap()),
+        f,
+        Treatment::Exact,
+        Actuation::Feedback(fb),
+    );
     let x = sys.initial_state(&[x0, 0.0]);
     let opts = Options { tol: Tolerance { rtol: 1e-11, atol: 1e-13 }, sampling, ..Options::default() };
     let sol = Simulator::new(opts).run(&mut sys, 0.0, &x, t_end);
@@ -22,7 +36,16 @@ fn closed_loop(m: f64, f: Box<dyn FrictionModel>, law: Box<dyn Controller>, r: R
 #[test]
 fn pid_coulomb_stuck_durations_follow_the_force_balance_and_rest_errors_shrink_by_a_constant_ratio() {
     let (kp, ki, kd, fc) = (4.0, 2.0, 1.0, 0.5);
-    let (sol, _) = closed_loop(1.0, Box::new(Coulomb::new(fc, fc).unwrap()), Box::new(Pid::pid(kp, ki, kd)), Reference::Constant(1.0), None, 0.0, 40.0, Sampling::EverySteps);
+    let (sol, _) = closed_loop(
+        1.0,
+        Box::new(Coulomb::new(fc, fc).unwrap()),
+        Box::new(Pid::pid(kp, ki, kd)),
+        Reference::Constant(1.0),
+        None,
+        0.0,
+        40.0,
+        Sampling::EverySteps,
+    );
     assert_eq!(sol.status, Status::Success);
     let (t, x, integ) = (&sol.t, sol.column("x").unwrap(), sol.column("integral_e").unwrap());
     let mut rest = Vec::new();
@@ -57,7 +80,12 @@ fn stick_condition_is_the_force_balance_not_the_sum_of_magnitudes() {
     assert!(u.abs() <= fc && (ki * integral).abs() + (kp * 0.1f64).abs() > fc);
     // and the simulator holds it: start at rest there, it stays stuck until I has grown
     let fb = Feedback::new(Box::new(law), Reference::Constant(1.0), Actuator::default(), None);
-    let mut sys = FrictionSystem::with_actuation(Box::new(Mass::new(1.0, 0.0).unwrap()), Box::new(Coulomb::new(fc, fc).unwrap()), Treatment::Exact, Actuation::Feedback(fb));
+    let mut sys = FrictionSystem::with_actuation(
+        Box::new(Mass::new(1.0, 0.0).unwrap()),
+        Box::new(Coulomb::new(fc, fc).unwrap()),
+        Treatment::Exact,
+        Actuation::Feedback(fb),
+    );
     let mut x0 = sys.initial_state(&[0.9, 0.0]);
     x0[2] = integral;
     let sol = Simulator::new(Options::default()).run(&mut sys, 0.0, &x0, 1.0);
@@ -69,7 +97,16 @@ fn stick_condition_is_the_force_balance_not_the_sum_of_magnitudes() {
 fn pd_coulomb_rests_inside_the_equilibrium_set() {
     let (kp, fc) = (2.0, 0.3);
     for x0 in [-3.0, 0.0, 0.5, 2.7] {
-        let (sol, _) = closed_loop(1.0, Box::new(Coulomb::new(fc, fc).unwrap()), Box::new(Pid::pd(kp, 0.5)), Reference::Constant(1.0), None, x0, 30.0, Sampling::None);
+        let (sol, _) = closed_loop(
+            1.0,
+            Box::new(Coulomb::new(fc, fc).unwrap()),
+            Box::new(Pid::pd(kp, 0.5)),
+            Reference::Constant(1.0),
+            None,
+            x0,
+            30.0,
+            Sampling::None,
+        );
         let x = sol.last_state();
         assert_eq!(x[1], 0.0);
         assert!((1.0 - x[0]).abs() <= fc / kp + 1e-12, "x0 {x0}: rest {}", x[0]);
@@ -84,7 +121,16 @@ fn time_optimal_tsmc_converges_at_the_closed_form_time() {
     let law = SlidingMode { k: u, surface: Surface::TimeOptimal { alpha, m } };
     for ts in [1e-3, 1e-4] {
         let sampler = Sampler { ts, delay: 0, counts_per_unit: None, t_first: 0.0 };
-        let (sol, _) = closed_loop(m, Box::new(Viscous::new(0.0).unwrap()), Box::new(law.clone()), Reference::Constant(0.0), Some(sampler), -1.0, 1.0, Sampling::Interval(1e-4));
+        let (sol, _) = closed_loop(
+            m,
+            Box::new(Viscous::new(0.0).unwrap()),
+            Box::new(law.clone()),
+            Reference::Constant(0.0),
+            Some(sampler),
+            -1.0,
+            1.0,
+            Sampling::Interval(1e-4),
+        );
         assert_eq!(sol.status, Status::Success);
         let x = sol.column("x").unwrap();
         let at = |t: f64| x[(t / 1e-4).round() as usize];
@@ -104,14 +150,32 @@ fn pi_velocity_control_is_critically_damped_at_kp_plus_sigma_equal_sqrt_4_m_ki()
     // v(t) = 1 − e^{−ωt} (1 + ω t) + (Kp/m) t e^{−ωt}.
     let (kp, ki, sigma) = (3.0, 4.0, 1.0);
     let w = 2.0;
-    let (sol, _) = closed_loop(1.0, Box::new(Viscous::new(sigma).unwrap()), Box::new(PiVelocity { kp, ki }), Reference::Constant(1.0), None, 0.0, 6.0, Sampling::Interval(0.01));
+    let (sol, _) = closed_loop(
+        1.0,
+        Box::new(Viscous::new(sigma).unwrap()),
+        Box::new(PiVelocity { kp, ki }),
+        Reference::Constant(1.0),
+        None,
+        0.0,
+        6.0,
+        Sampling::Interval(0.01),
+    );
     let v = sol.column("v").unwrap();
     for (k, &t) in sol.t.iter().enumerate() {
         let want = 1.0 - (-w * t).exp() * (1.0 + w * t) + kp * t * (-w * t).exp();
         assert!((v[k] - want).abs() < 1e-8, "t {t}: {} vs {want}", v[k]);
     }
     // under-damped (σ − δ) oscillates around 1, over-damped (σ + δ) creeps up more slowly
-    let (under, _) = closed_loop(1.0, Box::new(Viscous::new(sigma - 0.9).unwrap()), Box::new(PiVelocity { kp, ki }), Reference::Constant(1.0), None, 0.0, 6.0, Sampling::Interval(0.01));
+    let (under, _) = closed_loop(
+        1.0,
+        Box::new(Viscous::new(sigma - 0.9).unwrap()),
+        Box::new(PiVelocity { kp, ki }),
+        Reference::Constant(1.0),
+        None,
+        0.0,
+        6.0,
+        Sampling::Interval(0.01),
+    );
     let vu = under.column("v").unwrap();
     let crossings = vu.windows(2).filter(|w| (w[0] - 1.0) * (w[1] - 1.0) < 0.0).count();
     assert!(crossings >= 2, "under-damped crosses the reference repeatedly");
@@ -121,7 +185,16 @@ fn pi_velocity_control_is_critically_damped_at_kp_plus_sigma_equal_sqrt_4_m_ki()
 fn sampled_updates_land_on_their_instants_over_a_million_samples() {
     let ts = 1e-4;
     let sampler = Sampler { ts, delay: 1, counts_per_unit: Some(1e5), t_first: 0.0 };
-    let (sol, sys) = closed_loop(1.0, Box::new(Coulomb::new(0.5, 0.5).unwrap()), Box::new(Pid::pid(2.0, 0.0, 0.0)), Reference::Constant(0.0), Some(sampler), 0.1, 1e6 as f64 * ts, Sampling::None);
+    let (sol, sys) = closed_loop(
+        1.0,
+        Box::new(Coulomb::new(0.5, 0.5).unwrap()),
+        Box::new(Pid::pid(2.0, 0.0, 0.0)),
+        Reference::Constant(0.0),
+        Some(sampler),
+        0.1,
+        1e6 as f64 * ts,
+        Sampling::None,
+    );
     assert_eq!(sol.status, Status::Success);
     let Actuation::Feedback(f) = sys.actuation() else { unreachable!() };
     assert_eq!(f.late_samples(), 0);

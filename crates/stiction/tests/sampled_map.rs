@@ -218,3 +218,44 @@ mod friction {
         assert!(!conv.concave, "{:?}", &conv.peaks[..conv.peaks.len().min(10)]);
     }
 }
+
+#[test]
+fn dc_motor_under_digital_p_control_is_the_exact_map() {
+    // J φ'' + (b + Km²/R) φ' + τC sgn φ' = (Km/R) V_j,  V_j = −kp φ_j.
+    use stiction::model::friction::Coulomb;
+    use stiction::model::plant::DcMotor;
+    let motor = DcMotor::new(4.0, 0.0, 0.02, 1e-5, 1e-6).unwrap();
+    let (kp, tau_c, ts) = (10.0, 1.4844e-3, 1e-3);
+    for delay in [0usize, 1] {
+        let fb = Feedback::new(
+            Box::new(Pid::p(kp)),
+            Reference::Constant(0.0),
+            Actuator::default(),
+            Some(Sampler { ts, delay, counts_per_unit: None, t_first: 0.0 }),
+        );
+        let mut sys = FrictionSystem::with_actuation(
+            Box::new(motor.clone()),
+            Box::new(Coulomb::new(tau_c, tau_c).unwrap()),
+            Treatment::Exact,
+            Actuation::Feedback(fb),
+        );
+        let x = sys.initial_state(&[0.2, 0.0]);
+        let opts = Options {
+            tol: Tolerance { rtol: 1e-12, atol: 1e-15 },
+            sampling: Sampling::Interval(ts),
+            ..Options::default()
+        };
+        let n = 200;
+        let sol = Simulator::new(opts).run(&mut sys, 0.0, &x, n as f64 * ts);
+        let d = drive(motor.j, motor.damping(), tau_c, kp * motor.km / motor.r, 0.0, ts, delay as u8);
+        let map = d.simulate(0.2, 0.0, n);
+        for k in 0..=n {
+            assert!(
+                (sol.x[0][k] - map[k].x).abs() < 1e-9,
+                "delay {delay} sample {k}: {} vs {}",
+                sol.x[0][k],
+                map[k].x
+            );
+        }
+    }
+}

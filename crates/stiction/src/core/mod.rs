@@ -3,6 +3,7 @@
 
 pub mod params;
 pub mod system;
+pub mod units;
 
 pub use params::{ParamError, ParamSpec};
 pub use system::{EventAction, OdeSystem};

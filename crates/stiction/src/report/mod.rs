@@ -7,7 +7,7 @@ pub mod parquet_out;
 pub mod plot;
 pub mod recorders;
 mod summary;
-pub mod units;
+pub use crate::core::units;
 
 use crate::scenario::{self, Outcome, Scenario};
 use recorders::{CsvRecorder, EventLog, PlotBuffer, Progress, Tee};
@@ -175,7 +175,7 @@ fn draw_plots(
         sc.output.plot.iter().map(|p| (p.name.clone(), p.x.clone(), p.y.clone())).collect()
     };
     let mut files = Vec::new();
-    let rotary = sc.rotary;
+    let rotary = sc.units;
     for (name, x, ys) in specs {
         let base = if suffix.is_empty() { sc.label.clone() } else { sc.name.clone() };
         let path = dir.join(format!("{base}-{name}{suffix}.{ext}"));

@@ -26,7 +26,7 @@ pub fn json(sc: &Scenario, r: &RunSummary, events: &[Event]) -> String {
     let columns: Vec<Value> = std::iter::once("t".to_string())
         .chain(sc.system.state_names())
         .chain(sc.system.output_names())
-        .map(|n| json!({ "name": n, "unit": units::unit_of(&n, sc.rotary) }))
+        .map(|n| json!({ "name": n, "unit": units::unit_of(&n, sc.units) }))
         .collect();
     let params: serde_json::Map<String, Value> =
         sc.friction_params.iter().map(|(n, v, u)| (n.clone(), json!({ "value": v, "unit": u }))).collect();

@@ -8,7 +8,7 @@ use crate::model::friction::registry::{self, Entry};
 use crate::model::friction::FrictionModel;
 use crate::model::input::Input;
 use crate::model::kinematic::KinematicDrive;
-use crate::model::plant::{FirstOrderDrive, Mass, Plant, StickSlipRig};
+use crate::model::plant::{DcMotor, FirstOrderDrive, Mass, Plant, StickSlipRig};
 use crate::model::stick_slip::Treatment;
 use crate::model::system::FrictionSystem;
 use crate::sim::{Options, Sampling};
@@ -164,6 +164,7 @@ fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
         PlantSpec::Mass { m, k } => Box::new(Mass::new(*m, *k).map_err(e)?),
         PlantSpec::StickSlipRig { m, k, vp, y0 } => Box::new(StickSlipRig::new(*m, *k, *vp, *y0).map_err(e)?),
         PlantSpec::FirstOrderDrive { j, d } => Box::new(FirstOrderDrive::new(*j, *d).map_err(e)?),
+        PlantSpec::DcMotor { r, l, km, j, b } => Box::new(DcMotor::new(*r, *l, *km, *j, *b).map_err(e)?),
         PlantSpec::Kinematic {} => return Ok(None),
     }))
 }
@@ -266,7 +267,10 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         match plant(&spec.plant)? {
             None => {
                 if spec.controller.is_some() {
-                    return Err(SpecError::at("controller", "a kinematic plant cannot be controlled: its motion is prescribed"));
+                    return Err(SpecError::at(
+                        "controller",
+                        "a kinematic plant cannot be controlled: its motion is prescribed",
+                    ));
                 }
                 if spec.analysis.period_velocity.is_some() || spec.analysis.breakaway_velocity.is_some() {
                     return Err(SpecError::at(
@@ -333,7 +337,11 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         t0,
         t_end,
         options,
-        rotary: matches!(spec.plant, PlantSpec::FirstOrderDrive { .. }),
+        units: match spec.plant {
+            PlantSpec::FirstOrderDrive { .. } => crate::core::units::UnitSystem::Rotary,
+            PlantSpec::DcMotor { .. } => crate::core::units::UnitSystem::Motor,
+            _ => crate::core::units::UnitSystem::Linear,
+        },
         velocity_index,
         friction_name,
         friction_params,

@@ -4,8 +4,8 @@
 
 use super::error::SpecError;
 use crate::model::control::{
-    Actuation, Actuator, AntiWindup, Controller, Feedback, Feedforward, LuGreObserver, PiVelocity, Pid, Reference,
-    Sampler, SlidingMode, Surface,
+    Actuation, Actuator, AntiWindup, Controller, Feedback, Feedforward, LuGreObserver, PiVelocity, Pid,
+    Reference, Sampler, SlidingMode, Surface,
 };
 use crate::model::friction::{FrictionModel, LuGre};
 use crate::model::input::Input;
@@ -213,7 +213,12 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
                 "none" => AntiWindup::None,
                 "clamping" => AntiWindup::Clamping,
                 "back_calculation" => AntiWindup::BackCalculation { tt: pos("controller.tt", *tt)? },
-                o => return Err(SpecError::at("controller.anti_windup", format!("unknown `{o}`; allowed: none, clamping, back_calculation"))),
+                o => {
+                    return Err(SpecError::at(
+                        "controller.anti_windup",
+                        format!("unknown `{o}`; allowed: none, clamping, back_calculation"),
+                    ))
+                }
             };
             Box::new(Pid {
                 kp: nonneg("controller.kp", *kp)?,
@@ -232,7 +237,10 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
         }),
         ControllerSpec::TerminalSmc { k, beta, q_over_p } => {
             if !(*q_over_p > 0.0 && *q_over_p < 1.0) {
-                return Err(SpecError::at("controller.q_over_p", format!("value {q_over_p} is out of range: allowed (0, 1)")));
+                return Err(SpecError::at(
+                    "controller.q_over_p",
+                    format!("value {q_over_p} is out of range: allowed (0, 1)"),
+                ));
             }
             Box::new(SlidingMode {
                 k: pos("controller.k", *k)?,
@@ -241,19 +249,46 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
         }
         ControllerSpec::TimeOptimalSmc { u_max, alpha, m } => Box::new(SlidingMode {
             k: pos("controller.u_max", *u_max)?,
-            surface: Surface::TimeOptimal { alpha: pos("controller.alpha", *alpha)?, m: pos("controller.m", *m)? },
+            surface: Surface::TimeOptimal {
+                alpha: pos("controller.alpha", *alpha)?,
+                m: pos("controller.m", *m)?,
+            },
         }),
     })
 }
 
 fn reference(r: &ReferenceSpec) -> Result<Reference, SpecError> {
-    let fin = |p: &str, v: f64| if v.is_finite() { Ok(v) } else { Err(SpecError::at(p, format!("value {v} is not finite"))) };
+    let fin = |p: &str, v: f64| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(SpecError::at(p, format!("value {v} is not finite")))
+        }
+    };
     Ok(match r {
         ReferenceSpec::Constant { value } => Reference::Constant(fin("reference.value", *value)?),
-        ReferenceSpec::Step { at, before, after } => Reference::Step { at: fin("reference.at", *at)?, before: fin("reference.before", *before)?, after: fin("reference.after", *after)? },
-        ReferenceSpec::Ramp { start, offset, rate } => Reference::Ramp { start: fin("reference.start", *start)?, offset: fin("reference.offset", *offset)?, rate: fin("reference.rate", *rate)? },
-        ReferenceSpec::Sine { offset, amplitude, omega, phase } => Reference::Sine { offset: fin("reference.offset", *offset)?, amplitude: fin("reference.amplitude", *amplitude)?, omega: fin("reference.omega", *omega)?, phase: fin("reference.phase", *phase)? },
-        ReferenceSpec::PointToPoint { from, to, start, duration } => Reference::PointToPoint { from: fin("reference.from", *from)?, to: fin("reference.to", *to)?, start: fin("reference.start", *start)?, duration: pos("reference.duration", *duration)? },
+        ReferenceSpec::Step { at, before, after } => Reference::Step {
+            at: fin("reference.at", *at)?,
+            before: fin("reference.before", *before)?,
+            after: fin("reference.after", *after)?,
+        },
+        ReferenceSpec::Ramp { start, offset, rate } => Reference::Ramp {
+            start: fin("reference.start", *start)?,
+            offset: fin("reference.offset", *offset)?,
+            rate: fin("reference.rate", *rate)?,
+        },
+        ReferenceSpec::Sine { offset, amplitude, omega, phase } => Reference::Sine {
+            offset: fin("reference.offset", *offset)?,
+            amplitude: fin("reference.amplitude", *amplitude)?,
+            omega: fin("reference.omega", *omega)?,
+            phase: fin("reference.phase", *phase)?,
+        },
+        ReferenceSpec::PointToPoint { from, to, start, duration } => Reference::PointToPoint {
+            from: fin("reference.from", *from)?,
+            to: fin("reference.to", *to)?,
+            start: fin("reference.start", *start)?,
+            duration: pos("reference.duration", *duration)?,
+        },
     })
 }
 
@@ -271,7 +306,10 @@ pub fn actuation(
 ) -> Result<Actuation, SpecError> {
     let Some(c) = ctrl else {
         if comp.is_some() || sampling.is_some() {
-            return Err(SpecError::at("controller", "missing: [compensation] and [sampling] need a [controller]"));
+            return Err(SpecError::at(
+                "controller",
+                "missing: [compensation] and [sampling] need a [controller]",
+            ));
         }
         return Ok(Actuation::Open(input));
     };
@@ -279,26 +317,48 @@ pub fn actuation(
     match comp {
         None | Some(CompensationSpec::None) => {}
         Some(CompensationSpec::Feedforward { mass }) => {
-            law = Box::new(Feedforward { inner: law, model: friction.clone_box(), mass: nonneg("compensation.mass", *mass)? });
+            law = Box::new(Feedforward {
+                inner: law,
+                model: friction.clone_box(),
+                mass: nonneg("compensation.mass", *mass)?,
+            });
         }
         Some(CompensationSpec::LugreObserver { k, mass }) => {
             let model = LuGre::from_values(&friction.values())
                 .ok()
                 .filter(|_| friction.name() == "lugre")
-                .ok_or_else(|| SpecError::at("compensation.type", "the LuGre observer needs `model = \"lugre\"` in [friction]"))?;
-            law = Box::new(LuGreObserver { inner: law, model, k: nonneg("compensation.k", *k)?, mass: nonneg("compensation.mass", *mass)? });
+                .ok_or_else(|| {
+                    SpecError::at(
+                        "compensation.type",
+                        "the LuGre observer needs `model = \"lugre\"` in [friction]",
+                    )
+                })?;
+            law = Box::new(LuGreObserver {
+                inner: law,
+                model,
+                k: nonneg("compensation.k", *k)?,
+                mass: nonneg("compensation.mass", *mass)?,
+            });
         }
     }
     let sampler = sampling
         .map(|s| -> Result<Sampler, SpecError> {
             let counts = s.counts_per_unit.map(|c| pos("sampling.counts_per_unit", c)).transpose()?;
-            Ok(Sampler { ts: pos("sampling.ts", s.ts)?, delay: s.delay, counts_per_unit: counts, t_first: t0 })
+            Ok(Sampler {
+                ts: pos("sampling.ts", s.ts)?,
+                delay: s.delay,
+                counts_per_unit: counts,
+                t_first: t0,
+            })
         })
         .transpose()?;
     if act.pwm_levels.is_some() && act.saturation.is_none() {
         return Err(SpecError::at("actuator.pwm_levels", "needs `saturation` (the full-scale force)"));
     }
-    let actuator = Actuator { saturation: act.saturation.map(|s| pos("actuator.saturation", s)).transpose()?, pwm_levels: act.pwm_levels };
+    let actuator = Actuator {
+        saturation: act.saturation.map(|s| pos("actuator.saturation", s)).transpose()?,
+        pwm_levels: act.pwm_levels,
+    };
     let mut fb = Feedback::new(law, reference(r)?, actuator, sampler);
     fb.disturbance = input;
     Ok(Actuation::Feedback(fb))

@@ -40,8 +40,8 @@ pub struct Scenario {
     pub t_end: f64,
     /// Solver options.
     pub options: Options,
-    /// Rotary axis (torques and angles in labels).
-    pub rotary: bool,
+    /// Units of the columns (translation, rotation, DC motor with voltage input).
+    pub units: crate::core::units::UnitSystem,
     /// Index of the contact velocity state (none for a kinematic plant).
     pub velocity_index: Option<usize>,
     /// Resolved friction model name.

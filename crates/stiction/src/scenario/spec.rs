@@ -118,6 +118,21 @@ pub enum PlantSpec {
         #[serde(default)]
         d: f64,
     },
+    /// Brushed DC motor, voltage input (dissertation, seeds/001).
+    DcMotor {
+        /// Armature resistance [ohm].
+        r: f64,
+        /// Armature inductance [H] (0: neglected).
+        #[serde(default)]
+        l: f64,
+        /// Torque constant [N*m/A].
+        km: f64,
+        /// Inertia [kg*m^2].
+        j: f64,
+        /// Viscous friction [N*m*s/rad].
+        #[serde(default)]
+        b: f64,
+    },
     /// No mechanics: the input is the prescribed velocity [m/s].
     Kinematic {},
 }

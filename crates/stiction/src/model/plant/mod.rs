@@ -1,10 +1,12 @@
 //! Plants: the mechanics around one friction contact. A plant never calls friction; the
 //! system hands it the friction force.
 
+mod dc_motor;
 mod first_order;
 mod mass;
 mod stick_slip_rig;
 
+pub use dc_motor::DcMotor;
 pub use first_order::FirstOrderDrive;
 pub use mass::Mass;
 pub use stick_slip_rig::StickSlipRig;
