@@ -200,3 +200,95 @@ fn sampled_updates_land_on_their_instants_over_a_million_samples() {
     assert_eq!(f.late_samples(), 0);
     assert_eq!(f.samples(), 1_000_000); // t_0 … t_{10^6 − 1}; the end time is not a sample
 }
+
+#[test]
+fn disturbance_observer_removes_the_offset_of_a_constant_load_under_pd() {
+    // PD alone under a 0.5 N load rests at e = 0.5/Kp; with the DOB the load is cancelled.
+    let run = |dob: bool| {
+        let pd: Box<dyn Controller> = Box::new(Pid::pd(4.0, 2.0));
+        let law: Box<dyn Controller> =
+            if dob { Box::new(DisturbanceObserver { inner: pd, mass: 1.0, tau: 0.05 }) } else { pd };
+        let mut fb = Feedback::new(law, Reference::Constant(1.0), Actuator::default(), None);
+        fb.disturbance = stiction::model::input::Input::Constant(-0.5);
+        let mut sys = FrictionSystem::with_actuation(
+            Box::new(Mass::new(1.0, 0.0).unwrap()),
+            Box::new(Viscous::new(0.1).unwrap()),
+            Treatment::Exact,
+            Actuation::Feedback(fb),
+        );
+        let x = sys.initial_state(&[0.0, 0.0]);
+        Simulator::new(Options::default()).run(&mut sys, 0.0, &x, 20.0).last_state()[0]
+    };
+    let (plain, with) = (run(false), run(true));
+    assert!((1.0 - plain - 0.5 / 4.0).abs() < 1e-6, "PD offset {plain}");
+    assert!((1.0 - with).abs() < 1e-6, "DOB: {with}");
+}
+
+#[test]
+fn coulomb_feedforward_shrinks_the_tracking_error_of_a_sine() {
+    use stiction::model::friction::CoulombViscous;
+    let run = |ff: bool| {
+        let f = CoulombViscous::new(0.5, 0.5, 0.1).unwrap();
+        let pd: Box<dyn Controller> = Box::new(Pid::pd(20.0, 5.0));
+        let law: Box<dyn Controller> =
+            if ff { Box::new(Feedforward { inner: pd, model: Box::new(f.clone()), mass: 1.0 }) } else { pd };
+        let r = Reference::Sine { offset: 0.0, amplitude: 0.5, omega: 1.0, phase: 0.0 };
+        let (sol, _) = closed_loop(1.0, Box::new(f), law, r, None, 0.0, 12.0, Sampling::Interval(0.01));
+        let (t, x) = (&sol.t, sol.column("x").unwrap());
+        t.iter().zip(x).filter(|(t, _)| **t > 6.0).map(|(t, x)| (x - 0.5 * t.sin()).abs()).fold(0.0, f64::max)
+    };
+    let (plain, with) = (run(false), run(true));
+    assert!(with < plain / 5.0, "feedforward {with} vs plain {plain}");
+}
+
+#[test]
+fn anti_windup_cuts_the_overshoot_of_a_saturated_pi() {
+    let run = |aw: AntiWindup| {
+        let pid = Pid { kp: 10.0, ki: 20.0, kd: 4.0, tf: 0.0, anti_windup: aw };
+        // digital PID at 1 kHz: a continuous clamping law switches the integrator rate on a
+        // state-dependent surface, which an adaptive stepper can only chatter through
+        let sampler = Sampler { ts: 1e-3, delay: 0, counts_per_unit: None, t_first: 0.0 };
+        let fb = Feedback::new(
+            Box::new(pid),
+            Reference::Constant(1.0),
+            Actuator { saturation: Some(1.0), pwm_levels: None },
+            Some(sampler),
+        );
+        let mut sys = FrictionSystem::with_actuation(
+            Box::new(Mass::new(1.0, 0.0).unwrap()),
+            Box::new(Viscous::new(0.5).unwrap()),
+            Treatment::Exact,
+            Actuation::Feedback(fb),
+        );
+        let x = sys.initial_state(&[0.0, 0.0]);
+        let sol = Simulator::new(Options { sampling: Sampling::Interval(0.01), ..Options::default() })
+            .run(&mut sys, 0.0, &x, 30.0);
+        (sol.column("x").unwrap().iter().fold(0.0f64, |m, v| m.max(*v)), sol.last_state()[0])
+    };
+    let (none, _) = run(AntiWindup::None);
+    let (clamp, end_c) = run(AntiWindup::Clamping);
+    let (back, end_b) = run(AntiWindup::BackCalculation { tt: 0.5 });
+    assert!(clamp < none && back < none, "overshoot: none {none}, clamping {clamp}, back-calculation {back}");
+    assert!((end_c - 1.0).abs() < 1e-3 && (end_b - 1.0).abs() < 1e-3);
+}
+
+#[test]
+fn relay_and_terminal_sliding_modes_bring_the_mass_to_the_origin() {
+    for surface in [Surface::Linear { lambda: 2.0 }, Surface::Terminal { beta: 1.0, q_over_p: 0.6 }] {
+        let law = SlidingMode { k: 2.0, surface };
+        let sampler = Sampler { ts: 1e-4, delay: 0, counts_per_unit: None, t_first: 0.0 };
+        let (sol, _) = closed_loop(
+            1.0,
+            Box::new(Coulomb::new(0.3, 0.3).unwrap()),
+            Box::new(law),
+            Reference::Constant(0.0),
+            Some(sampler),
+            1.0,
+            6.0,
+            Sampling::None,
+        );
+        assert_eq!(sol.status, Status::Success);
+        let x = sol.last_state();
+        assert!(x[0].abs() < 1e-3 && x[1].abs() < 1e-2, "{surface:?}: {x:?}");
+    }
+}

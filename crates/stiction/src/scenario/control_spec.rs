@@ -4,8 +4,8 @@
 
 use super::error::SpecError;
 use crate::model::control::{
-    Actuation, Actuator, AntiWindup, Controller, Feedback, Feedforward, LuGreObserver, PiVelocity, Pid,
-    Reference, Sampler, SlidingMode, Surface,
+    Actuation, Actuator, AntiWindup, Controller, DisturbanceObserver, Feedback, Feedforward, LuGreObserver,
+    PiVelocity, Pid, Reference, ResetIntegral, Sampler, SlidingMode, Surface,
 };
 use crate::model::friction::{FrictionModel, LuGre};
 use crate::model::input::Input;
@@ -34,6 +34,16 @@ pub enum ControllerSpec {
         /// Back-calculation tracking time [s].
         #[serde(default = "one")]
         tt: f64,
+    },
+    /// PID with the integrator reset at error zero crossings (needs `[sampling]`).
+    ResetIntegral {
+        /// [N/m]
+        kp: f64,
+        /// [N/(m s)]
+        ki: f64,
+        /// [N s/m]
+        #[serde(default)]
+        kd: f64,
     },
     /// PI velocity control (the reference is a velocity).
     PiVelocity {
@@ -87,6 +97,13 @@ pub enum CompensationSpec {
         /// Inertia feedforward [kg].
         #[serde(default)]
         mass: f64,
+    },
+    /// Disturbance observer on the nominal mass, filter `1/(tau s + 1)`.
+    DisturbanceObserver {
+        /// Nominal mass [kg].
+        mass: f64,
+        /// Filter time constant [s].
+        tau: f64,
     },
     /// LuGre observer, `k` on the position error (paper: 10).
     LugreObserver {
@@ -228,6 +245,13 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
                 anti_windup: aw,
             })
         }
+        ControllerSpec::ResetIntegral { kp, ki, kd } => Box::new(ResetIntegral {
+            pid: Pid::pid(
+                nonneg("controller.kp", *kp)?,
+                nonneg("controller.ki", *ki)?,
+                nonneg("controller.kd", *kd)?,
+            ),
+        }),
         ControllerSpec::PiVelocity { kp, ki } => {
             Box::new(PiVelocity { kp: nonneg("controller.kp", *kp)?, ki: nonneg("controller.ki", *ki)? })
         }
@@ -321,6 +345,13 @@ pub fn actuation(
                 inner: law,
                 model: friction.clone_box(),
                 mass: nonneg("compensation.mass", *mass)?,
+            });
+        }
+        Some(CompensationSpec::DisturbanceObserver { mass, tau }) => {
+            law = Box::new(DisturbanceObserver {
+                inner: law,
+                mass: pos("compensation.mass", *mass)?,
+                tau: pos("compensation.tau", *tau)?,
             });
         }
         Some(CompensationSpec::LugreObserver { k, mass }) => {

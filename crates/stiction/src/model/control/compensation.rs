@@ -44,6 +44,10 @@ impl Controller for Feedforward {
         self.inner.derivatives(s, &xc[..ni], u, ua, &mut dxc[..ni]);
         self.model.derivatives(&Contact::moving(s.r, s.r_dot), &xc[ni..], &mut dxc[ni..]);
     }
+    fn on_sample(&self, s: &Signals, xc: &mut [f64]) {
+        let ni = self.inner.n_states();
+        self.inner.on_sample(s, &mut xc[..ni]);
+    }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }
@@ -93,6 +97,10 @@ impl Controller for LuGreObserver {
         let ni = self.inner.n_states();
         self.inner.derivatives(s, &xc[..ni], u, ua, &mut dxc[..ni]);
         dxc[ni] = self.zhat_dot(s, xc[ni]);
+    }
+    fn on_sample(&self, s: &Signals, xc: &mut [f64]) {
+        let ni = self.inner.n_states();
+        self.inner.on_sample(s, &mut xc[..ni]);
     }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())

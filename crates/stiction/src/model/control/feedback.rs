@@ -126,6 +126,7 @@ impl Feedback {
         for (xc, dx) in self.xc.iter_mut().zip(&d) {
             *xc += s.ts * dx;
         }
+        self.controller.on_sample(&sig, &mut self.xc);
         if self.pipeline.is_empty() && self.j == 0 {
             self.pipeline.extend(std::iter::repeat_n(0.0, s.delay));
         }

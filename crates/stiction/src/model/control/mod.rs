@@ -5,16 +5,20 @@
 //! controller output `u` is the force/torque (or voltage) applied to the plant.
 
 mod compensation;
+mod disturbance;
 mod feedback;
 mod pid;
 mod reference;
+mod reset;
 mod smc;
 mod velocity;
 
 pub use compensation::{Feedforward, LuGreObserver};
+pub use disturbance::DisturbanceObserver;
 pub use feedback::{Actuation, Actuator, Feedback, Sampler};
 pub use pid::{AntiWindup, Pid};
 pub use reference::Reference;
+pub use reset::ResetIntegral;
 pub use smc::{SlidingMode, Surface};
 pub use velocity::PiVelocity;
 
@@ -66,6 +70,8 @@ pub trait Controller: Send + Sync + std::fmt::Debug {
     fn output(&self, s: &Signals, xc: &[f64]) -> f64;
     /// State rates; `u_applied` is the output after actuator limits (for anti-windup).
     fn derivatives(&self, _s: &Signals, _xc: &[f64], _u: f64, _u_applied: f64, _dxc: &mut [f64]) {}
+    /// Discrete jump after each sampled update (e.g. an integrator reset); sampled use only.
+    fn on_sample(&self, _s: &Signals, _xc: &mut [f64]) {}
     /// Boxed clone.
     fn clone_box(&self) -> Box<dyn Controller>;
 }
