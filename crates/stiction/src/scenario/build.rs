@@ -153,6 +153,12 @@ fn input(i: &InputSpec) -> Result<Input, SpecError> {
             Input::Sine { offset: *offset, amplitude: *amplitude, omega: *omega, phase: *phase }
         }
         InputSpec::Pwl { points } => Input::Pwl(points.iter().map(|p| (p[0], p[1])).collect()),
+        InputSpec::PointToPoint { .. } => {
+            return Err(SpecError::at(
+                "input.type",
+                "`point_to_point` is a reference shape; inputs: constant, step, ramp, sine, pwl",
+            ))
+        }
     };
     u.validate().map_err(|e| param_err("input", e))?;
     Ok(u)

@@ -3,6 +3,7 @@
 //! controller, `[input]` becomes a load disturbance added to the actuator force.
 
 use super::error::SpecError;
+use super::spec::InputSpec;
 use crate::model::control::{
     Actuation, Actuator, AntiWindup, Controller, DisturbanceObserver, Feedback, Feedforward, LuGreObserver,
     PiVelocity, Pid, Reference, ResetIntegral, Sampler, SlidingMode, Surface,
@@ -115,72 +116,6 @@ pub enum CompensationSpec {
     },
 }
 
-/// `[reference]`, tagged by `type`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ReferenceSpec {
-    /// `r = value`.
-    Constant {
-        /// [m]
-        #[serde(default)]
-        value: f64,
-    },
-    /// Step at `at`.
-    Step {
-        /// [s]
-        #[serde(default)]
-        at: f64,
-        /// [m]
-        #[serde(default)]
-        before: f64,
-        /// [m]
-        after: f64,
-    },
-    /// Ramp.
-    Ramp {
-        /// [s]
-        #[serde(default)]
-        start: f64,
-        /// [m]
-        #[serde(default)]
-        offset: f64,
-        /// [m/s]
-        rate: f64,
-    },
-    /// Sine.
-    Sine {
-        /// [m]
-        #[serde(default)]
-        offset: f64,
-        /// [m]
-        amplitude: f64,
-        /// [rad/s]
-        omega: f64,
-        /// [rad]
-        #[serde(default)]
-        phase: f64,
-    },
-    /// Quintic point-to-point move.
-    PointToPoint {
-        /// [m]
-        #[serde(default)]
-        from: f64,
-        /// [m]
-        to: f64,
-        /// [s]
-        #[serde(default)]
-        start: f64,
-        /// [s]
-        duration: f64,
-    },
-}
-
-impl Default for ReferenceSpec {
-    fn default() -> Self {
-        ReferenceSpec::Constant { value: 0.0 }
-    }
-}
-
 /// `[sampling]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -281,7 +216,7 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
     })
 }
 
-fn reference(r: &ReferenceSpec) -> Result<Reference, SpecError> {
+fn reference(r: &InputSpec) -> Result<Reference, SpecError> {
     let fin = |p: &str, v: f64| {
         if v.is_finite() {
             Ok(v)
@@ -290,24 +225,30 @@ fn reference(r: &ReferenceSpec) -> Result<Reference, SpecError> {
         }
     };
     Ok(match r {
-        ReferenceSpec::Constant { value } => Reference::Constant(fin("reference.value", *value)?),
-        ReferenceSpec::Step { at, before, after } => Reference::Step {
+        InputSpec::Constant { value } => Reference::Constant(fin("reference.value", *value)?),
+        InputSpec::Step { at, before, after } => Reference::Step {
             at: fin("reference.at", *at)?,
             before: fin("reference.before", *before)?,
             after: fin("reference.after", *after)?,
         },
-        ReferenceSpec::Ramp { start, offset, rate } => Reference::Ramp {
+        InputSpec::Ramp { start, offset, rate } => Reference::Ramp {
             start: fin("reference.start", *start)?,
             offset: fin("reference.offset", *offset)?,
             rate: fin("reference.rate", *rate)?,
         },
-        ReferenceSpec::Sine { offset, amplitude, omega, phase } => Reference::Sine {
+        InputSpec::Sine { offset, amplitude, omega, phase } => Reference::Sine {
             offset: fin("reference.offset", *offset)?,
             amplitude: fin("reference.amplitude", *amplitude)?,
             omega: fin("reference.omega", *omega)?,
             phase: fin("reference.phase", *phase)?,
         },
-        ReferenceSpec::PointToPoint { from, to, start, duration } => Reference::PointToPoint {
+        InputSpec::Pwl { .. } => {
+            return Err(SpecError::at(
+                "reference.type",
+                "`pwl` is an input shape; references: constant, step, ramp, sine, point_to_point",
+            ))
+        }
+        InputSpec::PointToPoint { from, to, start, duration } => Reference::PointToPoint {
             from: fin("reference.from", *from)?,
             to: fin("reference.to", *to)?,
             start: fin("reference.start", *start)?,
@@ -321,7 +262,7 @@ fn reference(r: &ReferenceSpec) -> Result<Reference, SpecError> {
 pub fn actuation(
     ctrl: Option<&ControllerSpec>,
     comp: Option<&CompensationSpec>,
-    r: &ReferenceSpec,
+    r: &InputSpec,
     sampling: Option<&SamplingSpec>,
     act: &ActuatorSpec,
     input: Input,

@@ -31,7 +31,7 @@ pub struct ScenarioSpec {
     pub compensation: Option<super::control_spec::CompensationSpec>,
     /// Position (or velocity, for PI velocity control) reference.
     #[serde(default)]
-    pub reference: super::control_spec::ReferenceSpec,
+    pub reference: InputSpec,
     /// Digital controller: sample period, delay, encoder.
     #[serde(default)]
     pub sampling: Option<super::control_spec::SamplingSpec>,
@@ -183,7 +183,9 @@ pub enum TreatmentSpec {
     Sign,
 }
 
-/// `[input]`, tagged by `type`.
+/// A signal of time, tagged by `type`: `[input]` (force [N], or velocity [m/s] for a
+/// kinematic plant) and `[reference]` (position [m]) share it; `pwl` is for inputs only,
+/// `point_to_point` for references only.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InputSpec {
@@ -232,6 +234,19 @@ pub enum InputSpec {
     Pwl {
         /// Points `[t, u]`.
         points: Vec<[f64; 2]>,
+    },
+    /// Quintic point-to-point move `from` → `to` over `[start, start + duration]`.
+    PointToPoint {
+        /// Start value.
+        #[serde(default)]
+        from: f64,
+        /// End value.
+        to: f64,
+        /// Start time [s].
+        #[serde(default)]
+        start: f64,
+        /// Duration [s].
+        duration: f64,
     },
 }
 

@@ -11,16 +11,7 @@
 
 use super::{Controller, Signals};
 
-#[inline]
-fn sgn(v: f64) -> f64 {
-    if v > 0.0 {
-        1.0
-    } else if v < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
+use crate::model::friction::sgn;
 
 /// Which sliding surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
