@@ -1,8 +1,10 @@
-//! Applied inputs `u(t)` [N or N·m] and their breakpoints (where the simulator must land).
+//! Signals of time: applied inputs `u(t)` [N or N·m] and position references `r(t)` [m]
+//! (one type, `Reference` is an alias), with their first two derivatives (for feedforward)
+//! and their breakpoints (where the simulator must land).
 
 use crate::core::ParamError;
 
-/// An applied force/torque as a function of time.
+/// A signal of time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Input {
     /// `u = value`.
@@ -15,22 +17,24 @@ pub enum Input {
     Sine { offset: f64, amplitude: f64, omega: f64, phase: f64 },
     /// Piecewise-linear through `(t_k, u_k)` (times strictly increasing), constant outside.
     Pwl(Vec<(f64, f64)>),
+    /// Smooth move from `from` to `to` over `[start, start + duration]` with the quintic
+    /// `10τ³ − 15τ⁴ + 6τ⁵` (zero rate and acceleration at both ends).
+    PointToPoint { from: f64, to: f64, start: f64, duration: f64 },
 }
 
 impl Input {
-    /// Check values are finite and PWL times increase.
+    /// Check values are finite, PWL times increase, durations are positive.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let bad = |name: &str, value: f64| ParamError::OutOfRange {
-            name: name.into(),
-            value,
-            allowed: "finite".into(),
-            unit: "-",
-        };
         let fin = |name: &str, v: f64| {
             if v.is_finite() {
                 Ok(())
             } else {
-                Err(bad(name, v))
+                Err(ParamError::OutOfRange {
+                    name: name.into(),
+                    value: v,
+                    allowed: "finite".into(),
+                    unit: "-",
+                })
             }
         };
         match self {
@@ -45,6 +49,19 @@ impl Input {
                 .and(fin("amplitude", *amplitude))
                 .and(fin("omega", *omega))
                 .and(fin("phase", *phase)),
+            Input::PointToPoint { from, to, start, duration } => {
+                fin("from", *from).and(fin("to", *to)).and(fin("start", *start))?;
+                if duration.is_finite() && *duration > 0.0 {
+                    Ok(())
+                } else {
+                    Err(ParamError::OutOfRange {
+                        name: "duration".into(),
+                        value: *duration,
+                        allowed: "(0, inf)".into(),
+                        unit: "s",
+                    })
+                }
+            }
             Input::Pwl(pts) => {
                 if pts.is_empty() {
                     return Err(ParamError::WrongLength { model: "pwl input", expected: 1, got: 0 });
@@ -68,33 +85,55 @@ impl Input {
 
     /// `u(t)`.
     pub fn value(&self, t: f64) -> f64 {
+        self.eval(t).0
+    }
+
+    /// `(u, u̇, ü)` at `t` (one-sided at breakpoints: the values from `t` on).
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
         match self {
-            Input::Constant(v) => *v,
-            Input::Step { at, before, after } => {
-                if t < *at {
-                    *before
+            Input::Constant(v) => (*v, 0.0, 0.0),
+            Input::Step { at, before, after } => (if t < *at { *before } else { *after }, 0.0, 0.0),
+            Input::Ramp { start, offset, rate } => {
+                if t < *start {
+                    (*offset, 0.0, 0.0)
                 } else {
-                    *after
+                    (offset + rate * (t - start), *rate, 0.0)
                 }
             }
-            Input::Ramp { start, offset, rate } => offset + rate * (t - start).max(0.0),
-            Input::Sine { offset, amplitude, omega, phase } => offset + amplitude * (omega * t + phase).sin(),
+            Input::Sine { offset, amplitude, omega, phase } => {
+                let a = omega * t + phase;
+                (
+                    offset + amplitude * a.sin(),
+                    amplitude * omega * a.cos(),
+                    -amplitude * omega * omega * a.sin(),
+                )
+            }
             Input::Pwl(pts) => {
                 let k = pts.partition_point(|p| p.0 <= t);
                 if k == 0 {
-                    pts[0].1
+                    (pts[0].1, 0.0, 0.0)
                 } else if k == pts.len() {
-                    pts[k - 1].1
+                    (pts[k - 1].1, 0.0, 0.0)
                 } else {
                     let ((t0, u0), (t1, u1)) = (pts[k - 1], pts[k]);
-                    u0 + (u1 - u0) * (t - t0) / (t1 - t0)
+                    let slope = (u1 - u0) / (t1 - t0);
+                    (u0 + slope * (t - t0), slope, 0.0)
                 }
+            }
+            Input::PointToPoint { from, to, start, duration } => {
+                let tau = ((t - start) / duration).clamp(0.0, 1.0);
+                let d = to - from;
+                let inside = t > *start && t < start + duration;
+                let p = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+                let dp = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration;
+                let ddp = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration * duration);
+                (from + d * p, if inside { d * dp } else { 0.0 }, if inside { d * ddp } else { 0.0 })
             }
         }
     }
 
-    /// Largest step that resolves the input: 1/16 of a sine period, unbounded otherwise
-    /// (ramps and PWL segments are linear between their breakpoints).
+    /// Largest step that resolves the signal: 1/16 of a sine period, unbounded otherwise
+    /// (the other shapes are polynomial between their breakpoints).
     pub fn max_step(&self) -> f64 {
         match self {
             Input::Sine { omega, amplitude, .. } if *omega != 0.0 && *amplitude != 0.0 => {
@@ -104,13 +143,42 @@ impl Input {
         }
     }
 
-    /// Instants where `u` or its slope jumps, in increasing order.
+    /// Instants where the signal or a derivative jumps, in increasing order.
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {
             Input::Step { at, .. } => vec![*at],
             Input::Ramp { start, .. } => vec![*start],
             Input::Pwl(pts) => pts.iter().map(|p| p.0).collect(),
+            Input::PointToPoint { start, duration, .. } => vec![*start, start + duration],
             _ => Vec::new(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Input;
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let signals = [
+            Input::Sine { offset: 0.3, amplitude: 2.0, omega: 3.0, phase: 0.4 },
+            Input::PointToPoint { from: -1.0, to: 2.0, start: 0.5, duration: 2.0 },
+            Input::Ramp { start: 0.2, offset: 1.0, rate: -0.7 },
+            Input::Pwl(vec![(0.0, 0.0), (1.0, 2.0), (3.0, -1.0)]),
+        ];
+        for s in &signals {
+            for t in [0.7, 1.3, 2.2] {
+                let h = 1e-6;
+                let (u, du, ddu) = s.eval(t);
+                let (up, dup, _) = s.eval(t + h);
+                let (um, dum, _) = s.eval(t - h);
+                assert!(((up - um) / (2.0 * h) - du).abs() < 1e-6, "{s:?} at {t}");
+                assert!(((dup - dum) / (2.0 * h) - ddu).abs() < 1e-5, "{s:?} at {t}");
+                assert!(u.is_finite());
+            }
+        }
+        let p = Input::PointToPoint { from: -1.0, to: 2.0, start: 0.5, duration: 2.0 };
+        assert_eq!(p.eval(0.0), (-1.0, 0.0, 0.0));
+        assert_eq!(p.eval(3.0), (2.0, 0.0, 0.0));
     }
 }

@@ -142,7 +142,8 @@ fn treatment(t: &TreatmentSpec) -> Result<Treatment, SpecError> {
     })
 }
 
-fn input(i: &InputSpec) -> Result<Input, SpecError> {
+/// Build a signal (`[input]` or `[reference]`, named by `section`).
+pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
     let u = match i {
         InputSpec::Constant { value } => Input::Constant(*value),
         InputSpec::Step { at, before, after } => Input::Step { at: *at, before: *before, after: *after },
@@ -153,14 +154,11 @@ fn input(i: &InputSpec) -> Result<Input, SpecError> {
             Input::Sine { offset: *offset, amplitude: *amplitude, omega: *omega, phase: *phase }
         }
         InputSpec::Pwl { points } => Input::Pwl(points.iter().map(|p| (p[0], p[1])).collect()),
-        InputSpec::PointToPoint { .. } => {
-            return Err(SpecError::at(
-                "input.type",
-                "`point_to_point` is a reference shape; inputs: constant, step, ramp, sine, pwl",
-            ))
+        InputSpec::PointToPoint { from, to, start, duration } => {
+            Input::PointToPoint { from: *from, to: *to, start: *start, duration: *duration }
         }
     };
-    u.validate().map_err(|e| param_err("input", e))?;
+    u.validate().map_err(|e| param_err(section, e))?;
     Ok(u)
 }
 
@@ -245,7 +243,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     }
     let f = friction(&spec.friction)?;
     let treat = treatment(&spec.treatment)?;
-    let u = input(&spec.input)?;
+    let u = signal("input", &spec.input)?;
     let options = options(&spec.solver, &spec.output, t_end - t0)?;
     check_output(&spec.output)?;
     let init = &spec.initial;

@@ -6,7 +6,7 @@ use super::error::SpecError;
 use super::spec::InputSpec;
 use crate::model::control::{
     Actuation, Actuator, AntiWindup, Controller, DisturbanceObserver, Feedback, Feedforward, LuGreObserver,
-    PiVelocity, Pid, Reference, ResetIntegral, Sampler, SlidingMode, Surface,
+    PiVelocity, Pid, ResetIntegral, Sampler, SlidingMode, Surface,
 };
 use crate::model::friction::{FrictionModel, LuGre};
 use crate::model::input::Input;
@@ -216,47 +216,6 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
     })
 }
 
-fn reference(r: &InputSpec) -> Result<Reference, SpecError> {
-    let fin = |p: &str, v: f64| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(SpecError::at(p, format!("value {v} is not finite")))
-        }
-    };
-    Ok(match r {
-        InputSpec::Constant { value } => Reference::Constant(fin("reference.value", *value)?),
-        InputSpec::Step { at, before, after } => Reference::Step {
-            at: fin("reference.at", *at)?,
-            before: fin("reference.before", *before)?,
-            after: fin("reference.after", *after)?,
-        },
-        InputSpec::Ramp { start, offset, rate } => Reference::Ramp {
-            start: fin("reference.start", *start)?,
-            offset: fin("reference.offset", *offset)?,
-            rate: fin("reference.rate", *rate)?,
-        },
-        InputSpec::Sine { offset, amplitude, omega, phase } => Reference::Sine {
-            offset: fin("reference.offset", *offset)?,
-            amplitude: fin("reference.amplitude", *amplitude)?,
-            omega: fin("reference.omega", *omega)?,
-            phase: fin("reference.phase", *phase)?,
-        },
-        InputSpec::Pwl { .. } => {
-            return Err(SpecError::at(
-                "reference.type",
-                "`pwl` is an input shape; references: constant, step, ramp, sine, point_to_point",
-            ))
-        }
-        InputSpec::PointToPoint { from, to, start, duration } => Reference::PointToPoint {
-            from: fin("reference.from", *from)?,
-            to: fin("reference.to", *to)?,
-            start: fin("reference.start", *start)?,
-            duration: pos("reference.duration", *duration)?,
-        },
-    })
-}
-
 /// Build the actuation: feedback if `[controller]` is given (then `input` is a disturbance).
 #[allow(clippy::too_many_arguments)]
 pub fn actuation(
@@ -331,7 +290,7 @@ pub fn actuation(
         saturation: act.saturation.map(|s| pos("actuator.saturation", s)).transpose()?,
         pwm_levels: act.pwm_levels,
     };
-    let mut fb = Feedback::new(law, reference(r)?, actuator, sampler);
+    let mut fb = Feedback::new(law, super::build::signal("reference", r)?, actuator, sampler);
     fb.disturbance = input;
     Ok(Actuation::Feedback(fb))
 }

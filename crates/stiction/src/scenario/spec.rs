@@ -184,8 +184,7 @@ pub enum TreatmentSpec {
 }
 
 /// A signal of time, tagged by `type`: `[input]` (force [N], or velocity [m/s] for a
-/// kinematic plant) and `[reference]` (position [m]) share it; `pwl` is for inputs only,
-/// `point_to_point` for references only.
+/// kinematic plant) and `[reference]` (position [m]) share it.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InputSpec {

@@ -8,16 +8,16 @@ mod compensation;
 mod disturbance;
 mod feedback;
 mod pid;
-mod reference;
 mod reset;
 mod smc;
 mod velocity;
 
+/// Position references are signals of time like inputs (`r`, `ṙ`, `r̈` from `eval`).
+pub use crate::model::input::Input as Reference;
 pub use compensation::{Feedforward, LuGreObserver};
 pub use disturbance::DisturbanceObserver;
 pub use feedback::{Actuation, Actuator, Feedback, Sampler};
 pub use pid::{AntiWindup, Pid};
-pub use reference::Reference;
 pub use reset::ResetIntegral;
 pub use smc::{SlidingMode, Surface};
 pub use velocity::PiVelocity;
