@@ -11,6 +11,7 @@ fn every_shipped_experiment_has_a_test() {
         "dc_motor_p_zoh",
         "first_order_drive_sine",
         "first_order_drive_step",
+        "friction_observer_tracking",
         "karnopp_ramp",
         "lugre_breakaway",
         "lugre_hysteresis",
@@ -282,4 +283,20 @@ fn dc_motor_settles_in_the_dead_zone_with_and_without_delay() {
         // PWM: every applied voltage is a multiple of 12 V / 794
         assert!(u.iter().all(|v| ((v / (12.0 / 794.0)).round() - v / (12.0 / 794.0)).abs() < 1e-9));
     }
+}
+
+#[test]
+fn friction_observer_tracks_the_friction_and_cuts_the_error() {
+    let d = run_experiment("friction_observer_tracking");
+    let err = |label: &str| {
+        let c = csv(&d, label);
+        let (t, x, r) = (c.col("t"), c.col("x"), c.col("r"));
+        (0..t.len()).filter(|&k| t[k] > 8.0).map(|k| (x[k] - r[k]).abs()).fold(0.0, f64::max)
+    };
+    let (obs, none) = (err("friction_observer_tracking"), err("friction_observer_tracking-no_compensation"));
+    assert!(obs < none / 5.0, "observer {obs} vs none {none}");
+    let c = csv(&d, "friction_observer_tracking");
+    let (v, f, fv, fc) = (c.col("v"), c.col("friction"), c.col("fv_hat"), c.col("fc_hat"));
+    let sliding: Vec<usize> = (c.rows.len() / 2..c.rows.len()).filter(|&k| v[k].abs() > 0.2).collect();
+    assert!(sliding.len() > 100 && sliding.iter().all(|&k| (fv[k] + fc[k] - f[k]).abs() < 0.05));
 }

@@ -244,7 +244,7 @@ fn coulomb_feedforward_shrinks_the_tracking_error_of_a_sine() {
 #[test]
 fn anti_windup_cuts_the_overshoot_of_a_saturated_pi() {
     let run = |aw: AntiWindup| {
-        let pid = Pid { kp: 10.0, ki: 20.0, kd: 4.0, tf: 0.0, anti_windup: aw };
+        let pid = Pid { kp: 10.0, ki: 20.0, kd: 4.0, tf: 0.0, anti_windup: aw, mass_ff: 0.0 };
         // digital PID at 1 kHz: a continuous clamping law switches the integrator rate on a
         // state-dependent surface, which an adaptive stepper can only chatter through
         let sampler = Sampler { ts: 1e-3, delay: 0, counts_per_unit: None, t_first: 0.0 };
@@ -291,4 +291,61 @@ fn relay_and_terminal_sliding_modes_bring_the_mass_to_the_origin() {
         let x = sol.last_state();
         assert!(x[0].abs() < 1e-3 && x[1].abs() < 1e-2, "{surface:?}: {x:?}");
     }
+}
+
+#[test]
+fn friction_observer_on_the_dynamic_extended_law_converges_onto_the_true_friction() {
+    use stiction::model::friction::CoulombViscous;
+    // true friction: Coulomb 0.4 N + viscous 0.5 N s/m; sine tracking under PD
+    let f = CoulombViscous::new(0.4, 0.4, 0.5).unwrap();
+    let run = |observe: bool| {
+        // inertia feedforward m r̈ in both runs, so the remaining error is friction's
+        let pd: Box<dyn Controller> = Box::new(Pid { mass_ff: 1.0, ..Pid::pd(30.0, 8.0) });
+        let law: Box<dyn Controller> = if observe {
+            Box::new(FrictionObserver {
+                inner: pd,
+                mass: 1.0,
+                d: 0.5,
+                b: 0.01,
+                c: 0.4,
+                sigma: 3e4,
+                l1: 500.0,
+                l2: 2e4,
+            })
+        } else {
+            pd
+        };
+        let r = Reference::Sine { offset: 0.0, amplitude: 0.5, omega: 1.0, phase: 0.0 };
+        let (sol, _) =
+            closed_loop(1.0, Box::new(f.clone()), law, r, None, 0.0, 15.0, Sampling::Interval(0.01));
+        sol
+    };
+    let (plain, obs) = (run(false), run(true));
+    let err = |s: &Solution| {
+        let (t, x) = (&s.t, s.column("x").unwrap());
+        t.iter().zip(x).filter(|(t, _)| **t > 8.0).map(|(t, x)| (x - 0.5 * t.sin()).abs()).fold(0.0, f64::max)
+    };
+    assert!(err(&obs) < err(&plain) / 3.0, "observer {} vs plain {}", err(&obs), err(&plain));
+    // in sliding, the estimate equals the true friction force
+    let (t, fr, fv, fc) = (
+        &obs.t,
+        obs.column("friction").unwrap(),
+        obs.column("fv_hat").unwrap(),
+        obs.column("fc_hat").unwrap(),
+    );
+    let v = obs.column("v").unwrap();
+    let mut checked = 0;
+    for k in 0..t.len() {
+        if t[k] > 8.0 && v[k].abs() > 0.2 {
+            assert!(
+                (fv[k] + fc[k] - fr[k]).abs() < 0.05,
+                "t {}: estimate {} vs {}",
+                t[k],
+                fv[k] + fc[k],
+                fr[k]
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
 }

@@ -5,8 +5,8 @@
 use super::error::SpecError;
 use super::spec::InputSpec;
 use crate::model::control::{
-    Actuation, Actuator, AntiWindup, Controller, DisturbanceObserver, Feedback, Feedforward, LuGreObserver,
-    PiVelocity, Pid, ResetIntegral, Sampler, SlidingMode, Surface,
+    Actuation, Actuator, AntiWindup, Controller, DisturbanceObserver, Feedback, Feedforward,
+    FrictionObserver, LuGreObserver, PiVelocity, Pid, ResetIntegral, Sampler, SlidingMode, Surface,
 };
 use crate::model::friction::{FrictionModel, LuGre};
 use crate::model::input::Input;
@@ -35,6 +35,9 @@ pub enum ControllerSpec {
         /// Back-calculation tracking time [s].
         #[serde(default = "one")]
         tt: f64,
+        /// Inertia feedforward m_ff r'' [kg].
+        #[serde(default)]
+        mass_ff: f64,
     },
     /// PID with the integrator reset at error zero crossings (needs `[sampling]`).
     ResetIntegral {
@@ -106,6 +109,24 @@ pub enum CompensationSpec {
         /// Filter time constant [s].
         tau: f64,
     },
+    /// Observer on the dynamic-extended friction law (lecture): viscous part with lag, Dahl-type
+    /// Coulomb part, estimated from velocity and force.
+    FrictionObserver {
+        /// Nominal mass [kg].
+        mass: f64,
+        /// Viscous coefficient D [N*s/m].
+        d: f64,
+        /// Viscous lag b [s].
+        b: f64,
+        /// Coulomb level C [N].
+        c: f64,
+        /// Presliding stiffness sigma [N/m].
+        sigma: f64,
+        /// Velocity injection gain [1/s].
+        l1: f64,
+        /// Friction injection gain [N/m].
+        l2: f64,
+    },
     /// LuGre observer, `k` on the position error (paper: 10).
     LugreObserver {
         /// Observer gain.
@@ -160,7 +181,7 @@ fn nonneg(path: &str, v: f64) -> Result<f64, SpecError> {
 
 fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
     Ok(match c {
-        ControllerSpec::Pid { kp, ki, kd, tf, anti_windup, tt } => {
+        ControllerSpec::Pid { kp, ki, kd, tf, anti_windup, tt, mass_ff } => {
             let aw = match anti_windup.as_str() {
                 "none" => AntiWindup::None,
                 "clamping" => AntiWindup::Clamping,
@@ -178,6 +199,7 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
                 kd: nonneg("controller.kd", *kd)?,
                 tf: nonneg("controller.tf", *tf)?,
                 anti_windup: aw,
+                mass_ff: nonneg("controller.mass_ff", *mass_ff)?,
             })
         }
         ControllerSpec::ResetIntegral { kp, ki, kd } => Box::new(ResetIntegral {
@@ -252,6 +274,18 @@ pub fn actuation(
                 inner: law,
                 mass: pos("compensation.mass", *mass)?,
                 tau: pos("compensation.tau", *tau)?,
+            });
+        }
+        Some(CompensationSpec::FrictionObserver { mass, d, b, c, sigma, l1, l2 }) => {
+            law = Box::new(FrictionObserver {
+                inner: law,
+                mass: pos("compensation.mass", *mass)?,
+                d: nonneg("compensation.d", *d)?,
+                b: pos("compensation.b", *b)?,
+                c: pos("compensation.c", *c)?,
+                sigma: pos("compensation.sigma", *sigma)?,
+                l1: nonneg("compensation.l1", *l1)?,
+                l2: nonneg("compensation.l2", *l2)?,
             });
         }
         Some(CompensationSpec::LugreObserver { k, mass }) => {

@@ -7,6 +7,7 @@
 mod compensation;
 mod disturbance;
 mod feedback;
+mod friction_observer;
 mod pid;
 mod reset;
 mod smc;
@@ -17,6 +18,7 @@ pub use crate::model::input::Input as Reference;
 pub use compensation::{Feedforward, LuGreObserver};
 pub use disturbance::DisturbanceObserver;
 pub use feedback::{Actuation, Actuator, Feedback, Sampler};
+pub use friction_observer::FrictionObserver;
 pub use pid::{AntiWindup, Pid};
 pub use reset::ResetIntegral;
 pub use smc::{SlidingMode, Surface};

@@ -1,6 +1,6 @@
 //! P, PD, PI and PID control with a filtered derivative and anti-windup:
 //!
-//! `u = Kp e + Ki ∫e dt + Kd ė_f`, `e = r − x`, with the derivative of the error either
+//! `u = Kp e + Ki ∫e dt + Kd ė_f (+ m_ff r̈)`, `e = r − x`, with the derivative of the error either
 //! ideal (`Tf = 0`: `ė = ṙ − v` from the measured velocity) or filtered,
 //! `ė_f = (e − x_f)/Tf`, `ẋ_f = (e − x_f)/Tf` (first-order filter `s/(Tf s + 1)`).
 //!
@@ -36,12 +36,14 @@ pub struct Pid {
     pub tf: f64,
     /// Anti-windup scheme.
     pub anti_windup: AntiWindup,
+    /// Inertia feedforward `m_ff r̈` [kg] (0: none).
+    pub mass_ff: f64,
 }
 
 impl Pid {
     /// P control.
     pub fn p(kp: f64) -> Self {
-        Pid { kp, ki: 0.0, kd: 0.0, tf: 0.0, anti_windup: AntiWindup::None }
+        Pid { kp, ki: 0.0, kd: 0.0, tf: 0.0, anti_windup: AntiWindup::None, mass_ff: 0.0 }
     }
     /// PD control with ideal derivative.
     pub fn pd(kp: f64, kd: f64) -> Self {
@@ -78,7 +80,7 @@ impl Controller for Pid {
     }
     fn output(&self, s: &Signals, xc: &[f64]) -> f64 {
         let e = s.e();
-        let mut u = self.kp * e;
+        let mut u = self.kp * e + self.mass_ff * s.r_ddot;
         let mut k = 0;
         if self.has_integrator() {
             u += self.ki * xc[0];

@@ -1,0 +1,77 @@
+//! Observer on the dynamic-extended friction law of the lecture (seeds/000, Part III, after
+//! M. Ruderman, M. Iwasaki, "Observer of nonlinear friction dynamics for motion control",
+//! IEEE TIE 62(9), 2015): the steady law `F = D ẋ + C sgn ẋ` is extended to
+//!
+//! `b Ḟv + Fv = D ẋ` (viscous part with a lag `b` [s]),
+//! `Ḟc = (∂Fc/∂z) ẋ` with the Dahl-type presliding slope `∂Fc/∂z = σ (1 − Fc sgn(ẋ)/C)`,
+//!
+//! and estimated online from the measured velocity `v` and the applied force `u` on the
+//! nominal mass `m`: `v̂' = (u − F̂v − F̂c)/m + l1 (v − v̂)`, `F̂v' = (D v − F̂v)/b`,
+//! `F̂c' = σ v (1 − F̂c sgn(v)/C) + l2 (v̂ − v)`. The compensation is `u = u_fb + F̂v + F̂c`.
+//! The injection structure and gains here are this library's choice (the lecture gives the
+//! model, not the gains); the observer is tested to converge onto the true friction.
+
+use super::{Controller, Signals};
+use crate::model::friction::sgn;
+
+/// Friction observer with compensation.
+#[derive(Debug, Clone)]
+pub struct FrictionObserver {
+    /// The feedback law.
+    pub inner: Box<dyn Controller>,
+    /// Nominal mass `m` [kg].
+    pub mass: f64,
+    /// Viscous coefficient `D` [N·s/m].
+    pub d: f64,
+    /// Viscous lag `b` [s].
+    pub b: f64,
+    /// Coulomb level `C` [N].
+    pub c: f64,
+    /// Presliding stiffness `σ` [N/m].
+    pub sigma: f64,
+    /// Velocity injection gain `l1` [1/s].
+    pub l1: f64,
+    /// Friction injection gain `l2` [N/m].
+    pub l2: f64,
+}
+
+impl FrictionObserver {
+    /// Estimated friction `F̂v + F̂c` [N] from the observer states `[v̂, F̂v, F̂c]`.
+    pub fn estimate(o: &[f64]) -> f64 {
+        o[1] + o[2]
+    }
+}
+
+impl Controller for FrictionObserver {
+    fn name(&self) -> &'static str {
+        "friction_observer"
+    }
+    fn n_states(&self) -> usize {
+        self.inner.n_states() + 3
+    }
+    fn state_names(&self) -> Vec<String> {
+        let mut n = self.inner.state_names();
+        n.extend(["v_hat", "fv_hat", "fc_hat"].map(String::from));
+        n
+    }
+    fn output(&self, s: &Signals, xc: &[f64]) -> f64 {
+        let ni = self.inner.n_states();
+        self.inner.output(s, &xc[..ni]) + Self::estimate(&xc[ni..])
+    }
+    fn derivatives(&self, s: &Signals, xc: &[f64], u: f64, ua: f64, dxc: &mut [f64]) {
+        let ni = self.inner.n_states();
+        let (o, f) = (&xc[ni..], Self::estimate(&xc[ni..]));
+        self.inner.derivatives(s, &xc[..ni], u - f, ua - f, &mut dxc[..ni]);
+        let (vh, fv, fc) = (o[0], o[1], o[2]);
+        dxc[ni] = (ua - fv - fc) / self.mass + self.l1 * (s.v - vh);
+        dxc[ni + 1] = (self.d * s.v - fv) / self.b;
+        dxc[ni + 2] = self.sigma * s.v * (1.0 - fc * sgn(s.v) / self.c) + self.l2 * (vh - s.v);
+    }
+    fn on_sample(&self, s: &Signals, xc: &mut [f64]) {
+        let ni = self.inner.n_states();
+        self.inner.on_sample(s, &mut xc[..ni]);
+    }
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
