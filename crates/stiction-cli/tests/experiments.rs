@@ -22,6 +22,7 @@ fn every_shipped_experiment_has_a_test() {
         "pd_coulomb",
         "pi_velocity_viscous",
         "pid_coulomb_stick_slip",
+        "reset_integral_vs_pid",
         "solver_dependence",
         "tsmc_time_optimal",
     ];
@@ -299,4 +300,17 @@ fn friction_observer_tracks_the_friction_and_cuts_the_error() {
     let (v, f, fv, fc) = (c.col("v"), c.col("friction"), c.col("fv_hat"), c.col("fc_hat"));
     let sliding: Vec<usize> = (c.rows.len() / 2..c.rows.len()).filter(|&k| v[k].abs() > 0.2).collect();
     assert!(sliding.len() > 100 && sliding.iter().all(|&k| (fv[k] + fc[k] - f[k]).abs() < 0.05));
+}
+
+#[test]
+fn reset_integral_settles_where_plain_pid_hunts() {
+    let d = run_experiment("reset_integral_vs_pid");
+    let late = |label: &str| {
+        let c = csv(&d, label);
+        let (t, x) = (c.col("t"), c.col("x"));
+        (0..t.len()).filter(|&k| t[k] > 60.0).map(|k| (x[k] - 1.0).abs()).fold(0.0, f64::max)
+    };
+    let (reset, plain) = (late("reset_integral_vs_pid"), late("reset_integral_vs_pid-plain_pid"));
+    assert!(reset < 0.01, "reset settles: {reset}");
+    assert!(plain > 0.03, "plain PID hunts: {plain}");
 }
