@@ -56,7 +56,7 @@ fn wrong_type_names_line_and_type() {
     refused(
         "type",
         GOOD.replace("t_end = 1.0", "t_end = \"ten\"").as_bytes(),
-        &["line 4", "invalid type", "string"],
+        &["experiment.t_end", "line 4", "invalid type", "string"],
     );
 }
 

@@ -72,6 +72,27 @@ pub fn line_of(src: &str, path: &str) -> Option<usize> {
     header
 }
 
+/// The dotted path `section.key` of the key written on 1-based `line` of `src`, if that
+/// line holds a `key = value` pair (used to name the field of a TOML type error).
+pub fn path_at_line(src: &str, line: usize) -> Option<String> {
+    let mut section = String::new();
+    for (i, raw) in src.lines().enumerate() {
+        let l = raw.trim();
+        if l.starts_with('[') {
+            section = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+        }
+        if i + 1 == line {
+            let (key, _) = l.split_once('=')?;
+            let key = key.trim();
+            if key.is_empty() || key.starts_with('#') || key.starts_with('[') {
+                return None;
+            }
+            return Some(if section.is_empty() { key.to_string() } else { format!("{section}.{key}") });
+        }
+    }
+    None
+}
+
 /// Levenshtein distance (for suggestions).
 fn distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
@@ -125,6 +146,8 @@ mod tests {
         let src = "[a]\nx = 1\n[friction]\nmodel = \"lugre\"\n  sigma0 = 3\n";
         assert_eq!(line_of(src, "friction.sigma0"), Some(5));
         assert_eq!(line_of(src, "friction.fs"), Some(3));
+        assert_eq!(path_at_line(src, 5).as_deref(), Some("friction.sigma0"));
+        assert_eq!(path_at_line(src, 3), None);
         let m = with_suggestion("unknown field `sigm0`, expected one of `sigma0`, `fc`");
         assert!(m.ends_with("did you mean `sigma0`?"), "{m}");
     }

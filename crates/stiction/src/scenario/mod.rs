@@ -63,7 +63,13 @@ fn byte_to_line(src: &str, byte: usize) -> usize {
 fn toml_error(src: &str, e: toml::de::Error, context: &str) -> SpecError {
     let line = e.span().map(|s| byte_to_line(src, s.start));
     let msg = error::with_suggestion(e.message());
-    let path = if context.is_empty() { String::new() } else { context.to_string() };
+    // Name the field when the error points at a `key = value` line (type errors).
+    let field = line.and_then(|l| error::path_at_line(src, l));
+    let path = match (context.is_empty(), field) {
+        (false, _) => context.to_string(),
+        (true, Some(f)) if !msg.starts_with("unknown field") => f,
+        _ => String::new(),
+    };
     let mut err = SpecError::at(path, msg);
     if err.path.is_empty() {
         err.message = match line {
