@@ -116,6 +116,15 @@ fn out_of_range_value_names_field_value_and_range() {
 }
 
 #[test]
+fn an_output_interval_that_would_fill_the_disk_is_refused() {
+    refused(
+        "rows",
+        format!("{GOOD}\n[output]\ninterval = 1e-12\n").as_bytes(),
+        &["output.interval", "rows", "1e9"],
+    );
+}
+
+#[test]
 fn unknown_method_and_tag_suggest() {
     refused("method", format!("{GOOD}method = \"ros34\"\n").as_bytes(), &["solver.method", "ros34pw2"]);
     refused(

@@ -154,16 +154,21 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        let np = self.plant.dim();
+        let (np, nz) = (self.plant.dim(), self.friction.n_states());
         let (c, u) = self.contact(t, x);
-        let z = &x[np..np + self.friction.n_states()];
-        let f = self.force(&c, z);
-        self.plant.rhs(t, &x[..np], u, f, &mut dx[..np]);
+        let z = &x[np..np + nz];
+        let (dp, dz) = dx.split_at_mut(np);
+        let f = match self.fs {
+            Some(fs) => {
+                self.friction.derivatives(&c, z, &mut dz[..nz]);
+                treated_force(self.friction.as_ref(), self.treatment, self.mode, c.v, c.f_app, fs)
+            }
+            None => self.friction.force_and_derivatives(&c, z, &mut dz[..nz]),
+        };
+        self.plant.rhs(t, &x[..np], u, f, dp);
         if self.exact().is_some() && self.mode == Mode::Stuck {
             dx[self.plant.velocity_index()] = 0.0;
         }
-        let nz = self.friction.n_states();
-        self.friction.derivatives(&c, &z[..nz], &mut dx[np..np + nz]);
         if self.act.n_states() > 0 {
             self.act.derivatives(t, c.x, c.v, &x[np + nz..], &mut dx[np + nz..]);
         }

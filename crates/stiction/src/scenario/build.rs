@@ -199,7 +199,18 @@ fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecErr
         }
     }
     let sampling = match o.interval {
-        Some(dt) => Sampling::Interval(positive("output.interval", dt)?),
+        Some(dt) => {
+            let dt = positive("output.interval", dt)?;
+            // a typo here (1e-12 for 1e-2) would fill the disk: refuse more than 1e9 rows
+            const MAX_ROWS: f64 = 1e9;
+            if span / dt > MAX_ROWS {
+                return Err(SpecError::at(
+                    "output.interval",
+                    format!("value {dt} gives {:.3e} rows over {span} s; allowed at most {MAX_ROWS:e} (raise the interval)", span / dt),
+                ));
+            }
+            Sampling::Interval(dt)
+        }
         None => Sampling::EverySteps,
     };
     Ok(Options {

@@ -141,6 +141,11 @@ impl FrictionModel for LuGre {
     fn derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) {
         dz[0] = self.zdot(c.v, z[0]);
     }
+    fn force_and_derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) -> f64 {
+        let zd = self.zdot(c.v, z[0]);
+        dz[0] = zd;
+        self.sigma0 * z[0] + self.sigma1_at(c.v) * zd + self.sigma2 * c.v
+    }
     fn steady_force(&self, v: f64) -> f64 {
         super::sgn(v) * self.g(v) + self.sigma2 * v
     }

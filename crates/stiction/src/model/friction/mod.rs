@@ -95,6 +95,13 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
     /// Internal-state derivatives `dz/dt` (nothing for maps).
     fn derivatives(&self, _c: &Contact, _z: &[f64], _dz: &mut [f64]) {}
 
+    /// Force and internal-state derivatives in one call (the simulator's hot path); models
+    /// override it to share work between the two (LuGre evaluates `g(v)` once).
+    fn force_and_derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) -> f64 {
+        self.derivatives(c, z, dz);
+        self.force(c, z)
+    }
+
     /// Steady-state (constant-velocity sliding) friction force `F_ss(v)` [N].
     fn steady_force(&self, v: f64) -> f64;
 
