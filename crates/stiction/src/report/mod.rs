@@ -163,26 +163,24 @@ fn draw_plots(
         if b0.column("friction").is_some() {
             y.push("friction".into());
         }
-        let phase_x =
-            if states.iter().any(|s| s == "v" || s == "w") { states[0].clone() } else { "v".into() };
-        let phase_y = match states.get(1) {
-            Some(s) if s == "v" || s == "w" => s.clone(),
-            _ => "friction".into(),
+        // phase portrait of a plant (position, velocity); friction vs velocity (hysteresis)
+        // for a kinematic drive, whose velocity is an output
+        let (phase_x, phase_y) = match states.get(1) {
+            Some(v) if v == "v" || v == "w" => (states[0].clone(), v.clone()),
+            _ => ("v".to_string(), "friction".to_string()),
         };
-        let phase_x = if phase_y == "friction" { "v".to_string() } else { phase_x };
         vec![("timeseries".into(), "t".into(), y), ("phase".into(), phase_x, vec![phase_y])]
     } else {
         sc.output.plot.iter().map(|p| (p.name.clone(), p.x.clone(), p.y.clone())).collect()
     };
     let mut files = Vec::new();
-    let rotary = sc.units;
     for (name, x, ys) in specs {
         let base = if suffix.is_empty() { sc.label.clone() } else { sc.name.clone() };
         let path = dir.join(format!("{base}-{name}{suffix}.{ext}"));
         let panels: Vec<plot::Panel> = ys
             .iter()
             .map(|y| plot::Panel {
-                ylabel: units::label(y, rotary),
+                ylabel: units::label(y, sc.units),
                 series: bufs
                     .iter()
                     .filter_map(|(label, b)| {
@@ -196,7 +194,7 @@ fn draw_plots(
         } else {
             format!("{}: {}", sc.name, first_sentence(&sc.description))
         };
-        plot::panels(&path, &title, &units::label(&x, rotary), &panels)
+        plot::panels(&path, &title, &units::label(&x, sc.units), &panels)
             .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
         files.push(path);
     }
