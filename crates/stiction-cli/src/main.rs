@@ -79,7 +79,7 @@ enum Command {
         /// The experiment file (TOML).
         file: PathBuf,
     },
-    /// List every friction model with a one-line description and its default parameters.
+    /// List every friction model (with its default parameters) and every controller.
     Models,
     /// Write a commented starter experiment `NAME.toml`.
     New {
@@ -100,7 +100,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Models => {
+            println!("friction models ([friction] model = ...):\n");
             print!("{}", stiction::model::friction::registry::listing());
+            println!("\ncontrollers and compensators ([controller] / [compensation] type = ...):\n");
+            print!("{}", stiction::model::control::listing());
             ExitCode::SUCCESS
         }
         Command::New { name, force } => {

@@ -17,6 +17,9 @@ fn models_lists_every_registered_model_with_its_defaults() {
         assert!(line.contains(e.summary));
     }
     assert!(text.contains("sigma0   = 100000"), "LuGre Table I defaults shown");
+    for (name, _) in stiction::model::control::LISTING {
+        assert!(text.lines().any(|l| l.starts_with(name)), "controller {name} listed");
+    }
 }
 
 #[test]

@@ -83,3 +83,23 @@ impl Clone for Box<dyn Controller> {
         self.clone_box()
     }
 }
+
+/// One-line docs of the feedback laws and compensators offered in experiment files
+/// (`[controller] type = …`, `[compensation] type = …`), for `stiction models`.
+pub static LISTING: &[(&str, &str)] = &[
+    ("pid", "u = Kp e + Ki int e + Kd e' (+ m_ff r''), e = r - x; filter tf, anti_windup none|clamping|back_calculation"),
+    ("pi_velocity", "u = Kp (r - v) + Ki int (r - v); the reference is a velocity"),
+    ("reset_integral", "PID with the integrator reset at error zero crossings (sampled; after Beerens et al. 2019)"),
+    ("relay_smc", "u = -k sgn(eps' + lambda eps), eps = x - r"),
+    ("terminal_smc", "u = -k sgn(eps' + beta |eps|^(q/p) sgn eps), eps = x - r"),
+    ("time_optimal_smc", "u = -U sgn(eps + alpha m/U eps'^2 sgn eps') (Ruderman); T = 2 sqrt((alpha+1/2) m |eps0|/U)"),
+    ("feedforward", "compensation: u += F_model(r, r') + m r'' with the [friction] model"),
+    ("lugre_observer", "compensation: LuGre observer z_hat' = v - sigma0 |v| z_hat/g(v) - k (x - r), u += F_hat (Sec. V)"),
+    ("disturbance_observer", "compensation: d_hat = Q(s)(u - m s v), Q = 1/(tau s + 1), u += d_hat"),
+    ("friction_observer", "compensation: observer on b Fv' + Fv = D v, Fc' = sigma v (1 - Fc sgn v / C) (lecture)"),
+];
+
+/// Human-readable listing of [`LISTING`].
+pub fn listing() -> String {
+    LISTING.iter().map(|(n, d)| format!("{n:<22} {d}\n")).collect()
+}
