@@ -125,6 +125,20 @@ fn an_output_interval_that_would_fill_the_disk_is_refused() {
 }
 
 #[test]
+fn sizes_that_would_exhaust_memory_are_refused() {
+    let gms = GOOD.replace("model = \"lugre\"\nsigma0 = 1e5", "model = \"gms\"\nelements = 1000000000");
+    refused("elements", gms.as_bytes(), &["friction.elements", "1000000000"]);
+    let ctrl = format!(
+        "{GOOD}\n[controller]\ntype = \"pid\"\nkp = 1.0\n\n[sampling]\nts = 0.001\ndelay = 1000000000\n"
+    );
+    refused("delay", ctrl.as_bytes(), &["sampling.delay"]);
+    let pwm = format!(
+        "{GOOD}\n[controller]\ntype = \"pid\"\nkp = 1.0\n\n[actuator]\nsaturation = 1.0\npwm_levels = 0\n"
+    );
+    refused("pwm", pwm.as_bytes(), &["actuator.pwm_levels"]);
+}
+
+#[test]
 fn unknown_method_and_tag_suggest() {
     refused("method", format!("{GOOD}method = \"ros34\"\n").as_bytes(), &["solver.method", "ros34pw2"]);
     refused(

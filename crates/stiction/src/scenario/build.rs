@@ -45,6 +45,9 @@ fn finite(path: &str, v: f64) -> Result<f64, SpecError> {
     }
 }
 
+/// Most elements of a Maxwell-slip/GMS model accepted from a file.
+const MAX_ELEMENTS: usize = 10_000;
+
 /// Resolve `[friction]` through the registry.
 pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError> {
     let entry: &Entry = registry::find(&spec.model).ok_or_else(|| {
@@ -68,8 +71,11 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
         (false, Some(_), _) => {
             return Err(SpecError::at("friction.elements", format!("model `{}` has no elements", entry.name)))
         }
-        (true, Some(0), _) => {
-            return Err(SpecError::at("friction.elements", "value 0 is out of range: allowed [1, inf)"))
+        (true, Some(n), _) | (true, None, Some(n)) if n == 0 || n > MAX_ELEMENTS => {
+            return Err(SpecError::at(
+                "friction.elements",
+                format!("value {n} is out of range: allowed [1, {MAX_ELEMENTS}]"),
+            ))
         }
         (true, Some(n), _) => n,
         (true, None, Some(n)) => n,

@@ -249,6 +249,9 @@ impl Chart {
         };
         let x = axis("grid.x", &spec.grid.x).map_err(|e| e.locate(Some(src)))?;
         let y = axis("grid.y", &spec.grid.y).map_err(|e| e.locate(Some(src)))?;
+        if x.values.len() * y.values.len() > 10_000_000 {
+            return Err(SpecError::at("grid", format!("{} x {} points: allowed at most 1e7 per chart (use more charts or shards of a coarser grid)", x.values.len(), y.values.len())).locate(Some(src)));
+        }
         let chart = Chart { spec, x, y, friction };
         // every grid corner must give a valid drive
         for (px, py) in [(0, 0), (chart.x.values.len() - 1, chart.y.values.len() - 1)] {

@@ -163,6 +163,9 @@ pub struct ActuatorSpec {
     pub pwm_levels: Option<u32>,
 }
 
+/// Longest computation delay accepted [samples] (the pipeline holds one value per sample).
+const MAX_DELAY: usize = 100_000;
+
 fn pos(path: &str, v: f64) -> Result<f64, SpecError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
@@ -309,6 +312,12 @@ pub fn actuation(
     let sampler = sampling
         .map(|s| -> Result<Sampler, SpecError> {
             let counts = s.counts_per_unit.map(|c| pos("sampling.counts_per_unit", c)).transpose()?;
+            if s.delay > MAX_DELAY {
+                return Err(SpecError::at(
+                    "sampling.delay",
+                    format!("value {} is out of range: allowed [0, {MAX_DELAY}] samples", s.delay),
+                ));
+            }
             Ok(Sampler {
                 ts: pos("sampling.ts", s.ts)?,
                 delay: s.delay,
@@ -317,6 +326,9 @@ pub fn actuation(
             })
         })
         .transpose()?;
+    if act.pwm_levels == Some(0) {
+        return Err(SpecError::at("actuator.pwm_levels", "value 0 is out of range: allowed [1, 4294967295]"));
+    }
     if act.pwm_levels.is_some() && act.saturation.is_none() {
         return Err(SpecError::at("actuator.pwm_levels", "needs `saturation` (the full-scale force)"));
     }
