@@ -141,3 +141,51 @@ fn regression_blowup_is_a_status_not_a_panic() {
         assert!(!sol.status.is_success(), "{}: {:?}", m.name(), sol.status);
     }
 }
+
+/// `x' = −1` from 1 with a guard `x − 1e-16` (zero within one ulp before t = 1) and a stop
+/// instant at t = 1.
+struct EventAtStop {
+    fired: Vec<f64>,
+    stops: Vec<f64>,
+}
+
+impl OdeSystem for EventAtStop {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = -1.0;
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        g[0] = if self.fired.is_empty() { x[0] - 1e-16 } else { 1.0 };
+    }
+    fn on_event(&mut self, t: f64, _x: &mut [f64], _i: usize) -> (stiction::core::EventAction, &'static str) {
+        self.fired.push(t);
+        (stiction::core::EventAction::Continue, "guard")
+    }
+    fn next_tstop(&self, t: f64) -> Option<f64> {
+        (t < 1.0).then_some(1.0)
+    }
+    fn on_tstop(&mut self, t: f64, _x: &mut [f64]) {
+        self.stops.push(t);
+    }
+}
+
+#[test]
+fn regression_an_event_located_at_a_stop_instant_does_not_skip_it() {
+    let mut sys = EventAtStop { fired: Vec::new(), stops: Vec::new() };
+    let opts = Options {
+        method: Method::Rk4,
+        h: Some(0.25),
+        fixed_step: true,
+        sampling: Sampling::None,
+        ..Options::default()
+    };
+    let sol = Simulator::new(opts).run(&mut sys, 0.0, &[1.0], 2.0);
+    assert_eq!(sol.status, Status::Success);
+    assert_eq!(sys.fired, [1.0], "the guard fires at the stop instant itself");
+    assert_eq!(sys.stops, [1.0], "and the stop instant is still handled");
+}

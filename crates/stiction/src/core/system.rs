@@ -26,7 +26,8 @@ pub trait OdeSystem {
     /// Right-hand side `dx = f(t, x)` for the current discrete mode.
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]);
 
-    /// Number of guard functions.
+    /// Number of guard functions (constant over a run; a guard that no longer applies
+    /// returns a positive value).
     fn n_events(&self) -> usize {
         0
     }

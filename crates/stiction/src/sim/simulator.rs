@@ -289,6 +289,15 @@ impl Simulator {
                     status = s;
                     break;
                 }
+                // an event located at the very stop instant the step landed on: the stop
+                // instant is still due (a sample must not be skipped)
+                if lands && t == t_target && t < t_end {
+                    sys.on_tstop(t, &mut x);
+                    if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
+                        status = s;
+                        break;
+                    }
+                }
                 if o.sampling == Sampling::EverySteps && !push(rec, sys, t, &x, &mut y) {
                     status = Status::StoppedByRecorder { t };
                     break;
