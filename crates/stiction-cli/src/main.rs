@@ -51,6 +51,9 @@ enum Command {
         /// No progress bar, no summary lines.
         #[arg(long)]
         quiet: bool,
+        /// Override a value of the file: `--set friction.fs=1.2 --set solver.rtol=1e-10`.
+        #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Evaluate a chart file (a parameter grid over the sampled-data drive) in parallel.
     Sweep {
@@ -78,6 +81,9 @@ enum Command {
     Validate {
         /// The experiment file (TOML).
         file: PathBuf,
+        /// Override a value of the file: `--set friction.fs=1.2`.
+        #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+        set: Vec<String>,
     },
     /// List every friction model (with its default parameters) and every controller.
     Models,
@@ -165,7 +171,7 @@ fn main() -> ExitCode {
                 Err(e) => bad_input(e),
             }
         }
-        Command::Validate { file } => match stiction::scenario::load(&file) {
+        Command::Validate { file, set } => match stiction::scenario::load(&file, &set) {
             Ok(runs) => {
                 for r in &runs {
                     println!("ok: {} ({} model, {} s)", r.label, r.friction_name, r.t_end - r.t0);
@@ -177,8 +183,8 @@ fn main() -> ExitCode {
             }
             Err(e) => bad_input(format!("{}: {e}", file.display())),
         },
-        Command::Run { file, out, format, plot, quiet } => {
-            let mut runs = match stiction::scenario::load(&file) {
+        Command::Run { file, out, format, plot, quiet, set } => {
+            let mut runs = match stiction::scenario::load(&file, &set) {
                 Ok(r) => r,
                 Err(e) => return bad_input(format!("{}: {e}", file.display())),
             };

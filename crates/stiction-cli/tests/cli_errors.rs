@@ -209,3 +209,32 @@ fn a_numerical_failure_exits_with_1() {
     let s = summary(&dir.join("o"), "t");
     assert_eq!(s["status"]["name"], "non_finite_state");
 }
+
+#[test]
+fn set_overrides_a_value_and_is_validated_like_the_file() {
+    let dir = temp_dir("set");
+    let f = dir.join("g.toml");
+    std::fs::write(&f, GOOD).unwrap();
+    let out = dir.join("o");
+    let o = stiction(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "friction.fs=2.5",
+        "--set",
+        "experiment.t_end=0.5",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = summary(&out, "t");
+    assert_eq!(s["friction"]["parameters"]["fs"]["value"], 2.5);
+    assert_eq!(s["t_end"], 0.5);
+    let o = stiction(&["validate", f.to_str().unwrap(), "--set", "friction.sigma0=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("friction.sigma0"));
+    let o = stiction(&["validate", f.to_str().unwrap(), "--set", "nonsense"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("section.key=value"));
+}

@@ -82,6 +82,34 @@ fn toml_error(src: &str, e: toml::de::Error, context: &str) -> SpecError {
     err
 }
 
+/// Apply `section.key=value` overrides (values in TOML syntax: `1.2`, `"lugre"`, `true`;
+/// a bare word is taken as a string) to the document text, returning the new text.
+pub fn with_overrides(src: &str, overrides: &[String]) -> Result<String, SpecError> {
+    if overrides.is_empty() {
+        return Ok(src.to_string());
+    }
+    let mut doc: toml::Table = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
+    for o in overrides {
+        let (path, raw) = o.split_once('=').ok_or_else(|| {
+            SpecError::at("--set", format!("`{o}`: expected section.key=value, e.g. friction.fs=1.2"))
+        })?;
+        let value: toml::Value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.trim().to_string()));
+        let keys: Vec<&str> = path.trim().split('.').collect();
+        let mut table = &mut doc;
+        for k in &keys[..keys.len() - 1] {
+            let entry = table.entry(k.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            table = entry
+                .as_table_mut()
+                .ok_or_else(|| SpecError::at(path.trim(), format!("`{k}` is not a section")))?;
+        }
+        table.insert(keys[keys.len() - 1].to_string(), value);
+    }
+    toml::to_string(&doc).map_err(|e| SpecError::at("--set", e.to_string()))
+}
+
 /// Parse and build every run of an experiment file: the base, then each `[[variant]]`.
 pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
     if src.trim().is_empty() {
@@ -119,9 +147,14 @@ pub fn read_text(path: &std::path::Path) -> Result<String, SpecError> {
     })
 }
 
-/// Read and parse an experiment file.
-pub fn load(path: &std::path::Path) -> Result<Vec<Scenario>, SpecError> {
-    parse(&read_text(path)?)
+/// Read and parse an experiment file, with `section.key=value` overrides.
+pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Vec<Scenario>, SpecError> {
+    parse(&with_overrides(&read_text(path)?, overrides)?).map_err(|mut e| {
+        if !overrides.is_empty() {
+            e.line = None; // lines of the rewritten document would not match the file
+        }
+        e
+    })
 }
 
 /// Read and parse a chart file.
