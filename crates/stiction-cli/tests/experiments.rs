@@ -9,6 +9,7 @@ fn every_shipped_experiment_has_a_test() {
     let tested = [
         "coulomb_oscillator",
         "dc_motor_p_zoh",
+        "first_order_drive_frf",
         "first_order_drive_sine",
         "first_order_drive_step",
         "friction_observer_tracking",
@@ -313,4 +314,27 @@ fn reset_integral_settles_where_plain_pid_hunts() {
     let (reset, plain) = (late("reset_integral_vs_pid"), late("reset_integral_vs_pid-plain_pid"));
     assert!(reset < 0.01, "reset settles: {reset}");
     assert!(plain > 0.03, "plain PID hunts: {plain}");
+}
+
+#[test]
+fn first_order_drive_frf_is_first_order_without_friction_and_lower_with_it() {
+    let d = run_experiment("first_order_drive_frf");
+    let frf = |label: &str| {
+        let text = std::fs::read_to_string(d.join(format!("{label}-frf.csv"))).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    };
+    let (lin, sgn) = (frf("first_order_drive_frf-i_no_friction"), frf("first_order_drive_frf"));
+    assert_eq!(lin.len(), 25);
+    for (l, s) in lin.iter().zip(&sgn) {
+        let w = l[0];
+        assert!((l[1] - 1.0 / (w * w + 1.0).sqrt()).abs() < 1e-3, "linear gain at {w}: {}", l[1]);
+        assert!((l[3] + w.atan().to_degrees()).abs() < 0.1, "linear phase at {w}: {}", l[3]);
+        assert!(l[4] < 1e-3 && s[4] > 0.1, "distortion: linear {}, sign {}", l[4], s[4]);
+        assert!(s[1] < l[1], "friction lowers the gain at {w}");
+        assert_eq!((l[5], s[5]), (1.0, 1.0));
+    }
+    assert_png(&d, "first_order_drive_frf-bode-compare.png");
 }

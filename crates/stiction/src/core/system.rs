@@ -72,3 +72,43 @@ pub trait OdeSystem {
     /// Evaluate the outputs at `(t, x)` into `y` (length `output_names().len()`).
     fn outputs(&self, _t: f64, _x: &[f64], _y: &mut [f64]) {}
 }
+
+/// A boxed system is a system (systems built from files are boxed trait objects).
+impl<T: OdeSystem + ?Sized> OdeSystem for Box<T> {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        (**self).rhs(t, x, dx)
+    }
+    fn n_events(&self) -> usize {
+        (**self).n_events()
+    }
+    fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        (**self).events(t, x, g)
+    }
+    fn on_event(&mut self, t: f64, x: &mut [f64], index: usize) -> (EventAction, &'static str) {
+        (**self).on_event(t, x, index)
+    }
+    fn next_tstop(&self, t: f64) -> Option<f64> {
+        (**self).next_tstop(t)
+    }
+    fn on_tstop(&mut self, t: f64, x: &mut [f64]) {
+        (**self).on_tstop(t, x)
+    }
+    fn max_step(&self) -> f64 {
+        (**self).max_step()
+    }
+    fn init(&mut self, t: f64, x: &mut [f64]) {
+        (**self).init(t, x)
+    }
+    fn state_names(&self) -> Vec<String> {
+        (**self).state_names()
+    }
+    fn output_names(&self) -> Vec<String> {
+        (**self).output_names()
+    }
+    fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
+        (**self).outputs(t, x, y)
+    }
+}

@@ -2,6 +2,7 @@
 //! PNG/SVG plots. The numerics live below; this layer only writes what they return.
 
 pub mod chart;
+mod frf_out;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
 pub mod plot;
@@ -41,6 +42,8 @@ pub struct RunSummary {
     pub wall_s: f64,
     /// Parameter remarks.
     pub warnings: Vec<String>,
+    /// Frequency response (`[analysis.frf]`), empty otherwise.
+    pub frf: Vec<crate::analysis::frf::FrfPoint>,
 }
 
 /// A failure writing results (the numerics themselves report through `Status`).
@@ -120,6 +123,8 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
         for ext in &plots {
             files.extend(draw_plots(sc, &[(&sc.label, &buf)], &o.out_dir, ext, "")?);
         }
+        let (frf, frf_files) = frf_out::run(sc, &o.out_dir, &plots)?;
+        files.extend(frf_files);
         let summary = RunSummary {
             label: sc.label.clone(),
             outcome,
@@ -127,6 +132,7 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
             events: log.count,
             wall_s,
             warnings: sc.warnings.clone(),
+            frf,
         };
         if formats.iter().any(|f| f == "json") {
             let p = o.out_dir.join(format!("{}.json", sc.label));
@@ -137,6 +143,19 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
         buffers.push((sc.label.clone(), buf, plots));
     }
     // Overlay of all runs of a file with variants.
+    let with_frf: Vec<(&str, &[crate::analysis::frf::FrfPoint])> =
+        out.iter().filter(|s| !s.frf.is_empty()).map(|s| (s.label.as_str(), s.frf.as_slice())).collect();
+    if with_frf.len() > 1 {
+        if let Some(f) = runs[0].analysis.frf.as_ref() {
+            let mut written = Vec::new();
+            for ext in &buffers[0].2 {
+                let p = o.out_dir.join(format!("{}-bode-compare.{ext}", runs[0].name));
+                frf_out::bode(&p, &runs[0].name, &f.output, f.amplitude, &with_frf)?;
+                written.push(p);
+            }
+            out[0].files.extend(written);
+        }
+    }
     if runs.len() > 1 {
         let all: Vec<(&str, &PlotBuffer)> = buffers.iter().map(|(l, b, _)| (l.as_str(), b)).collect();
         for ext in &buffers[0].2 {

@@ -68,6 +68,7 @@ pub fn json(sc: &Scenario, r: &RunSummary, events: &[Event]) -> String {
             "slip_onsets": o.slip_onsets,
             "breakaway": o.breakaway.map(|b| json!({ "t": b.t, "applied_force": b.applied, "friction_force": b.friction })),
         },
+        "frf": r.frf.iter().map(|p| json!({ "omega": p.omega, "gain": p.gain, "phase_rad": p.phase, "distortion": p.distortion, "ok": p.ok })).collect::<Vec<_>>(),
         "columns": columns,
         "files": r.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
     });

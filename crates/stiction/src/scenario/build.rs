@@ -332,6 +332,40 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
             positive(path, v)?;
         }
     }
+    if let Some(f) = &spec.analysis.frf {
+        let ok = f.from.is_finite() && f.from > 0.0 && f.to.is_finite() && f.to >= f.from;
+        if !ok {
+            return Err(SpecError::at(
+                "analysis.frf",
+                format!("frequencies {}..{} must satisfy 0 < from <= to", f.from, f.to),
+            ));
+        }
+        if f.n == 0 || f.n > 10_000 || f.measure == 0 || f.samples < 8 || f.samples > 100_000 {
+            return Err(SpecError::at(
+                "analysis.frf",
+                "need 1 <= n <= 10000, measure >= 1, 8 <= samples <= 100000",
+            ));
+        }
+        positive("analysis.frf.amplitude", f.amplitude)?;
+        if !(f.settle_time.is_finite() && f.settle_time >= 0.0) {
+            return Err(SpecError::at(
+                "analysis.frf.settle_time",
+                format!("value {} is out of range: allowed [0, inf)", f.settle_time),
+            ));
+        }
+        let names: Vec<String> = system.state_names().into_iter().chain(system.output_names()).collect();
+        if !names.contains(&f.output) {
+            return Err(SpecError::at(
+                "analysis.frf.output",
+                format!(
+                    "unknown column `{}`; columns: {}{}",
+                    f.output,
+                    names.join(", "),
+                    did_you_mean(&f.output, names.iter().map(String::as_str))
+                ),
+            ));
+        }
+    }
     let columns: Vec<String> =
         std::iter::once("t".to_string()).chain(system.state_names()).chain(system.output_names()).collect();
     for (k, p) in spec.output.plot.iter().enumerate() {
@@ -369,5 +403,6 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         warnings,
         analysis: spec.analysis.clone(),
         output: spec.output.clone(),
+        spec: spec.clone(),
     })
 }

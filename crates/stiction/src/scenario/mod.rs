@@ -54,6 +54,8 @@ pub struct Scenario {
     pub analysis: AnalysisSpec,
     /// Output settings.
     pub output: OutputSpec,
+    /// The spec this run was built from (analyses that rebuild it, e.g. the FRF).
+    pub spec: ScenarioSpec,
 }
 
 fn byte_to_line(src: &str, byte: usize) -> usize {

@@ -379,6 +379,47 @@ pub struct AnalysisSpec {
     /// Break-away: the applied force when the velocity first exceeds this level [m/s].
     #[serde(default)]
     pub breakaway_velocity: Option<f64>,
+    /// Frequency response: `[input]` replaced by `amplitude sin(omega t)` per frequency.
+    #[serde(default)]
+    pub frf: Option<FrfSpec>,
+}
+
+/// `[analysis.frf]`: frequencies `n` log-spaced from `from` to `to` [rad/s].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrfSpec {
+    /// Lowest frequency [rad/s].
+    pub from: f64,
+    /// Highest frequency [rad/s].
+    pub to: f64,
+    /// Number of frequencies.
+    pub n: usize,
+    /// Input amplitude.
+    pub amplitude: f64,
+    /// Measured column (a state or an output), e.g. `w`.
+    pub output: String,
+    /// Periods before measuring (at least).
+    #[serde(default = "frf_settle")]
+    pub settle: usize,
+    /// Time before measuring (at least) [s], for slow transients at high frequency.
+    #[serde(default)]
+    pub settle_time: f64,
+    /// Periods measured.
+    #[serde(default = "frf_measure")]
+    pub measure: usize,
+    /// Samples per period.
+    #[serde(default = "frf_samples")]
+    pub samples: usize,
+}
+
+fn frf_settle() -> usize {
+    20
+}
+fn frf_measure() -> usize {
+    4
+}
+fn frf_samples() -> usize {
+    400
 }
 
 /// One `[[variant]]`: a name and sections that override the base (see `merge`).
