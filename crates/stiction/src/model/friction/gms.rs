@@ -136,9 +136,14 @@ impl FrictionModel for Gms {
         el::names("gms", self.n())
     }
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
+        let mut dz = vec![0.0; 2 * self.n()];
+        self.force_and_derivatives(c, z, &mut dz)
+    }
+    /// The hot path: element rates computed once, used for the damping term too, and no
+    /// allocation (the simulator passes the rate slice).
+    fn force_and_derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) -> f64 {
         let n = self.n();
-        let mut dz = vec![0.0; 2 * n];
-        self.derivatives(c, z, &mut dz);
+        self.derivatives(c, z, dz);
         let damping: f64 = (0..n).map(|i| self.b[i] * dz[i]).sum();
         el::spring_force(n, &self.k, z) + damping + self.sigma2 * c.v
     }
