@@ -9,6 +9,6 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(src) = std::str::from_utf8(data) {
-        let _ = stiction::scenario::parse(src);
+        let _ = stiction::Experiment::from_toml(src).and_then(|e| e.runs());
     }
 });

@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use stiction::{analyses, Experiment};
 
 mod starter;
 
@@ -102,6 +103,58 @@ fn bad_input(msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// An experiment file with `--set` assignments applied (errors without line numbers once
+/// the document was changed).
+fn load(file: &std::path::Path, set: &[String]) -> Result<Experiment, stiction::SpecError> {
+    let e = Experiment::from_file(file)?;
+    e.with_assignments(set).map_err(|e| stiction::SpecError { line: None, ..e })
+}
+
+/// The run's summary lines: status, events, analyses, warnings, files.
+fn print_summary(s: &stiction::RunResult) {
+    println!(
+        "{}: {} at t = {} ({} steps, {} events, {:.3} s)",
+        s.run,
+        s.status.name(),
+        s.t_reached,
+        s.stats.accepted_steps,
+        s.events.count,
+        s.stats.wall_s
+    );
+    if !s.events.by_kind.is_empty() {
+        let kinds: Vec<String> = s.events.by_kind.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        println!("  events: {}", kinds.join(", "));
+    }
+    if let Some(p) = s.analysis.get::<analyses::PeriodResult>() {
+        let c = &p.steady;
+        println!(
+            "  period {:.9} s over {} steady cycles ({} transient discarded{}), amplitude {:.6}",
+            c.period_s,
+            c.cycles,
+            c.discarded,
+            if c.converged { "" } else { "; NOT converged" },
+            p.amplitude
+        );
+    }
+    if let Some(b) = s.analysis.get::<analyses::BreakawayResult>() {
+        println!(
+            "  break-away at t = {:.6} s: applied {:.6}, friction {:.6}",
+            b.t, b.applied_force, b.friction_force
+        );
+    }
+    for e in &s.analysis.0 {
+        if let Some(why) = e.json.get("unavailable") {
+            println!("  {}: unavailable ({})", e.name, why.as_str().unwrap_or_default());
+        }
+    }
+    for w in &s.warnings {
+        println!("  warning: {w}");
+    }
+    for f in &s.files {
+        println!("  wrote {f}");
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -110,6 +163,8 @@ fn main() -> ExitCode {
             print!("{}", stiction::model::friction::registry::listing());
             println!("\ncontrollers and compensators ([controller] / [compensation] type = ...):\n");
             print!("{}", stiction::model::control::listing());
+            println!("\nanalyses ([analysis.NAME]):\n");
+            print!("{}", analyses::listing());
             ExitCode::SUCCESS
         }
         Command::New { name, force } => {
@@ -171,11 +226,12 @@ fn main() -> ExitCode {
                 Err(e) => bad_input(e),
             }
         }
-        Command::Validate { file, set } => match stiction::scenario::load(&file, &set) {
+        Command::Validate { file, set } => match load(&file, &set).and_then(|e| e.runs()) {
             Ok(runs) => {
                 for r in &runs {
-                    println!("ok: {} ({} model, {} s)", r.label, r.friction_name, r.t_end - r.t0);
-                    for w in &r.warnings {
+                    let sc = &r.scenario;
+                    println!("ok: {} ({} model, {} s)", sc.label, sc.friction_name, sc.t_end - sc.t0);
+                    for w in &sc.warnings {
                         println!("  warning: {w}");
                     }
                 }
@@ -184,11 +240,11 @@ fn main() -> ExitCode {
             Err(e) => bad_input(format!("{}: {e}", file.display())),
         },
         Command::Run { file, out, format, plot, quiet, set } => {
-            let mut runs = match stiction::scenario::load(&file, &set) {
+            let mut runs = match load(&file, &set).and_then(|e| e.runs()) {
                 Ok(r) => r,
                 Err(e) => return bad_input(format!("{}: {e}", file.display())),
             };
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&runs[0].name));
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&runs[0].scenario.name));
             let name = |f: &Format| match f {
                 Format::Csv => "csv",
                 Format::Parquet => "parquet",
@@ -220,38 +276,9 @@ fn main() -> ExitCode {
             };
             let mut failed = false;
             for s in &summaries {
-                let st = &s.outcome.report.status;
-                failed |= !st.is_success();
+                failed |= !s.status.is_success();
                 if !quiet {
-                    println!(
-                        "{}: {} at t = {} ({} steps, {} events, {:.3} s)",
-                        s.label,
-                        st.name(),
-                        s.outcome.report.t,
-                        s.outcome.report.stats.accepted,
-                        s.events,
-                        s.wall_s
-                    );
-                    if !s.event_kinds.is_empty() {
-                        let kinds: Vec<String> =
-                            s.event_kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
-                        println!("  events: {}", kinds.join(", "));
-                    }
-                    if let Some(p) = s.outcome.period {
-                        println!("  stick-slip period {:.9} s over {} cycles", p.mean, p.cycles);
-                    }
-                    if let Some(b) = s.outcome.breakaway {
-                        println!(
-                            "  break-away at t = {:.6} s: applied {:.6}, friction {:.6}",
-                            b.t, b.applied, b.friction
-                        );
-                    }
-                    for w in &s.warnings {
-                        println!("  warning: {w}");
-                    }
-                    for f in &s.files {
-                        println!("  wrote {}", f.display());
-                    }
+                    print_summary(s);
                 }
             }
             if failed {

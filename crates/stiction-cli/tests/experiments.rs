@@ -44,8 +44,9 @@ fn lugre_stick_slip_has_the_period_of_the_library_and_plots() {
     let d = run_experiment("lugre_stick_slip");
     let s = summary(&d, "lugre_stick_slip");
     assert_eq!(s["status"]["name"], "success");
-    let p = s["analysis"]["period"]["mean_s"].as_f64().unwrap();
+    let p = s["analysis"]["period"]["period_s"].as_f64().unwrap();
     assert!((p - 6.3627198).abs() < 1e-5, "period {p}");
+    assert_eq!(s["analysis"]["period"]["converged"], true);
     assert_eq!(s["friction"]["parameters"]["sigma0"]["value"], 1e5);
     assert!(s["warnings"][0].as_str().unwrap().contains("passivity"));
     let t = csv(&d, "lugre_stick_slip");
@@ -198,8 +199,13 @@ fn solver_dependence_shows_three_answers() {
 fn lugre_pid_hunting_cycles_and_fs_eq_fc_does_not() {
     let d = run_experiment("lugre_pid_hunting");
     let s = summary(&d, "lugre_pid_hunting");
-    let p = s["analysis"]["period"]["mean_s"].as_f64().unwrap();
-    assert!(p > 20.0 && p < 27.0, "hunting period {p}");
+    // the steady limit cycle (reference 24.437 s), start-up cycles discarded, not averaged in
+    let p = &s["analysis"]["period"];
+    let period = p["period_s"].as_f64().unwrap();
+    assert!((period - 24.437).abs() < 1e-3, "hunting period {p}");
+    assert!(p["converged"] == true && p["discarded"].as_u64().unwrap() >= 2, "{p}");
+    let amp = p["amplitude"].as_f64().unwrap();
+    assert!(amp > 0.03 && amp < 0.1, "amplitude {amp}");
     let x = csv(&d, "lugre_pid_hunting").col("x");
     let late_err = x[x.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
     assert!(late_err > 0.03, "the limit cycle persists: {late_err}");

@@ -28,7 +28,7 @@ fn main() {
     let sol = Simulator::new(opts).run(&mut cx, 0.0, &x0, 30.0);
     let wall = t0.elapsed().as_secs_f64();
     println!("status: {} ({:?}); wall {:.2} ms", sol.status.name(), sol.stats, wall * 1e3);
-    match from_crossings(&cx.up, 1) {
+    match from_crossings(&cx.up(0), 1) {
         Some(p) => {
             println!("stick-slip period: {:.9} s (std {:.1e} s over {} cycles)", p.mean, p.std, p.cycles)
         }
@@ -36,7 +36,7 @@ fn main() {
     }
     println!("events (|v| = {threshold} m/s):");
     let mut ev: Vec<(f64, &str)> =
-        cx.up.iter().map(|&t| (t, "slip")).chain(cx.down.iter().map(|&t| (t, "stick"))).collect();
+        cx.up(0).into_iter().map(|t| (t, "slip")).chain(cx.down(0).into_iter().map(|t| (t, "stick"))).collect();
     ev.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (t, k) in ev {
         println!("  t = {t:12.6} s  {k}");

@@ -14,8 +14,8 @@ fn period(opts: Options) -> (f64, usize, Status) {
     let x0 = sys.initial_state(&[0.0, 0.0]);
     let mut cx = Crossings::new(&mut sys, 1, 1e-3);
     let sol = Simulator::new(Options { sampling: Sampling::None, ..opts }).run(&mut cx, 0.0, &x0, 30.0);
-    let p = from_crossings(&cx.up, 1).map_or(f64::NAN, |p| p.mean);
-    (p, cx.up.len(), sol.status)
+    let p = from_crossings(&cx.up(0), 1).map_or(f64::NAN, |p| p.mean);
+    (p, cx.up(0).len(), sol.status)
 }
 
 fn tol(rtol: f64) -> Options {

@@ -86,7 +86,7 @@ fn sampled_reset_converges_to_the_event_located_continuous_reset_at_first_order(
 fn reset_removes_the_slow_stick_slip_tail_of_plain_pid() {
     let (kp, ki, kd) = GAINS;
     let s = Sampling::Interval(0.01);
-    let plain = run(Box::new(Pid::pid(kp, ki, kd)), 1.0, None, 60.0, s);
+    let plain = run(Box::new(Pid::pid(kp, ki, kd)), 1.0, None, 60.0, s.clone());
     let with = run(reset(kp, ki, kd), 1.0, None, 60.0, s);
     let err = |sol: &Solution, from: f64| {
         sol.t

@@ -12,13 +12,14 @@ use crate::sim::{Options, Sampling, Simulator, Status};
 use rayon::prelude::*;
 
 /// One frequency of a frequency response.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct FrfPoint {
     /// Angular frequency ω [rad/s].
     pub omega: f64,
     /// First-harmonic gain |Y1|/A.
     pub gain: f64,
     /// First-harmonic phase [rad] (output relative to input).
+    #[serde(rename = "phase_rad")]
     pub phase: f64,
     /// Higher-harmonic RMS over first-harmonic RMS (0 for a linear response).
     pub distortion: f64,

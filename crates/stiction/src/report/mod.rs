@@ -7,11 +7,12 @@ mod frf_out;
 pub mod parquet_out;
 pub mod plot;
 pub mod recorders;
-mod summary;
 pub use crate::core::units;
 
-use crate::scenario::{self, Outcome, Scenario};
-use recorders::{CsvRecorder, EventLog, PlotBuffer, Progress, Tee};
+use crate::experiment::analyses::FrfResult;
+use crate::experiment::{Run, RunResult};
+use crate::scenario::Scenario;
+use recorders::{CsvRecorder, PlotBuffer, Progress, Tee};
 use std::path::{Path, PathBuf};
 
 /// How to run and where to write.
@@ -25,27 +26,6 @@ pub struct RunOptions {
     pub plots: Option<Vec<String>>,
     /// Show a progress bar for long runs (on a terminal).
     pub progress: bool,
-}
-
-/// What one run produced.
-#[derive(Debug, Clone)]
-pub struct RunSummary {
-    /// Run label.
-    pub label: String,
-    /// The outcome (status, statistics, analyses).
-    pub outcome: Outcome,
-    /// Files written.
-    pub files: Vec<PathBuf>,
-    /// Number of events located.
-    pub events: u64,
-    /// Events by kind, in order of first appearance.
-    pub event_kinds: Vec<(&'static str, u64)>,
-    /// Wall time [s].
-    pub wall_s: f64,
-    /// Parameter remarks.
-    pub warnings: Vec<String>,
-    /// Frequency response (`[analysis.frf]`), empty otherwise.
-    pub frf: Vec<crate::analysis::frf::FrfPoint>,
 }
 
 /// A failure writing results (the numerics themselves report through `Status`).
@@ -66,12 +46,14 @@ pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_
     move |source| ReportError::Io { path: path.display().to_string(), source }
 }
 
-/// Run every scenario and write its outputs into `o.out_dir`.
-pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>, ReportError> {
+/// Run every run and write its outputs into `o.out_dir`: data streamed while it runs, then
+/// the plots and the JSON summary (the serialisation of its [`RunResult`]).
+pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, ReportError> {
     std::fs::create_dir_all(&o.out_dir).map_err(io(&o.out_dir))?;
-    let mut out = Vec::new();
+    let mut out: Vec<RunResult> = Vec::new();
     let mut buffers = Vec::new();
-    for sc in runs.iter_mut() {
+    for run in runs.iter_mut() {
+        let sc = &run.scenario;
         let formats = o.formats.clone().unwrap_or_else(|| sc.output.formats.clone());
         let plots = o.plots.clone().unwrap_or_else(|| sc.output.plots.clone());
         let mut files = Vec::new();
@@ -97,11 +79,9 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
             ));
         }
         let mut buf = PlotBuffer::new(20_000);
-        let mut log = EventLog::new(100_000);
         let mut progress = Progress::new(&sc.label, sc.t0, sc.t_end, o.progress);
-        let started = std::time::Instant::now();
-        let outcome = {
-            let mut sinks: Vec<&mut dyn crate::sim::Recorder> = vec![&mut buf, &mut log, &mut progress];
+        let mut result = {
+            let mut sinks: Vec<&mut dyn crate::sim::Recorder> = vec![&mut buf, &mut progress];
             if let Some(c) = csv.as_mut() {
                 sinks.push(c);
             }
@@ -109,10 +89,10 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
             if let Some(p) = pq.as_mut() {
                 sinks.push(p);
             }
-            scenario::run(sc, &mut Tee(sinks))
+            run.execute(&mut Tee(sinks))
         };
-        let wall_s = started.elapsed().as_secs_f64();
         progress.finish();
+        let sc = &run.scenario;
         if let Some(c) = csv {
             c.finish().map_err(io(&csv_path))?;
             files.push(csv_path);
@@ -125,45 +105,35 @@ pub fn execute(runs: &mut [Scenario], o: &RunOptions) -> Result<Vec<RunSummary>,
         for ext in &plots {
             files.extend(draw_plots(sc, &[(&sc.label, &buf)], &o.out_dir, ext, "")?);
         }
-        let (frf, frf_files) = frf_out::run(sc, &o.out_dir, &plots)?;
-        files.extend(frf_files);
-        let summary = RunSummary {
-            label: sc.label.clone(),
-            outcome,
-            files,
-            events: log.count,
-            event_kinds: log.kinds.clone(),
-            wall_s,
-            warnings: sc.warnings.clone(),
-            frf,
-        };
+        if let Some(frf) = result.analysis.get::<FrfResult>() {
+            files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
+        }
+        result.files = files.iter().map(|p| p.display().to_string()).collect();
         if formats.iter().any(|f| f == "json") {
             let p = o.out_dir.join(format!("{}.json", sc.label));
-            let text = summary::json(sc, &summary, &log.events);
-            std::fs::write(&p, text).map_err(io(&p))?;
+            std::fs::write(&p, result.to_json()).map_err(io(&p))?;
         }
-        out.push(summary);
+        out.push(result);
         buffers.push((sc.label.clone(), buf, plots));
     }
     // Overlay of all runs of a file with variants.
-    let with_frf: Vec<(&str, &[crate::analysis::frf::FrfPoint])> =
-        out.iter().filter(|s| !s.frf.is_empty()).map(|s| (s.label.as_str(), s.frf.as_slice())).collect();
+    let with_frf: Vec<(&str, &FrfResult)> =
+        out.iter().filter_map(|r| Some((r.run.as_str(), r.analysis.get::<FrfResult>()?))).collect();
+    let name = runs[0].scenario.name.clone();
     if with_frf.len() > 1 {
-        if let Some(f) = runs[0].analysis.frf.as_ref() {
-            let mut written = Vec::new();
-            for ext in &buffers[0].2 {
-                let p = o.out_dir.join(format!("{}-bode-compare.{ext}", runs[0].name));
-                frf_out::bode(&p, &runs[0].name, &f.output, f.amplitude, &with_frf)?;
-                written.push(p);
-            }
-            out[0].files.extend(written);
+        let mut written = Vec::new();
+        for ext in &buffers[0].2 {
+            let p = o.out_dir.join(format!("{name}-bode-compare.{ext}"));
+            frf_out::bode(&p, &name, &with_frf)?;
+            written.push(p.display().to_string());
         }
+        out[0].files.extend(written);
     }
     if runs.len() > 1 {
         let all: Vec<(&str, &PlotBuffer)> = buffers.iter().map(|(l, b, _)| (l.as_str(), b)).collect();
         for ext in &buffers[0].2 {
-            let files = draw_plots(&runs[0], &all, &o.out_dir, ext, "-compare")?;
-            out[0].files.extend(files);
+            let files = draw_plots(&runs[0].scenario, &all, &o.out_dir, ext, "-compare")?;
+            out[0].files.extend(files.iter().map(|p| p.display().to_string()));
         }
     }
     Ok(out)

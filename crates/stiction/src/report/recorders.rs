@@ -2,6 +2,7 @@
 //! buffer for plots, an event log, a progress bar, and a tee over several of them.
 
 use crate::sim::{Event, Flow, Recorder};
+pub use crate::sim::{EventLog, Tee};
 use std::io::Write;
 
 /// Streams every sample as a CSV row (`t`, states, outputs) through a buffered writer.
@@ -101,41 +102,6 @@ impl Recorder for PlotBuffer {
     }
 }
 
-/// Keeps the first `capacity` events and counts the rest.
-pub struct EventLog {
-    /// Kept events.
-    pub events: Vec<Event>,
-    /// All events seen.
-    pub count: u64,
-    /// All events seen, counted by kind (in order of first appearance).
-    pub kinds: Vec<(&'static str, u64)>,
-    capacity: usize,
-}
-
-impl EventLog {
-    /// A log keeping at most `capacity` events.
-    pub fn new(capacity: usize) -> Self {
-        EventLog { events: Vec::new(), count: 0, kinds: Vec::new(), capacity }
-    }
-}
-
-impl Recorder for EventLog {
-    fn sample(&mut self, _t: f64, _x: &[f64], _y: &[f64]) -> Flow {
-        Flow::Continue
-    }
-    fn event(&mut self, e: &Event) -> Flow {
-        self.count += 1;
-        match self.kinds.iter_mut().find(|(k, _)| *k == e.kind) {
-            Some((_, n)) => *n += 1,
-            None => self.kinds.push((e.kind, 1)),
-        }
-        if self.events.len() < self.capacity {
-            self.events.push(e.clone());
-        }
-        Flow::Continue
-    }
-}
-
 /// A progress bar over simulated time, drawn only once a run has taken about a second and
 /// only on a terminal (indicatif hides itself otherwise).
 pub struct Progress {
@@ -196,31 +162,3 @@ impl Recorder for Progress {
     }
 }
 
-/// Pushes to several recorders; stops when any asks to.
-pub struct Tee<'a>(pub Vec<&'a mut dyn Recorder>);
-
-impl Recorder for Tee<'_> {
-    fn begin(&mut self, s: &[String], o: &[String]) {
-        for r in &mut self.0 {
-            r.begin(s, o);
-        }
-    }
-    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
-        let mut flow = Flow::Continue;
-        for r in &mut self.0 {
-            if r.sample(t, x, y) == Flow::Stop {
-                flow = Flow::Stop;
-            }
-        }
-        flow
-    }
-    fn event(&mut self, e: &Event) -> Flow {
-        let mut flow = Flow::Continue;
-        for r in &mut self.0 {
-            if r.event(e) == Flow::Stop {
-                flow = Flow::Stop;
-            }
-        }
-        flow
-    }
-}

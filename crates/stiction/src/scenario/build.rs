@@ -179,7 +179,7 @@ fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
     }))
 }
 
-fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecError> {
+fn options(s: &SolverSpec, o: &OutputSpec, t0: f64, span: f64) -> Result<Options, SpecError> {
     let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
     let method = Method::ALL.into_iter().find(|m| m.name() == s.method).ok_or_else(|| {
         SpecError::at(
@@ -204,8 +204,12 @@ fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecErr
             return Err(SpecError::at("solver.h", format!("value {h} exceeds the time span {span}")));
         }
     }
-    let sampling = match o.interval {
-        Some(dt) => {
+    let sampling = match (o.interval, &o.times) {
+        (Some(_), Some(_)) => {
+            return Err(SpecError::at("output.times", "give either `interval` or `times`, not both"))
+        }
+        (None, Some(times)) => Sampling::At(output_times(times, t0, t0 + span)?.into()),
+        (Some(dt), None) => {
             let dt = positive("output.interval", dt)?;
             // a typo here (1e-12 for 1e-2) would fill the disk: refuse more than 1e9 rows
             const MAX_ROWS: f64 = 1e9;
@@ -217,8 +221,16 @@ fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecErr
             }
             Sampling::Interval(dt)
         }
-        None => Sampling::EverySteps,
+        (None, None) => Sampling::EverySteps,
     };
+    if let Some(ts) = o.t_start {
+        if !(ts.is_finite() && ts >= t0 && ts <= t0 + span) {
+            return Err(SpecError::at(
+                "output.t_start",
+                format!("value {ts} is out of range: allowed [{t0}, {}] (the run's span)", t0 + span),
+            ));
+        }
+    }
     Ok(Options {
         method,
         tol: Tolerance { rtol: positive("solver.rtol", s.rtol)?, atol: positive("solver.atol", s.atol)? },
@@ -228,6 +240,59 @@ fn options(s: &SolverSpec, o: &OutputSpec, span: f64) -> Result<Options, SpecErr
         max_steps: s.max_steps,
         sampling,
     })
+}
+
+/// `output.times`: finite, strictly ascending, inside `[t0, t_end]`, at most 10^7.
+fn output_times(times: &[f64], t0: f64, t_end: f64) -> Result<Vec<f64>, SpecError> {
+    const MAX_TIMES: usize = 10_000_000;
+    if times.is_empty() || times.len() > MAX_TIMES {
+        return Err(SpecError::at(
+            "output.times",
+            format!("{} instants given; allowed 1 to {MAX_TIMES}", times.len()),
+        ));
+    }
+    for (k, &t) in times.iter().enumerate() {
+        if !(t.is_finite() && t >= t0 && t <= t_end) {
+            return Err(SpecError::at(
+                "output.times",
+                format!("times[{k}] = {t} is out of range: allowed [{t0}, {t_end}] (the run's span)"),
+            ));
+        }
+        if k > 0 && t <= times[k - 1] {
+            return Err(SpecError::at(
+                "output.times",
+                format!("times[{k}] = {t} does not exceed times[{}] = {}: must ascend strictly", k - 1, times[k - 1]),
+            ));
+        }
+    }
+    Ok(times.to_vec())
+}
+
+/// `[initial]` keys naming controller/compensator states: each must be one of
+/// `names[first..]` (not a mode flag), finite; written into `x0`.
+fn initial_states(
+    given: &std::collections::BTreeMap<String, f64>,
+    names: &[String],
+    first: usize,
+    x0: &mut [f64],
+) -> Result<(), SpecError> {
+    let settable: Vec<&str> =
+        names.iter().skip(first).map(String::as_str).filter(|n| !n.contains("mode")).collect();
+    for (key, &value) in given {
+        let path = format!("initial.{key}");
+        let Some(i) = names.iter().skip(first).position(|n| n == key && !n.contains("mode")) else {
+            let known = if settable.is_empty() { "none in this set-up".to_string() } else { settable.join(", ") };
+            return Err(SpecError::at(
+                path,
+                format!(
+                    "unknown initial state `{key}`; besides x, v, z: {known}{}",
+                    did_you_mean(key, settable.iter().copied())
+                ),
+            ));
+        };
+        x0[first + i] = finite(&path, value)?;
+    }
+    Ok(())
 }
 
 fn check_output(o: &OutputSpec) -> Result<(), SpecError> {
@@ -261,7 +326,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     let f = friction(&spec.friction)?;
     let treat = treatment(&spec.treatment)?;
     let u = signal("input", &spec.input)?;
-    let options = options(&spec.solver, &spec.output, t_end - t0)?;
+    let options = options(&spec.solver, &spec.output, t0, t_end - t0)?;
     check_output(&spec.output)?;
     let init = &spec.initial;
     let z = match &init.z {
@@ -293,13 +358,8 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
                         "a kinematic plant cannot be controlled: its motion is prescribed",
                     ));
                 }
-                if spec.analysis.period_velocity.is_some() || spec.analysis.breakaway_velocity.is_some() {
-                    return Err(SpecError::at(
-                        "analysis",
-                        "a kinematic plant has no velocity state to analyse",
-                    ));
-                }
                 warnings.extend(f.warnings().into_iter().map(|w| w.0));
+                initial_states(&init.states, &[], 0, &mut [])?;
                 let mut x0 = vec![init.x];
                 x0.extend(&z);
                 (Box::new(KinematicDrive::new(f, u)), x0, None)
@@ -325,51 +385,10 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
                 let mut x0 = sys.initial_state(&[init.x, init.v]);
                 let np = sys.plant_dim();
                 x0[np..np + z.len()].copy_from_slice(&z);
+                initial_states(&init.states, &sys.state_names(), np + z.len(), &mut x0)?;
                 (Box::new(sys), x0, Some(vi))
             }
         };
-    for (path, v) in [
-        ("analysis.period_velocity", spec.analysis.period_velocity),
-        ("analysis.breakaway_velocity", spec.analysis.breakaway_velocity),
-    ] {
-        if let Some(v) = v {
-            positive(path, v)?;
-        }
-    }
-    if let Some(f) = &spec.analysis.frf {
-        let ok = f.from.is_finite() && f.from > 0.0 && f.to.is_finite() && f.to >= f.from;
-        if !ok {
-            return Err(SpecError::at(
-                "analysis.frf",
-                format!("frequencies {}..{} must satisfy 0 < from <= to", f.from, f.to),
-            ));
-        }
-        if f.n == 0 || f.n > 10_000 || f.measure == 0 || f.samples < 8 || f.samples > 100_000 {
-            return Err(SpecError::at(
-                "analysis.frf",
-                "need 1 <= n <= 10000, measure >= 1, 8 <= samples <= 100000",
-            ));
-        }
-        positive("analysis.frf.amplitude", f.amplitude)?;
-        if !(f.settle_time.is_finite() && f.settle_time >= 0.0) {
-            return Err(SpecError::at(
-                "analysis.frf.settle_time",
-                format!("value {} is out of range: allowed [0, inf)", f.settle_time),
-            ));
-        }
-        let names: Vec<String> = system.state_names().into_iter().chain(system.output_names()).collect();
-        if !names.contains(&f.output) {
-            return Err(SpecError::at(
-                "analysis.frf.output",
-                format!(
-                    "unknown column `{}`; columns: {}{}",
-                    f.output,
-                    names.join(", "),
-                    did_you_mean(&f.output, names.iter().map(String::as_str))
-                ),
-            ));
-        }
-    }
     let columns: Vec<String> =
         std::iter::once("t".to_string()).chain(system.state_names()).chain(system.output_names()).collect();
     for (k, p) in spec.output.plot.iter().enumerate() {
@@ -402,10 +421,10 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
             _ => crate::core::units::UnitSystem::Linear,
         },
         velocity_index,
+        position_index: 0,
         friction_name,
         friction_params,
         warnings,
-        analysis: spec.analysis.clone(),
         output: spec.output.clone(),
         spec: spec.clone(),
     })

@@ -11,10 +11,10 @@ use crate::model::control::{
 };
 use crate::model::friction::{FrictionModel, LuGre};
 use crate::model::input::Input;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// `[controller]`, tagged by `type`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ControllerSpec {
     /// PID family (`ki = 0`: P/PD, `kd = 0`: P/PI).
@@ -102,7 +102,7 @@ fn sign_condition() -> String {
 }
 
 /// `[compensation]`: uses the `[friction]` model (a perfect-model compensator).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum CompensationSpec {
     /// No compensation (lets a variant switch it off).
@@ -149,7 +149,7 @@ pub enum CompensationSpec {
 }
 
 /// `[sampling]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SamplingSpec {
     /// Sample period [s].
@@ -163,7 +163,7 @@ pub struct SamplingSpec {
 }
 
 /// `[actuator]`.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorSpec {
     /// `|u| ≤ saturation`.

@@ -10,15 +10,13 @@ pub mod chart;
 pub mod control_spec;
 pub mod error;
 pub mod merge;
-mod run;
 pub mod spec;
 
 pub use error::SpecError;
-pub use run::{run, Breakaway, Outcome};
 
 use crate::core::OdeSystem;
 use crate::sim::Options;
-use spec::{AnalysisSpec, OutputSpec, ScenarioSpec};
+use spec::{OutputSpec, ScenarioSpec};
 
 /// One runnable experiment (the base or one variant of a file).
 pub struct Scenario {
@@ -44,14 +42,14 @@ pub struct Scenario {
     pub units: crate::core::units::UnitSystem,
     /// Index of the contact velocity state (none for a kinematic plant).
     pub velocity_index: Option<usize>,
+    /// Index of the position state (every plant's first state; the kinematic drive's `x`).
+    pub position_index: usize,
     /// Resolved friction model name.
     pub friction_name: String,
     /// Resolved friction parameters `(name, value, unit)`.
     pub friction_params: Vec<(String, f64, &'static str)>,
     /// Remarks on the parameter set (e.g. LuGre passivity).
     pub warnings: Vec<String>,
-    /// Analyses requested.
-    pub analysis: AnalysisSpec,
     /// Output settings.
     pub output: OutputSpec,
     /// The spec this run was built from (analyses that rebuild it, e.g. the FRF).
@@ -84,8 +82,82 @@ fn toml_error(src: &str, e: toml::de::Error, context: &str) -> SpecError {
     err
 }
 
-/// Apply `section.key=value` overrides (values in TOML syntax: `1.2`, `"lugre"`, `true`;
-/// a bare word is taken as a string) to the document text, returning the new text.
+/// Set the value at a dotted `path` of a TOML document: `section.key`, a per-element array
+/// entry `friction.k[2]` (0-based), and `variant.NAME.section.key` inside the `[[variant]]`
+/// named NAME. Missing sections are created (`sampling.ts` adds `[sampling]`); whether the
+/// key exists is for the typed parse to say.
+pub fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) -> Result<(), SpecError> {
+    let path = path.trim();
+    let mut keys: Vec<&str> = path.split('.').map(str::trim).collect();
+    if keys.len() < 2 || keys.iter().any(|k| k.is_empty()) {
+        return Err(SpecError::at(path, "expected a path `section.key`, e.g. `friction.fs` or `friction.k[2]`"));
+    }
+    let mut table = doc;
+    if keys[0] == "variant" {
+        let name = keys[1];
+        let variants = table.get_mut("variant").and_then(|v| v.as_array_mut());
+        let names: Vec<String> = variants
+            .as_ref()
+            .map(|a| a.iter().filter_map(|v| v.get("name")?.as_str().map(String::from)).collect())
+            .unwrap_or_default();
+        let found = variants.and_then(|a| a.iter_mut().find(|v| v.get("name").and_then(|n| n.as_str()) == Some(name)));
+        let Some(toml::Value::Table(t)) = found else {
+            return Err(SpecError::at(
+                path,
+                format!(
+                    "no [[variant]] named `{name}`; variants: {}{}",
+                    if names.is_empty() { "none".to_string() } else { names.join(", ") },
+                    error::did_you_mean(name, names.iter().map(String::as_str))
+                ),
+            ));
+        };
+        table = t;
+        keys.drain(..2);
+        if keys.len() < 2 {
+            return Err(SpecError::at(path, "expected `variant.NAME.section.key`"));
+        }
+    }
+    let (last, sections) = keys.split_last().expect("at least two keys");
+    for k in sections {
+        let entry = table.entry(k.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        table = entry.as_table_mut().ok_or_else(|| SpecError::at(path, format!("`{k}` is not a section")))?;
+    }
+    match last.strip_suffix(']').and_then(|l| l.split_once('[')) {
+        Some((name, idx)) => {
+            let i: usize = idx
+                .trim()
+                .parse()
+                .map_err(|_| SpecError::at(path, format!("index `{idx}` is not a non-negative integer")))?;
+            let Some(toml::Value::Array(a)) = table.get_mut(name) else {
+                return Err(SpecError::at(
+                    path,
+                    format!("`{name}` is not given as an array here; set the whole array, e.g. `{name} = [...]`"),
+                ));
+            };
+            let n = a.len();
+            let slot = a.get_mut(i).ok_or_else(|| {
+                SpecError::at(path, format!("index {i} is out of range: the array has {n} elements (0-based)"))
+            })?;
+            *slot = value;
+        }
+        None => {
+            table.insert(last.to_string(), value);
+        }
+    }
+    Ok(())
+}
+
+/// A value written in TOML syntax (`1.2`, `"lugre"`, `true`, `[1, 2]`); a bare word is a
+/// string.
+pub fn parse_value(raw: &str) -> toml::Value {
+    toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.trim().to_string()))
+}
+
+/// Apply `section.key=value` overrides (values in TOML syntax, see [`parse_value`]) to the
+/// document text, returning the new text.
 pub fn with_overrides(src: &str, overrides: &[String]) -> Result<String, SpecError> {
     if overrides.is_empty() {
         return Ok(src.to_string());
@@ -95,30 +167,46 @@ pub fn with_overrides(src: &str, overrides: &[String]) -> Result<String, SpecErr
         let (path, raw) = o.split_once('=').ok_or_else(|| {
             SpecError::at("--set", format!("`{o}`: expected section.key=value, e.g. friction.fs=1.2"))
         })?;
-        let value: toml::Value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .unwrap_or_else(|| toml::Value::String(raw.trim().to_string()));
-        let keys: Vec<&str> = path.trim().split('.').collect();
-        let mut table = &mut doc;
-        for k in &keys[..keys.len() - 1] {
-            let entry = table.entry(k.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
-            table = entry
-                .as_table_mut()
-                .ok_or_else(|| SpecError::at(path.trim(), format!("`{k}` is not a section")))?;
-        }
-        table.insert(keys[keys.len() - 1].to_string(), value);
+        set_path(&mut doc, path, parse_value(raw))?;
     }
     toml::to_string(&doc).map_err(|e| SpecError::at("--set", e.to_string()))
 }
 
-/// Parse and build every run of an experiment file: the base, then each `[[variant]]`.
-pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
+/// One run of a file before it is built: its spec, its label, and the context that prefixes
+/// its error paths (empty for the base, `variant[k] \`name\`` for a variant).
+pub struct RunSpec {
+    /// The merged spec.
+    pub spec: ScenarioSpec,
+    /// Run label.
+    pub label: String,
+    /// Variant name (`None` for the base run).
+    pub variant: Option<String>,
+    /// Error context.
+    pub context: String,
+}
+
+impl RunSpec {
+    /// Build it; errors carry the context and, for the base run, the line in `src`.
+    pub fn build(&self, src: Option<&str>) -> Result<Scenario, SpecError> {
+        build::build(&self.spec, self.label.clone()).map_err(|e| self.locate(e, src))
+    }
+    /// Prefix an error with the run's context (variants) or find its line (the base).
+    pub fn locate(&self, e: SpecError, src: Option<&str>) -> SpecError {
+        if self.context.is_empty() {
+            e.locate(src)
+        } else {
+            SpecError::at(format!("{}: {}", self.context, e.path), e.message)
+        }
+    }
+}
+
+/// The specs of every run of an experiment file: the base, then each `[[variant]]`.
+pub fn run_specs(src: &str) -> Result<Vec<RunSpec>, SpecError> {
     if src.trim().is_empty() {
         return Err(SpecError::at("", "the experiment file is empty; `stiction new NAME` writes a starter"));
     }
     let spec: ScenarioSpec = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
-    let mut runs = vec![build::build(&spec, spec.experiment.name.clone()).map_err(|e| e.locate(Some(src)))?];
+    let mut out = Vec::with_capacity(spec.variant.len() + 1);
     if !spec.variant.is_empty() {
         let doc: toml::Table = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
         let variants = doc.get("variant").and_then(|v| v.as_array()).cloned().unwrap_or_default();
@@ -131,12 +219,17 @@ pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
                 SpecError::at(ctx.clone(), error::with_suggestion(e.message()))
             })?;
             let label = format!("{}-{name}", spec.experiment.name);
-            let run = build::build(&vs, label)
-                .map_err(|e| SpecError::at(format!("{ctx}: {}", e.path), e.message))?;
-            runs.push(run);
+            out.push(RunSpec { spec: vs, label, variant: Some(name.clone()), context: ctx });
         }
     }
-    Ok(runs)
+    let label = spec.experiment.name.clone();
+    out.insert(0, RunSpec { spec, label, variant: None, context: String::new() });
+    Ok(out)
+}
+
+/// Parse and build every run of an experiment file: the base, then each `[[variant]]`.
+pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
+    run_specs(src)?.iter().map(|r| r.build(Some(src))).collect()
 }
 
 /// Read a text file; non-UTF-8 (binary) content is refused with a message.

@@ -1,11 +1,11 @@
 //! The experiment file: a typed TOML spec (`deny_unknown_fields` everywhere but the friction
 //! parameters, which are checked against the model's own parameter table).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// A whole experiment file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
     /// Name, time span, description.
@@ -44,16 +44,17 @@ pub struct ScenarioSpec {
     /// Sampling, formats, plots.
     #[serde(default)]
     pub output: OutputSpec,
-    /// Derived figures computed on the run.
+    /// Analyses computed on the run: `[analysis.NAME]` sections, each parsed and checked by
+    /// its registered analysis (`experiment::analyses`).
     #[serde(default)]
-    pub analysis: AnalysisSpec,
+    pub analysis: toml::Table,
     /// Further runs, each overriding parts of the base (merged before parsing).
-    #[serde(default)]
+    #[serde(default, skip_serializing)]
     pub variant: Vec<VariantSpec>,
 }
 
 /// `[experiment]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExperimentSpec {
     /// Name (output folder and file stem).
@@ -82,7 +83,7 @@ fn pull() -> f64 {
 }
 
 /// `[plant]`, tagged by `type`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PlantSpec {
     /// `m ẍ = u − F − k x`.
@@ -140,7 +141,7 @@ pub enum PlantSpec {
 /// `[friction]`: `model = "<registry name>"`, `elements = N` for Maxwell-slip/GMS, and the
 /// model's parameters by name (scalars, or arrays for per-element parameters). Missing
 /// parameters take the registry defaults.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 pub struct FrictionSpec {
     /// Registry name.
     pub model: String,
@@ -153,7 +154,7 @@ pub struct FrictionSpec {
 }
 
 /// A parameter value: a scalar or a per-element array.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(untagged)]
 pub enum ParamValue {
     /// One number.
@@ -163,7 +164,7 @@ pub enum ParamValue {
 }
 
 /// `[treatment]`, tagged by `type`.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TreatmentSpec {
     /// Exact stick/slip switching (default).
@@ -185,7 +186,7 @@ pub enum TreatmentSpec {
 
 /// A signal of time, tagged by `type`: `[input]` (force [N], or velocity [m/s] for a
 /// kinematic plant) and `[reference]` (position [m]) share it.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InputSpec {
     /// `u = value`.
@@ -255,9 +256,9 @@ impl Default for InputSpec {
     }
 }
 
-/// `[initial]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// `[initial]`. Keys other than `x`, `v`, `z` name controller and compensator states
+/// (e.g. `integral_e`), checked against the built system.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 pub struct InitialSpec {
     /// Position [m or rad].
     #[serde(default)]
@@ -268,10 +269,13 @@ pub struct InitialSpec {
     /// Internal friction states (default zeros).
     #[serde(default)]
     pub z: Option<Vec<f64>>,
+    /// Controller and compensator states by name.
+    #[serde(flatten)]
+    pub states: BTreeMap<String, f64>,
 }
 
 /// `[solver]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
     /// `euler`, `heun`, `rk4`, `bs3`, `dp5`, `ros34pw2` (default).
@@ -325,12 +329,19 @@ impl Default for SolverSpec {
 }
 
 /// `[output]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     /// Output interval [s]; absent: every accepted step (plus both sides of each event).
     #[serde(default)]
     pub interval: Option<f64>,
+    /// Output at exactly these instants [s] (ascending, within the run), instead of an
+    /// interval.
+    #[serde(default)]
+    pub times: Option<Vec<f64>>,
+    /// No rows before this time [s] (the run itself starts at `t0`).
+    #[serde(default)]
+    pub t_start: Option<f64>,
     /// Data formats: `csv`, `json`, `parquet`.
     #[serde(default = "default_formats")]
     pub formats: Vec<String>,
@@ -348,12 +359,19 @@ fn default_formats() -> Vec<String> {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec { interval: None, formats: default_formats(), plots: Vec::new(), plot: Vec::new() }
+        OutputSpec {
+            interval: None,
+            times: None,
+            t_start: None,
+            formats: default_formats(),
+            plots: Vec::new(),
+            plot: Vec::new(),
+        }
     }
 }
 
 /// One `[[output.plot]]`: `y` columns against column `x`, one panel per `y` unless `overlay`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlotSpec {
     /// File stem.
@@ -369,61 +387,8 @@ fn default_x() -> String {
     "t".into()
 }
 
-/// `[analysis]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AnalysisSpec {
-    /// Stick-slip period from upward crossings of this velocity [m/s] (located exactly).
-    #[serde(default)]
-    pub period_velocity: Option<f64>,
-    /// Break-away: the applied force when the velocity first exceeds this level [m/s].
-    #[serde(default)]
-    pub breakaway_velocity: Option<f64>,
-    /// Frequency response: `[input]` replaced by `amplitude sin(omega t)` per frequency.
-    #[serde(default)]
-    pub frf: Option<FrfSpec>,
-}
-
-/// `[analysis.frf]`: frequencies `n` log-spaced from `from` to `to` [rad/s].
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FrfSpec {
-    /// Lowest frequency [rad/s].
-    pub from: f64,
-    /// Highest frequency [rad/s].
-    pub to: f64,
-    /// Number of frequencies.
-    pub n: usize,
-    /// Input amplitude.
-    pub amplitude: f64,
-    /// Measured column (a state or an output), e.g. `w`.
-    pub output: String,
-    /// Periods before measuring (at least).
-    #[serde(default = "frf_settle")]
-    pub settle: usize,
-    /// Time before measuring (at least) [s], for slow transients at high frequency.
-    #[serde(default)]
-    pub settle_time: f64,
-    /// Periods measured.
-    #[serde(default = "frf_measure")]
-    pub measure: usize,
-    /// Samples per period.
-    #[serde(default = "frf_samples")]
-    pub samples: usize,
-}
-
-fn frf_settle() -> usize {
-    20
-}
-fn frf_measure() -> usize {
-    4
-}
-fn frf_samples() -> usize {
-    400
-}
-
 /// One `[[variant]]`: a name and sections that override the base (see `merge`).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 pub struct VariantSpec {
     /// Variant name (file stem suffix).
     pub name: String,

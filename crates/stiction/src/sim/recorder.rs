@@ -4,7 +4,7 @@
 use super::solution::{Event, Solution};
 
 /// Which instants the simulator pushes to the recorder.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Sampling {
     /// Every accepted step, plus both sides of every event.
     EverySteps,
@@ -12,6 +12,9 @@ pub enum Sampling {
     Interval(f64),
     /// Nothing but the start and end states.
     None,
+    /// Exactly these instants [s] (ascending; dense output), and nothing else: neither the
+    /// start nor the end unless listed.
+    At(std::sync::Arc<[f64]>),
 }
 
 /// Whether the run goes on.
@@ -71,5 +74,69 @@ impl Recorder for MemoryRecorder {
     fn event(&mut self, e: &Event) -> Flow {
         self.sol.events.push(e.clone());
         Flow::Continue
+    }
+}
+
+/// Keeps the first `capacity` events and counts the rest.
+pub struct EventLog {
+    /// Kept events.
+    pub events: Vec<Event>,
+    /// All events seen.
+    pub count: u64,
+    /// All events seen, counted by kind (in order of first appearance).
+    pub kinds: Vec<(&'static str, u64)>,
+    capacity: usize,
+}
+
+impl EventLog {
+    /// A log keeping at most `capacity` events.
+    pub fn new(capacity: usize) -> Self {
+        EventLog { events: Vec::new(), count: 0, kinds: Vec::new(), capacity }
+    }
+}
+
+impl Recorder for EventLog {
+    fn sample(&mut self, _t: f64, _x: &[f64], _y: &[f64]) -> Flow {
+        Flow::Continue
+    }
+    fn event(&mut self, e: &Event) -> Flow {
+        self.count += 1;
+        match self.kinds.iter_mut().find(|(k, _)| *k == e.kind) {
+            Some((_, n)) => *n += 1,
+            None => self.kinds.push((e.kind, 1)),
+        }
+        if self.events.len() < self.capacity {
+            self.events.push(e.clone());
+        }
+        Flow::Continue
+    }
+}
+
+/// Pushes to several recorders; stops when any asks to.
+pub struct Tee<'a>(pub Vec<&'a mut dyn Recorder>);
+
+impl Recorder for Tee<'_> {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        for r in &mut self.0 {
+            r.begin(s, o);
+        }
+    }
+    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        let mut flow = Flow::Continue;
+        for r in &mut self.0 {
+            if r.sample(t, x, y) == Flow::Stop {
+                flow = Flow::Stop;
+            }
+        }
+        flow
+    }
+    fn event(&mut self, e: &Event) -> Flow {
+        let mut flow = Flow::Continue;
+        for r in &mut self.0 {
+            if r.event(e) == Flow::Stop {
+                flow = Flow::Stop;
+            }
+        }
+        flow
     }
 }

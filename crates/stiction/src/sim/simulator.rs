@@ -166,10 +166,23 @@ impl Simulator {
         if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
             return Report { stats, status: s, t, x, n_events };
         }
-        if !push(rec, sys, t, &x, &mut y) {
-            return Report { stats, status: Status::StoppedByRecorder { t }, t, x, n_events };
+        // `At`: the index of the next listed instant; otherwise the count of interval samples.
+        let mut next_sample = match &o.sampling {
+            Sampling::At(times) => times.iter().take_while(|&&ts| ts < t).count() as u64,
+            _ => 1u64,
+        };
+        let at_start = match &o.sampling {
+            Sampling::At(times) => times.get(next_sample as usize) == Some(&t),
+            _ => true,
+        };
+        if at_start {
+            if matches!(o.sampling, Sampling::At(_)) {
+                next_sample += 1;
+            }
+            if !push(rec, sys, t, &x, &mut y) {
+                return Report { stats, status: Status::StoppedByRecorder { t }, t, x, n_events };
+            }
         }
-        let mut next_sample = 1u64;
         st.restart(sys, t, &x, &mut stats);
 
         let adaptive = if o.fixed_step { None } else { st.error_order() };
@@ -269,9 +282,13 @@ impl Simulator {
             }
             let seg_end = first.map_or(t_new, |(te, _)| te);
             // Samples inside the (possibly truncated) step.
-            match o.sampling {
-                Sampling::Interval(dt) => loop {
-                    let ts = t0 + next_sample as f64 * dt;
+            match &o.sampling {
+                Sampling::Interval(_) | Sampling::At(_) => loop {
+                    let ts = match &o.sampling {
+                        Sampling::Interval(dt) => t0 + next_sample as f64 * dt,
+                        Sampling::At(times) => *times.get(next_sample as usize).unwrap_or(&f64::INFINITY),
+                        _ => f64::INFINITY,
+                    };
                     if ts > seg_end || ts > t_end {
                         break;
                     }
@@ -347,7 +364,7 @@ impl Simulator {
                 st.restart(sys, t, &x, &mut stats);
             }
         }
-        if o.sampling != Sampling::EverySteps && status == Status::Success {
+        if !matches!(o.sampling, Sampling::EverySteps | Sampling::At(_)) && status == Status::Success {
             let last_sampled = match o.sampling {
                 Sampling::Interval(dt) => t0 + (next_sample - 1) as f64 * dt,
                 _ => t0,

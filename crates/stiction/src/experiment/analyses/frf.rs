@@ -1,0 +1,141 @@
+//! `[analysis.frf]`: the frequency response of the experiment. Per frequency `ω` (`n`
+//! log-spaced from `from` to `to` [rad/s]) the run is rebuilt with `[input]` =
+//! `amplitude·sin(ω t)`, simulated past its transient, and the first harmonic of `output` is
+//! measured (`analysis::frf`: gain, phase, distortion). Frequencies run in parallel.
+
+use super::{positive, Analysis, BaseRun};
+use crate::analysis::crossings::Probe;
+use crate::analysis::frf::{frequency_response, FrfPoint, FrfSettings};
+use crate::scenario::error::did_you_mean;
+use crate::scenario::spec::InputSpec;
+use crate::scenario::{build, Scenario, SpecError};
+use serde::{Deserialize, Serialize};
+
+/// The frequency-response analysis.
+pub struct Frf;
+
+/// `[analysis.frf]`: frequencies `n` log-spaced from `from` to `to` [rad/s].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrfConfig {
+    /// Lowest frequency [rad/s].
+    pub from: f64,
+    /// Highest frequency [rad/s].
+    pub to: f64,
+    /// Number of frequencies.
+    pub n: usize,
+    /// Input amplitude [N, or the input's unit].
+    pub amplitude: f64,
+    /// Measured column (a state or an output), e.g. `w`.
+    pub output: String,
+    /// Periods before measuring (at least).
+    #[serde(default = "settle")]
+    pub settle: usize,
+    /// Time before measuring (at least) [s], for slow transients at high frequency.
+    #[serde(default)]
+    pub settle_time: f64,
+    /// Periods measured.
+    #[serde(default = "measure")]
+    pub measure: usize,
+    /// Samples per period.
+    #[serde(default = "samples")]
+    pub samples: usize,
+}
+
+fn settle() -> usize {
+    20
+}
+fn measure() -> usize {
+    4
+}
+fn samples() -> usize {
+    400
+}
+
+/// The frequency response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrfResult {
+    /// Measured column.
+    pub output: String,
+    /// Input amplitude.
+    pub amplitude: f64,
+    /// One point per frequency, ascending.
+    pub points: Vec<FrfPoint>,
+}
+
+impl FrfConfig {
+    /// The frequencies [rad/s], log-spaced.
+    pub fn omegas(&self) -> Vec<f64> {
+        (0..self.n)
+            .map(|k| {
+                if self.n == 1 {
+                    self.from
+                } else {
+                    self.from * (self.to / self.from).powf(k as f64 / (self.n - 1) as f64)
+                }
+            })
+            .collect()
+    }
+}
+
+impl Analysis for Frf {
+    const NAME: &'static str = "frf";
+    const DOC: &'static str = "frequency response: first-harmonic gain, phase and distortion per frequency";
+    type Config = FrfConfig;
+    type Output = FrfResult;
+
+    fn prepare(f: &FrfConfig, sc: &Scenario) -> Result<Vec<Probe>, SpecError> {
+        let ok = f.from.is_finite() && f.from > 0.0 && f.to.is_finite() && f.to >= f.from;
+        if !ok {
+            return Err(SpecError::at("", format!("frequencies {}..{} must satisfy 0 < from <= to", f.from, f.to)));
+        }
+        if f.n == 0 || f.n > 10_000 || f.measure == 0 || f.samples < 8 || f.samples > 100_000 {
+            return Err(SpecError::at("", "need 1 <= n <= 10000, measure >= 1, 8 <= samples <= 100000"));
+        }
+        positive("amplitude", f.amplitude)?;
+        if !(f.settle_time.is_finite() && f.settle_time >= 0.0) {
+            return Err(SpecError::at(
+                "settle_time",
+                format!("value {} is out of range: allowed [0, inf)", f.settle_time),
+            ));
+        }
+        let names = column_names(sc);
+        if !names.contains(&f.output) {
+            return Err(SpecError::at(
+                "output",
+                format!(
+                    "unknown column `{}`; columns: {}{}",
+                    f.output,
+                    names.join(", "),
+                    did_you_mean(&f.output, names.iter().map(String::as_str))
+                ),
+            ));
+        }
+        Ok(Vec::new())
+    }
+
+    fn evaluate(f: &FrfConfig, run: &BaseRun<'_>) -> Result<FrfResult, String> {
+        let sc = run.scenario;
+        let output = column_names(sc).iter().position(|n| *n == f.output).unwrap_or(0);
+        let settings = FrfSettings {
+            amplitude: f.amplitude,
+            settle: f.settle,
+            settle_time: f.settle_time,
+            measure: f.measure,
+            samples_per_period: f.samples,
+        };
+        let (base, label) = (&sc.spec, &sc.label);
+        let points = frequency_response(&f.omegas(), &settings, &sc.options, output, |w| {
+            let mut spec = base.clone();
+            spec.input = InputSpec::Sine { offset: 0.0, amplitude: f.amplitude, omega: w, phase: 0.0 };
+            spec.analysis = Default::default();
+            spec.variant.clear();
+            build::build(&spec, label.clone()).ok().map(|s| (s.system, s.x0))
+        });
+        Ok(FrfResult { output: f.output.clone(), amplitude: f.amplitude, points })
+    }
+}
+
+fn column_names(sc: &Scenario) -> Vec<String> {
+    sc.system.state_names().into_iter().chain(sc.system.output_names()).collect()
+}

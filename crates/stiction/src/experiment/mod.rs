@@ -1,0 +1,176 @@
+//! The run API: an [`Experiment`] from a file, a TOML string or a spec value; any parameter
+//! changed by its path ([`Experiment::with`]); [`Experiment::run`] returns a [`RunResult`]
+//! with the trajectory as named columns, the events, the status, the statistics, the
+//! resolved parameters, the warnings and every requested analysis as a typed value.
+//!
+//! ```
+//! use stiction::{Experiment, analyses::PeriodResult};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/lugre_stick_slip.toml");
+//! let result = Experiment::from_file(path)?
+//!     .with("plant.k", 2.5)?              // spring [N/m]
+//!     .with("friction.fs", 1.4)?          // static friction [N]
+//!     .with("solver.rtol", 1e-7)?
+//!     .run()?;
+//! assert!(result.status.is_success());
+//! let p = result.analysis.get::<PeriodResult>().expect("a steady stick-slip cycle");
+//! assert!(p.steady.converged && p.steady.period_s > 1.0);
+//! assert_eq!(result.column("v").unwrap().len(), result.t().len());
+//! # Ok::<(), stiction::SpecError>(())
+//! ```
+
+pub mod analyses;
+mod result;
+mod run;
+
+pub use result::{Column, EventRecord, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo, SCHEMA_VERSION};
+pub use run::Run;
+
+use crate::scenario::{self, error::did_you_mean, RunSpec, SpecError};
+use std::path::Path;
+
+/// An experiment: the document of an experiment file, with the changes made from code.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    doc: toml::Table,
+    /// The file's text while unchanged (for line numbers in errors).
+    src: Option<String>,
+    /// The run [`run`](Self::run) runs: `None` for the base, or a variant's name.
+    selected: Option<String>,
+}
+
+impl Experiment {
+    /// Read an experiment file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SpecError> {
+        let path = path.as_ref();
+        Self::from_toml(&scenario::read_text(path)?)
+            .map_err(|e| SpecError { message: format!("{}: {}", path.display(), e.message), ..e })
+    }
+
+    /// An experiment from the text of an experiment file.
+    pub fn from_toml(src: &str) -> Result<Self, SpecError> {
+        scenario::run_specs(src)?; // refuses a bad document early, with its lines
+        let doc: toml::Table = toml::from_str(src).map_err(|e| SpecError::at("", e.message().to_string()))?;
+        Ok(Experiment { doc, src: Some(src.to_string()), selected: None })
+    }
+
+    /// An experiment from a spec value (e.g. one built in code).
+    pub fn from_spec(spec: &scenario::spec::ScenarioSpec) -> Result<Self, SpecError> {
+        let doc = toml::Table::try_from(spec).map_err(|e| SpecError::at("", e.to_string()))?;
+        Self::from_table(doc)
+    }
+
+    /// An experiment from a TOML document value.
+    pub fn from_table(doc: toml::Table) -> Result<Self, SpecError> {
+        let e = Experiment { doc, src: None, selected: None };
+        e.specs()?;
+        Ok(e)
+    }
+
+    /// Set the value at `path` — `section.key` (`plant.m`, `friction.sigma0`,
+    /// `controller.ki`, `sampling.ts`, `initial.x`, `solver.rtol`, `analysis.period.velocity`),
+    /// a per-element entry `friction.k[2]` (0-based), or `variant.NAME.section.key` — and
+    /// check that the document still parses. Values are checked against their ranges when
+    /// the run is built.
+    pub fn with(mut self, path: &str, value: impl Into<toml::Value>) -> Result<Self, SpecError> {
+        self.set(path, value)?;
+        Ok(self)
+    }
+
+    /// [`with`](Self::with) in place.
+    pub fn set(&mut self, path: &str, value: impl Into<toml::Value>) -> Result<(), SpecError> {
+        let mut doc = self.doc.clone();
+        scenario::set_path(&mut doc, path, value.into())?;
+        let text = toml::to_string(&doc).map_err(|e| SpecError::at(path, e.to_string()))?;
+        scenario::run_specs(&text).map_err(|e| {
+            let at = if e.path.is_empty() { path.to_string() } else { e.path };
+            SpecError { path: at, line: None, message: e.message }
+        })?;
+        self.doc = doc;
+        self.src = None;
+        Ok(())
+    }
+
+    /// Apply `section.key=value` assignments (the CLI's `--set`; values in TOML syntax).
+    pub fn with_assignments(mut self, assignments: &[String]) -> Result<Self, SpecError> {
+        for a in assignments {
+            let (path, raw) = a.split_once('=').ok_or_else(|| {
+                SpecError::at("--set", format!("`{a}`: expected section.key=value, e.g. friction.fs=1.2"))
+            })?;
+            self.set(path, scenario::parse_value(raw))?;
+        }
+        Ok(self)
+    }
+
+    /// Make [`run`](Self::run) run the `[[variant]]` named `name` (`None`: the base run).
+    pub fn variant(mut self, name: Option<&str>) -> Result<Self, SpecError> {
+        if let Some(n) = name {
+            let names = self.variant_names();
+            if !names.iter().any(|v| v == n) {
+                return Err(SpecError::at(
+                    "variant",
+                    format!(
+                        "no [[variant]] named `{n}`; variants: {}{}",
+                        if names.is_empty() { "none".into() } else { names.join(", ") },
+                        did_you_mean(n, names.iter().map(String::as_str))
+                    ),
+                ));
+            }
+        }
+        self.selected = name.map(String::from);
+        Ok(self)
+    }
+
+    /// Names of the `[[variant]]`s, in file order.
+    pub fn variant_names(&self) -> Vec<String> {
+        let Some(toml::Value::Array(a)) = self.doc.get("variant") else { return Vec::new() };
+        a.iter().filter_map(|v| v.get("name")?.as_str().map(String::from)).collect()
+    }
+
+    /// The document as it stands (TOML).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.doc).unwrap_or_default()
+    }
+
+    fn text(&self) -> String {
+        self.src.clone().unwrap_or_else(|| self.to_toml())
+    }
+
+    fn specs(&self) -> Result<Vec<RunSpec>, SpecError> {
+        scenario::run_specs(&self.text())
+    }
+
+    fn build(&self, spec: &RunSpec, text: &str) -> Result<Run, SpecError> {
+        let src = self.src.as_deref().filter(|s| *s == text);
+        let scenario = spec.build(src)?;
+        let analyses = analyses::prepare_all(&spec.spec.analysis, &scenario).map_err(|e| spec.locate(e, src))?;
+        Ok(Run { scenario, analyses })
+    }
+
+    /// Build every run: the base, then each variant (every value checked).
+    pub fn runs(&self) -> Result<Vec<Run>, SpecError> {
+        let text = self.text();
+        scenario::run_specs(&text)?.iter().map(|s| self.build(s, &text)).collect()
+    }
+
+    /// Build the selected run (the base unless [`variant`](Self::variant) chose one).
+    pub fn build_selected(&self) -> Result<Run, SpecError> {
+        let text = self.text();
+        let specs = scenario::run_specs(&text)?;
+        let spec = specs
+            .iter()
+            .find(|s| s.variant == self.selected)
+            .ok_or_else(|| SpecError::at("variant", "the selected variant is gone"))?;
+        self.build(spec, &text)
+    }
+
+    /// Run the selected run, keeping its trajectory in memory.
+    pub fn run(&self) -> Result<RunResult, SpecError> {
+        Ok(self.build_selected()?.run())
+    }
+
+    /// Run every run (base and variants), keeping their trajectories in memory.
+    pub fn run_all(&self) -> Result<Vec<RunResult>, SpecError> {
+        Ok(self.runs()?.iter_mut().map(Run::run).collect())
+    }
+}
