@@ -37,6 +37,8 @@ pub struct Experiment {
     src: Option<String>,
     /// The run [`run`](Self::run) runs: `None` for the base, or a variant's name.
     selected: Option<String>,
+    /// Analyses registered by the user besides the built-in ones.
+    extra: Vec<analyses::Entry>,
 }
 
 impl Experiment {
@@ -51,7 +53,7 @@ impl Experiment {
     pub fn from_toml(src: &str) -> Result<Self, SpecError> {
         scenario::run_specs(src)?; // refuses a bad document early, with its lines
         let doc: toml::Table = toml::from_str(src).map_err(|e| SpecError::at("", e.message().to_string()))?;
-        Ok(Experiment { doc, src: Some(src.to_string()), selected: None })
+        Ok(Experiment { doc, src: Some(src.to_string()), selected: None, extra: Vec::new() })
     }
 
     /// An experiment from a spec value (e.g. one built in code).
@@ -62,7 +64,7 @@ impl Experiment {
 
     /// An experiment from a TOML document value.
     pub fn from_table(doc: toml::Table) -> Result<Self, SpecError> {
-        let e = Experiment { doc, src: None, selected: None };
+        let e = Experiment { doc, src: None, selected: None, extra: Vec::new() };
         e.specs()?;
         Ok(e)
     }
@@ -100,6 +102,14 @@ impl Experiment {
             self.set(path, scenario::parse_value(raw))?;
         }
         Ok(self)
+    }
+
+    /// Register an analysis of your own (`analyses::entry::<MyAnalysis>()`): its
+    /// `[analysis.NAME]` section is then accepted and its typed result returned like a
+    /// built-in one's.
+    pub fn register(mut self, analysis: analyses::Entry) -> Self {
+        self.extra.push(analysis);
+        self
     }
 
     /// Make [`run`](Self::run) run the `[[variant]]` named `name` (`None`: the base run).
@@ -143,7 +153,7 @@ impl Experiment {
     fn build(&self, spec: &RunSpec, text: &str) -> Result<Run, SpecError> {
         let src = self.src.as_deref().filter(|s| *s == text);
         let scenario = spec.build(src)?;
-        let analyses = analyses::prepare_all(&spec.spec.analysis, &scenario).map_err(|e| spec.locate(e, src))?;
+        let analyses = analyses::prepare_all(&spec.spec.analysis, &scenario, &self.extra).map_err(|e| spec.locate(e, src))?;
         Ok(Run { scenario, analyses })
     }
 

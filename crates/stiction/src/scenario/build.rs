@@ -82,9 +82,25 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
         _ => default_n,
     };
     let specs = (entry.spec)(n);
-    let mut values: Vec<f64> =
-        if n == default_n || !entry.has_elements { default.values() } else { vec![f64::NAN; specs.len()] };
     let base = |s: &str| s.trim_end_matches(|c: char| c.is_ascii_digit()).to_string();
+    // The per-element bases (`k`, `w`): the names one more element adds.
+    let element_bases: Vec<String> = if entry.has_elements {
+        let names: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
+        (entry.spec)(n + 1).iter().filter(|s| !names.contains(&s.name)).map(|s| base(&s.name)).collect()
+    } else {
+        Vec::new()
+    };
+    // Defaults by name: every scalar parameter (e.g. `sigma2`) and, with the default element
+    // count, the element parameters; other element counts need their arrays given.
+    let (dspecs, dvalues) = (default.params(), default.values());
+    let mut values: Vec<f64> = specs
+        .iter()
+        .map(|s| {
+            let element = element_bases.contains(&base(&s.name));
+            let d = dspecs.iter().position(|d| d.name == s.name).map(|i| dvalues[i]);
+            if element && n != default_n { f64::NAN } else { d.unwrap_or(f64::NAN) }
+        })
+        .collect();
     for (key, value) in &spec.params {
         let path = format!("friction.{key}");
         match value {

@@ -54,12 +54,19 @@ pub trait Analysis: 'static {
 }
 
 /// A registry line: the analysis's name and doc, and its erased preparation.
+#[derive(Clone, Copy)]
 pub struct Entry {
     /// Key under `[analysis]`.
     pub name: &'static str,
     /// One-line description.
     pub doc: &'static str,
     prepare: fn(&toml::Value, &Scenario) -> Result<Box<dyn Job>, SpecError>,
+}
+
+impl std::fmt::Debug for Entry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "analysis `{}`", self.name)
+    }
 }
 
 /// The registry line of `A`.
@@ -129,12 +136,17 @@ fn prepare<A: Analysis>(section: &toml::Value, sc: &Scenario) -> Result<Box<dyn 
     Ok(Box::new(Prepared::<A> { cfg, probes }))
 }
 
-/// Prepare every analysis of `[analysis]` for the built run `sc`.
-pub fn prepare_all(analysis: &toml::Table, sc: &Scenario) -> Result<Vec<Box<dyn Job>>, SpecError> {
+/// Prepare every analysis of `[analysis]` for the built run `sc`, looking names up in
+/// [`ANALYSES`] and then in `extra` (analyses a library user registered).
+pub fn prepare_all(
+    analysis: &toml::Table,
+    sc: &Scenario,
+    extra: &[Entry],
+) -> Result<Vec<Box<dyn Job>>, SpecError> {
     let mut jobs = Vec::new();
     for (key, section) in analysis {
-        let Some(e) = ANALYSES.iter().find(|e| e.name == key) else {
-            let names: Vec<&str> = ANALYSES.iter().map(|e| e.name).collect();
+        let Some(e) = ANALYSES.iter().chain(extra).find(|e| e.name == key) else {
+            let names: Vec<&str> = ANALYSES.iter().chain(extra).map(|e| e.name).collect();
             let hint = match key.as_str() {
                 "period_velocity" => " (now `[analysis.period]` with `velocity = ...`)".to_string(),
                 "breakaway_velocity" => " (now `[analysis.breakaway]` with `velocity = ...`)".to_string(),

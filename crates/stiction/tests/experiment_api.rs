@@ -1,0 +1,253 @@
+//! The run API: experiments from files and code, parameters by path, typed results, and the
+//! JSON summary as the serialisation of the result.
+
+use stiction::analyses::{self, Analysis, BaseRun, BreakawayResult, PeriodResult, TurningPoint};
+use stiction::analysis::crossings::Probe;
+use stiction::scenario::Scenario;
+use stiction::{Experiment, SpecError};
+
+fn shipped(name: &str) -> String {
+    format!("{}/../../experiments/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn facade_runs_a_shipped_experiment_with_three_changes_and_its_json_is_the_result() {
+    let mut runs = Experiment::from_file(shipped("lugre_stick_slip"))
+        .unwrap()
+        .with("plant.k", 2.5) // [N/m]
+        .unwrap()
+        .with("friction.fs", 1.4) // [N]
+        .unwrap()
+        .with("solver.rtol", 1e-9)
+        .unwrap()
+        .runs()
+        .unwrap();
+    let out = std::env::temp_dir().join(format!("stiction-api-{}", std::process::id()));
+    let opts = stiction::report::RunOptions { out_dir: out.clone(), formats: None, plots: Some(vec![]), progress: false };
+    let results = stiction::report::execute(&mut runs, &opts).unwrap();
+    let r = &results[0];
+    let p = r.analysis.get::<PeriodResult>().expect("a steady cycle");
+    assert!(p.steady.converged && p.steady.period_s > 1.0, "{p:?}");
+    assert_eq!(r.friction.parameters["fs"].value, 1.4);
+    assert_eq!(r.spec.solver.rtol, 1e-9);
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("lugre_stick_slip.json")).unwrap()).unwrap();
+    assert_eq!(written, serde_json::to_value(r).unwrap());
+    assert_eq!(written["schema_version"], 2);
+    let _ = std::fs::remove_dir_all(out);
+}
+
+#[test]
+fn changed_parameters_change_the_result_exactly_as_a_changed_file_does() {
+    let text = std::fs::read_to_string(shipped("coulomb_oscillator")).unwrap();
+    let by_path = Experiment::from_toml(&text).unwrap().with("friction.fc", 0.5).unwrap().run().unwrap();
+    let edited = text.replace("fc = 1.0    # [N]", "fc = 0.5");
+    assert_ne!(edited, text);
+    let by_file = Experiment::from_toml(&edited).unwrap().run().unwrap();
+    assert_eq!(by_path.final_state, by_file.final_state);
+    assert_eq!(by_path.column("x").unwrap(), by_file.column("x").unwrap());
+    let base = Experiment::from_toml(&text).unwrap().run().unwrap();
+    assert_ne!(base.final_state, by_path.final_state);
+}
+
+#[test]
+fn paths_reach_variants_and_per_element_arrays_and_bad_paths_say_why() {
+    let e = Experiment::from_file(shipped("lugre_breakaway")).unwrap();
+    assert_eq!(e.variant_names(), ["rate2", "rate5", "rate10", "rate20", "rate30", "rate40", "rate50"]);
+    let r = e.clone().with("variant.rate5.input.rate", 6.0).unwrap().variant(Some("rate5")).unwrap().run().unwrap();
+    assert_eq!(r.run, "lugre_breakaway-rate5");
+    let b = r.analysis.get::<BreakawayResult>().unwrap();
+    assert!((b.applied_force - 6.0 * b.t).abs() < 1e-9, "the ramp at 6 N/s: {b:?}");
+
+    let err = |r: Result<Experiment, SpecError>| r.unwrap_err();
+    let m = err(e.clone().with("plant.mass", 2.0));
+    assert!(m.path == "plant.mass" && m.message.contains("unknown field"), "{m}");
+    let m = err(e.clone().with("variant.fast.input.rate", 2.0));
+    assert!(m.message.contains("no [[variant]] named `fast`") && m.message.contains("rate5"), "{m}");
+    let m = err(e.clone().with("friction", 2.0));
+    assert!(m.message.contains("section.key"), "{m}");
+    assert!(e.clone().variant(Some("rate7")).unwrap_err().message.contains("did you mean"));
+    // a value out of range is refused when the run is built, naming the field
+    let m = e.clone().with("plant.m", -1.0).unwrap().run().unwrap_err();
+    assert!(m.path == "plant.m" && m.message.contains("-1"), "{m}");
+
+    let gms = r#"
+        [experiment]
+        name = "gms"
+        t_end = 1.0
+        [plant]
+        type = "kinematic"
+        [friction]
+        model = "maxwell_slip"
+        k = [1000.0, 2000.0]
+        w = [0.1, 0.2]
+        [input]
+        type = "constant"
+        value = 1e-3
+    "#;
+    let e = Experiment::from_toml(gms).unwrap();
+    // regression: the scalar `sigma2` takes its default at any element count (it was
+    // reported as a missing per-element array `sigma`), element arrays still must be given
+    let m = Experiment::from_toml(&gms.replace("w = [0.1, 0.2]", "")).unwrap().run().unwrap_err();
+    assert!(m.path == "friction.w" && m.message.contains("missing"), "{m}");
+    let r = e.clone().with("friction.k[1]", 3000.0).unwrap().run().unwrap();
+    assert_eq!(r.friction.parameters["k2"].value, 3000.0);
+    let m = err(e.clone().with("friction.k[2]", 1.0));
+    assert!(m.message.contains("index 2 is out of range") && m.message.contains("2 elements"), "{m}");
+    let m = err(e.with("friction.fs[0]", 1.0));
+    assert!(m.message.contains("not given as an array"), "{m}");
+}
+
+#[test]
+fn hunting_period_is_the_steady_cycle_not_an_average_over_the_transient() {
+    // Regression: over 150 s the mean of all intervals was 23.56 s (std 1.93); the limit
+    // cycle's period is 24.437 s (LuGre paper Section IV-A, Kp 3, Ki 4, Kv 6, Table I).
+    let r = Experiment::from_file(shipped("lugre_pid_hunting"))
+        .unwrap()
+        .with("experiment.t_end", 150.0)
+        .unwrap()
+        .with("output.interval", 1.0)
+        .unwrap()
+        .run()
+        .unwrap();
+    let p = r.analysis.get::<PeriodResult>().unwrap();
+    assert!((p.steady.period_s - 24.437).abs() < 1e-3, "{p:?}");
+    assert!(p.steady.converged && p.steady.discarded >= 2 && p.steady.std_s < 1e-5, "{p:?}");
+    let naive: f64 = p.intervals.iter().sum::<f64>() / p.intervals.len() as f64;
+    assert!((naive - 24.437).abs() > 0.5, "the plain mean is biased: {naive}");
+    // the amplitude comes from the located turning points of the steady window
+    assert!(p.x_min < 1.0 && p.x_max > 1.0 && (p.amplitude - 0.5 * (p.x_max - p.x_min)).abs() < 1e-15);
+}
+
+#[test]
+fn turning_points_of_the_coulomb_oscillator_are_located_events_at_the_closed_form() {
+    // m 2, k 8, Fc 1, x0 10.5 Fc/k: extremes every pi sqrt(m/k) = pi/2, each 2 Fc/k = 0.25
+    // closer to zero; it sticks for good at -0.0625 (no reversal there).
+    let r = Experiment::from_file(shipped("coulomb_oscillator"))
+        .unwrap()
+        .with("analysis.extrema", stiction::Value::Table(Default::default()))
+        .unwrap()
+        .run()
+        .unwrap();
+    let tp = r.analysis.get::<Vec<TurningPoint>>().unwrap();
+    assert_eq!(tp.len(), 4, "{tp:?}");
+    for (k, p) in tp.iter().enumerate() {
+        let n = (k + 1) as f64;
+        let x = (1.3125 - 0.25 * n) * if k % 2 == 0 { -1.0 } else { 1.0 };
+        assert!((p.t - n * std::f64::consts::FRAC_PI_2).abs() < 1e-8, "{p:?}");
+        assert!((p.x - x).abs() < 1e-9 && p.maximum == (k % 2 == 1), "{p:?} vs {x}");
+    }
+    assert_eq!(r.events.by_kind["minimum"], 2);
+    assert_eq!(r.events.by_kind["maximum"], 2);
+}
+
+/// A toy analysis, defined and registered here: the largest contact speed seen at its
+/// turning points' midpoints does not matter — it counts upward crossings of a level.
+struct UpCrossings;
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UpConfig {
+    level: f64,
+}
+
+impl Analysis for UpCrossings {
+    const NAME: &'static str = "up_crossings";
+    const DOC: &'static str = "number of upward crossings of a velocity level";
+    type Config = UpConfig;
+    type Output = usize;
+    fn prepare(cfg: &UpConfig, sc: &Scenario) -> Result<Vec<Probe>, SpecError> {
+        if !cfg.level.is_finite() {
+            return Err(SpecError::at("level", "must be finite"));
+        }
+        Ok(vec![Probe::level(sc.velocity_index.unwrap(), cfg.level)])
+    }
+    fn evaluate(_: &UpConfig, run: &BaseRun<'_>) -> Result<usize, String> {
+        Ok(run.crossings[0].iter().filter(|c| c.up).count())
+    }
+}
+
+#[test]
+fn an_analysis_of_ones_own_is_one_impl_and_one_registration() {
+    let e = Experiment::from_file(shipped("coulomb_oscillator"))
+        .unwrap()
+        .register(analyses::entry::<UpCrossings>())
+        .with("analysis.up_crossings.level", 0.5)
+        .unwrap();
+    let r = e.run().unwrap();
+    // v(t) of the half cycles with positive velocity: peak (x_k - Fc/k) sqrt(k/m) > 0.5 twice
+    assert_eq!(r.analysis.get::<usize>(), Some(&2));
+    assert_eq!(r.to_json().contains("\"up_crossings\": 2"), true);
+    let bad = e.with("analysis.up_crossings.level", f64::NAN).unwrap().run().unwrap_err();
+    assert_eq!(bad.path, "analysis.up_crossings.level");
+    // without registration the name is refused, with the known names
+    let m = Experiment::from_file(shipped("coulomb_oscillator"))
+        .unwrap()
+        .with("analysis.up_crossings.level", 0.5)
+        .unwrap()
+        .run()
+        .unwrap_err();
+    assert!(m.message.contains("unknown analysis `up_crossings`") && m.message.contains("period"), "{m}");
+}
+
+#[test]
+fn output_times_and_window_give_exactly_the_asked_rows() {
+    // undamped oscillator without friction: x = cos(2 t)
+    let src = r#"
+        [experiment]
+        name = "osc"
+        t_end = 10.0
+        [plant]
+        type = "mass"
+        m = 1.0
+        k = 4.0
+        [friction]
+        model = "viscous"
+        sigma2 = 0.0
+        [initial]
+        x = 1.0
+        [solver]
+        rtol = 1e-11
+        atol = 1e-13
+    "#;
+    let times = [0.5, 1.0, 2.5, 3.14159, 9.75];
+    let e = Experiment::from_toml(src).unwrap();
+    let r = e.clone().with("output.times", times.to_vec()).unwrap().run().unwrap();
+    assert_eq!(r.t(), times);
+    for (t, x) in r.t().iter().zip(r.column("x").unwrap()) {
+        assert!((x - (2.0 * t).cos()).abs() < 1e-8, "x({t}) = {x}");
+    }
+    let w = e.clone().with("output.interval", 0.5).unwrap().with("output.t_start", 7.0).unwrap().run().unwrap();
+    assert_eq!(w.t().first(), Some(&7.0));
+    assert_eq!(w.t().len(), 7); // 7.0, 7.5, ..., 10.0
+    let m = e.clone().with("output.times", vec![1.0, 0.5]).unwrap().run().unwrap_err();
+    assert!(m.path == "output.times" && m.message.contains("ascend"), "{m}");
+    let m = e.with("output.times", vec![11.0]).unwrap().run().unwrap_err();
+    assert!(m.message.contains("out of range"), "{m}");
+}
+
+#[test]
+fn initial_takes_controller_states_by_name() {
+    // PI on a frictionless unit mass, e = r - x = 0 at the start: u(0) = Ki * integral_e(0)
+    let src = r#"
+        [experiment]
+        name = "pi"
+        t_end = 1.0
+        [plant]
+        type = "mass"
+        [friction]
+        model = "viscous"
+        sigma2 = 0.0
+        [controller]
+        type = "pid"
+        kp = 2.0
+        ki = 3.0
+        [initial]
+        integral_e = 0.2
+    "#;
+    let r = Experiment::from_toml(src).unwrap().run().unwrap();
+    assert_eq!(r.column("integral_e").unwrap()[0], 0.2);
+    assert!((r.column("u").unwrap()[0] - 0.6).abs() < 1e-15);
+    let m = Experiment::from_toml(src).unwrap().with("initial.integral", 0.2).unwrap().run().unwrap_err();
+    assert!(m.path == "initial.integral" && m.message.contains("integral_e"), "{m}");
+}
