@@ -212,3 +212,29 @@ fn feedforward_narrows_the_relay_needed_to_slide_on_a_moving_reference() {
     assert!(with < 1e-9 && last_with == Some("sliding"), "slides on the reference");
     assert!(without > 1e-2, "cannot hold the surface");
 }
+
+#[test]
+fn time_optimal_tsmc_at_alpha_one_half_does_not_depend_on_the_tolerance() {
+    // Regression: at alpha = 1/2 the equivalent control is exactly -U, on the edge of the
+    // band, and round-off chose between sliding and a relay switch: the arrival came out
+    // 0.632480 at rtol 1e-8, 0.6324555 at 1e-10, 0.632476 at 1e-12. Closed form
+    // T = 2 sqrt(m |x0| / U) with m 0.1, U 1, x0 -1.
+    let src = |rtol: f64| {
+        format!(
+            "[experiment]\nname = \"t\"\nt_end = 1.0\n[plant]\ntype = \"mass\"\nm = 0.1\n\
+             [friction]\nmodel = \"viscous\"\nsigma2 = 0.0\n[controller]\ntype = \"time_optimal_smc\"\n\
+             u_max = 1.0\nalpha = 0.5\nm = 0.1\n[initial]\nx = -1.0\n[solver]\nrtol = {rtol:e}\natol = {:e}\n",
+            rtol * 1e-2
+        )
+    };
+    let t_closed = 2.0 * (0.1f64 * 1.0 / 1.0).sqrt();
+    for rtol in [1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14] {
+        let r = stiction::Experiment::from_toml(&src(rtol)).unwrap().run().unwrap();
+        assert!(r.status.is_success(), "rtol {rtol}: {:?}", r.status);
+        let arrive = r.event_times("target_reached");
+        assert_eq!(arrive.len(), 1, "rtol {rtol}: {:?}", r.events.by_kind);
+        assert!((arrive[0] - t_closed).abs() < 1e-9, "rtol {rtol}: arrival {} vs {t_closed}", arrive[0]);
+        assert!(r.final_state[0].abs() < 1e-9 && r.final_state[1].abs() < 1e-9, "{:?}", r.final_state);
+        assert_eq!(r.events.by_kind.get("relay_switch"), None, "rtol {rtol}: {:?}", r.events.by_kind);
+    }
+}

@@ -19,6 +19,9 @@
 
 use crate::model::friction::sgn;
 
+/// Relative round-off allowance at the edges of the control band (see `Relay::attractive`).
+const EDGE: f64 = 1e-12;
+
 /// A relay law `u ∈ [lo, hi]` switched by `s`, with the partial derivatives of `s`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Relay {
@@ -38,6 +41,9 @@ pub struct Relay {
     pub rate: f64,
     /// `s_v → 0` with `ε̇` on the surface: `ε̇ = 0` there is the target.
     pub singular_at_rest: bool,
+    /// The part `κ |ε̇|` of `s_v` (`κ = 2 α m/U` for the time-optimal surface): while
+    /// sliding it is continued along the branch entered, `κ dir ε̇` (see [`Relay::on_branch`]).
+    pub s_v_kink: f64,
 }
 
 /// What the relay needs of the plant at an instant (all for the controller output `u`).
@@ -83,14 +89,33 @@ impl RelayMode {
 }
 
 impl Relay {
+    /// The law on the sliding branch entered with error-rate direction `dir`: `|ε̇|` in `s_v`
+    /// continued as `dir ε̇`. On the branch this changes nothing; past its end (the target,
+    /// `ε̇ = 0`) the equivalent control stays smooth instead of flipping with `sgn ε̇`, so a
+    /// step across the target is accepted and the target guard located, rather than the
+    /// step size shrinking to round-off against a kink in the right-hand side.
+    pub fn on_branch(mut self, dir: f64) -> Relay {
+        self.s_v += self.s_v_kink * (dir * self.rate - self.rate.abs());
+        self
+    }
     /// `ṡ = c0 + c1 u`.
     fn sdot(&self, p: &PlantView) -> (f64, f64) {
         (self.s_t + self.s_x * p.v + self.s_v * p.a, self.s_v * p.b)
     }
-    /// Whether both fields point to the surface.
+    /// Round-off band of `ṡ` at the edges of the control band: `EDGE` times the control's
+    /// whole authority over `ṡ`, `|c1| (hi − lo)`.
+    fn edge(&self, c1: f64) -> f64 {
+        EDGE * c1.abs() * (self.hi - self.lo)
+    }
+    /// Whether both fields point to the surface — or one is tangent to it (`ṡ = 0` at a
+    /// limit of the band, within round-off): then the surface is a trajectory of that limit
+    /// control and sliding with `u_eq` at the limit is the solution (the time-optimal
+    /// surface at `α = 1/2` is exactly the bang-bang switching curve, `u_eq = −U`). Deciding
+    /// this by the sign of a round-off residual made the result depend on the tolerance.
     fn attractive(&self, p: &PlantView) -> bool {
         let (c0, c1) = self.sdot(p);
-        c0 + c1 * self.lo < 0.0 && c0 + c1 * self.hi > 0.0
+        let tol = self.edge(c1);
+        c1 > 0.0 && c0 + c1 * self.lo < tol && c0 + c1 * self.hi > -tol
     }
     /// The control mode `m` asks for (possibly outside `[lo, hi]`: then the guard fires).
     pub fn needed(&self, m: RelayMode, p: &PlantView) -> f64 {
@@ -121,7 +146,9 @@ impl Relay {
     }
     /// Guards of mode `m` (`dir`: sign of `ε̇` when sliding began).
     pub fn guards(&self, m: RelayMode, p: &PlantView, dir: f64) -> [f64; 2] {
-        let feasible = |u: f64| (u - self.lo).min(self.hi - u);
+        // `u_eq` within the band, with the same round-off allowance at its edges (the
+        // applied control is clamped into the band)
+        let feasible = |u: f64| (u - self.lo).min(self.hi - u) + EDGE * (self.hi - self.lo);
         match m {
             RelayMode::Above => [self.s, 1.0],
             RelayMode::Below => [-self.s, 1.0],

@@ -60,13 +60,16 @@ impl Controller for SlidingMode {
     fn relay(&self, sig: &Signals, _xc: &[f64]) -> Option<Relay> {
         let (e, de) = (sig.x - sig.r, sig.v - sig.r_dot);
         // partial derivatives of s(ε, ε̇)
-        let (s_e, s_de, singular_at_rest) = match self.surface {
-            Surface::Linear { lambda } => (lambda, 1.0, false),
+        let (s_e, s_de, singular_at_rest, s_v_kink) = match self.surface {
+            Surface::Linear { lambda } => (lambda, 1.0, false, 0.0),
             Surface::Terminal { beta, q_over_p } => {
                 let s_e = if e == 0.0 { 0.0 } else { beta * q_over_p * e.abs().powf(q_over_p - 1.0) };
-                (s_e, 1.0, true)
+                (s_e, 1.0, true, 0.0)
             }
-            Surface::TimeOptimal { alpha, m } => (1.0, 2.0 * alpha * m / self.k * de.abs(), true),
+            Surface::TimeOptimal { alpha, m } => {
+                let kink = 2.0 * alpha * m / self.k;
+                (1.0, kink * de.abs(), true, kink)
+            }
         };
         Some(Relay {
             s: self.s(sig),
@@ -77,6 +80,7 @@ impl Controller for SlidingMode {
             hi: self.k,
             rate: de,
             singular_at_rest,
+            s_v_kink,
         })
     }
     fn clone_box(&self) -> Box<dyn Controller> {

@@ -22,11 +22,13 @@ pub(super) struct RelayState {
 const ZENO_GAP: f64 = 1e-12;
 
 impl FrictionSystem {
-    /// The relay law at `(t, x)`, if the actuation is a continuous relay law.
+    /// The relay law at `(t, x)`, if the actuation is a continuous relay law; while sliding,
+    /// on the branch entered (`Relay::on_branch`).
     pub(super) fn relay_law(&self, t: f64, x: &[f64]) -> Option<Relay> {
-        self.relay?;
+        let st = self.relay?;
         let (pos, v) = self.kinematics(x);
-        self.act.relay(t, pos, v, &x[self.plant.dim() + self.friction.n_states()..])
+        let r = self.act.relay(t, pos, v, &x[self.plant.dim() + self.friction.n_states()..])?;
+        Some(if st.mode == RelayMode::Sliding { r.on_branch(st.dir) } else { r })
     }
 
     /// Velocity rate of the plant for controller output `u` and friction force `f`.
