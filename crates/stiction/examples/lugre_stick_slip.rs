@@ -35,8 +35,12 @@ fn main() {
         None => println!("no periodic stick-slip found"),
     }
     println!("events (|v| = {threshold} m/s):");
-    let mut ev: Vec<(f64, &str)> =
-        cx.up(0).into_iter().map(|t| (t, "slip")).chain(cx.down(0).into_iter().map(|t| (t, "stick"))).collect();
+    let mut ev: Vec<(f64, &str)> = cx
+        .up(0)
+        .into_iter()
+        .map(|t| (t, "slip"))
+        .chain(cx.down(0).into_iter().map(|t| (t, "stick")))
+        .collect();
     ev.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (t, k) in ev {
         println!("  t = {t:12.6} s  {k}");

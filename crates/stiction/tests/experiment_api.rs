@@ -23,7 +23,12 @@ fn facade_runs_a_shipped_experiment_with_three_changes_and_its_json_is_the_resul
         .runs()
         .unwrap();
     let out = std::env::temp_dir().join(format!("stiction-api-{}", std::process::id()));
-    let opts = stiction::report::RunOptions { out_dir: out.clone(), formats: None, plots: Some(vec![]), progress: false };
+    let opts = stiction::report::RunOptions {
+        out_dir: out.clone(),
+        formats: None,
+        plots: Some(vec![]),
+        progress: false,
+    };
     let results = stiction::report::execute(&mut runs, &opts).unwrap();
     let r = &results[0];
     let p = r.analysis.get::<PeriodResult>().expect("a steady cycle");
@@ -54,7 +59,14 @@ fn changed_parameters_change_the_result_exactly_as_a_changed_file_does() {
 fn paths_reach_variants_and_per_element_arrays_and_bad_paths_say_why() {
     let e = Experiment::from_file(shipped("lugre_breakaway")).unwrap();
     assert_eq!(e.variant_names(), ["rate2", "rate5", "rate10", "rate20", "rate30", "rate40", "rate50"]);
-    let r = e.clone().with("variant.rate5.input.rate", 6.0).unwrap().variant(Some("rate5")).unwrap().run().unwrap();
+    let r = e
+        .clone()
+        .with("variant.rate5.input.rate", 6.0)
+        .unwrap()
+        .variant(Some("rate5"))
+        .unwrap()
+        .run()
+        .unwrap();
     assert_eq!(r.run, "lugre_breakaway-rate5");
     let b = r.analysis.get::<BreakawayResult>().unwrap();
     assert!((b.applied_force - 6.0 * b.t).abs() < 1e-9, "the ramp at 6 N/s: {b:?}");
@@ -217,7 +229,8 @@ fn output_times_and_window_give_exactly_the_asked_rows() {
     for (t, x) in r.t().iter().zip(r.column("x").unwrap()) {
         assert!((x - (2.0 * t).cos()).abs() < 1e-8, "x({t}) = {x}");
     }
-    let w = e.clone().with("output.interval", 0.5).unwrap().with("output.t_start", 7.0).unwrap().run().unwrap();
+    let w =
+        e.clone().with("output.interval", 0.5).unwrap().with("output.t_start", 7.0).unwrap().run().unwrap();
     assert_eq!(w.t().first(), Some(&7.0));
     assert_eq!(w.t().len(), 7); // 7.0, 7.5, ..., 10.0
     let m = e.clone().with("output.times", vec![1.0, 0.5]).unwrap().run().unwrap_err();

@@ -12,7 +12,9 @@ fn fuzz_corpus_parses_or_is_refused_without_panic() {
         let bytes = std::fs::read(&path).unwrap();
         n += 1;
         let Ok(src) = std::str::from_utf8(&bytes) else { continue };
-        let r = std::panic::catch_unwind(|| stiction::Experiment::from_toml(src).and_then(|e| e.runs()).map(|runs| runs.len()));
+        let r = std::panic::catch_unwind(|| {
+            stiction::Experiment::from_toml(src).and_then(|e| e.runs()).map(|runs| runs.len())
+        });
         match r {
             Ok(Ok(_)) => accepted += 1,
             Ok(Err(e)) => assert!(!e.to_string().is_empty(), "{}: empty message", path.display()),

@@ -28,7 +28,8 @@ pub fn from_crossings(times: &[f64], skip: usize) -> Option<Period> {
 fn mean_std(iv: &[f64]) -> (f64, f64) {
     let n = iv.len() as f64;
     let mean = iv.iter().sum::<f64>() / n;
-    let var = if iv.len() > 1 { iv.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+    let var =
+        if iv.len() > 1 { iv.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / (n - 1.0) } else { 0.0 };
     (mean, var.sqrt())
 }
 

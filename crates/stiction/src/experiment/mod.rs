@@ -23,7 +23,10 @@ pub mod analyses;
 mod result;
 mod run;
 
-pub use result::{Column, EventRecord, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo, SCHEMA_VERSION};
+pub use result::{
+    Column, EventRecord, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo,
+    SCHEMA_VERSION,
+};
 pub use run::Run;
 
 use crate::scenario::{self, error::did_you_mean, RunSpec, SpecError};
@@ -153,7 +156,8 @@ impl Experiment {
     fn build(&self, spec: &RunSpec, text: &str) -> Result<Run, SpecError> {
         let src = self.src.as_deref().filter(|s| *s == text);
         let scenario = spec.build(src)?;
-        let analyses = analyses::prepare_all(&spec.spec.analysis, &scenario, &self.extra).map_err(|e| spec.locate(e, src))?;
+        let analyses = analyses::prepare_all(&spec.spec.analysis, &scenario, &self.extra)
+            .map_err(|e| spec.locate(e, src))?;
         Ok(Run { scenario, analyses })
     }
 

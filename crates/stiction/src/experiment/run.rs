@@ -2,7 +2,9 @@
 //! a [`RunResult`].
 
 use super::analyses::{Analyses, BaseRun, Job};
-use super::result::{Column, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo, SCHEMA_VERSION};
+use super::result::{
+    Column, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo, SCHEMA_VERSION,
+};
 use crate::analysis::crossings::{Crossings, Probe};
 use crate::core::units::unit_of;
 use crate::scenario::Scenario;
@@ -70,7 +72,11 @@ impl Run {
         let mut entries = Vec::with_capacity(self.analyses.len());
         for job in &self.analyses {
             let n = job.probes().len();
-            entries.push(job.evaluate(&BaseRun { scenario: sc, report: &report, crossings: &crossings[k..k + n] }));
+            entries.push(job.evaluate(&BaseRun {
+                scenario: sc,
+                report: &report,
+                crossings: &crossings[k..k + n],
+            }));
             k += n;
         }
         let st = &report.stats;

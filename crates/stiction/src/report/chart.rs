@@ -1,10 +1,10 @@
-//! Running chart files: the parallel sweep to CSV (whole or one shard), the merge of shards
+//! Writing chart files (the sweep itself is `Chart::sweep`): the parallel sweep to CSV (whole or one shard), the merge of shards
 //! into exactly the unsharded file, a JSON summary, and heat maps with the closed-form
 //! stability boundaries drawn over them.
 
 use super::{io, ReportError};
 use crate::analysis::sampled_stability::{p_flip, p_neimark_sacker};
-use crate::analysis::sweep::{self, Shard};
+use crate::analysis::sweep::Shard;
 use crate::scenario::chart::Chart;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -14,8 +14,22 @@ fn shard_stem(name: &str, s: Shard) -> String {
     format!("{name}.shard-{}-of-{}", s.k + 1, s.n)
 }
 
-fn format_row(i: usize, vals: &[f64]) -> String {
-    std::iter::once(i.to_string()).chain(vals.iter().map(|v| format!("{v:e}"))).collect::<Vec<_>>().join(",")
+/// One CSV row: the index as an integer, the values in `{:e}` (shortest round-trip form, so
+/// a row read back and written again is byte-identical).
+fn format_row(row: &[f64]) -> String {
+    std::iter::once(format!("{}", row[0] as u64))
+        .chain(row[1..].iter().map(|v| format!("{v:e}")))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn table_text(chart: &Chart, rows: &[Vec<f64>]) -> String {
+    let mut text = chart.columns().join(",") + "\n";
+    for r in rows {
+        text += &format_row(r);
+        text.push('\n');
+    }
+    text
 }
 
 /// Evaluate the chart (or one shard) and write `<name>.csv` (or the shard file), the JSON
@@ -38,28 +52,18 @@ pub fn sweep(
         b
     });
     let started = std::time::Instant::now();
-    let rows = sweep::run(
-        &chart.x,
-        &chart.y,
-        shard,
-        |x, y| chart.evaluate(x, y),
-        || {
-            if let Some(b) = &bar {
-                b.inc(1);
-            }
-        },
-    );
+    let rows = chart.sweep(shard, || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    });
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     let wall = started.elapsed().as_secs_f64();
     let name = &chart.spec.chart.name;
     let stem = shard.map_or(name.clone(), |s| shard_stem(name, s));
-    let mut text = chart.columns().join(",") + "\n";
-    for (i, vals) in &rows {
-        text += &format_row(*i, vals);
-        text.push('\n');
-    }
+    let text = table_text(chart, &rows);
     let csv = out.join(format!("{stem}.csv"));
     std::fs::write(&csv, &text).map_err(io(&csv))?;
     let mut files = vec![csv];
@@ -78,15 +82,15 @@ pub fn sweep(
         "x": { "param": chart.x.name, "from": chart.x.values.first(), "to": chart.x.values.last(), "n": chart.x.values.len() },
         "y": { "param": chart.y.name, "from": chart.y.values.first(), "to": chart.y.values.last(), "n": chart.y.values.len() },
         "classes": chart.friction.then(|| {
-            let col = chart.columns().iter().position(|c| c == "class").unwrap() - 1;
-            let count = |k: f64| rows.iter().filter(|(_, v)| v[col] == k).count();
+            let col = chart.columns().iter().position(|c| c == "class").unwrap_or(0);
+            let count = |k: f64| rows.iter().filter(|v| v[col] == k).count();
             serde_json::json!({ "settled": count(0.0), "bounded": count(1.0), "diverged": count(2.0) })
         }),
     });
     std::fs::write(&json, serde_json::to_string_pretty(&summary).unwrap_or_default()).map_err(io(&json))?;
     files.push(json);
     if shard.is_none() {
-        files.extend(plots(chart, &text, out)?);
+        files.extend(plots(chart, &rows, out)?);
     }
     Ok(files)
 }
@@ -119,7 +123,7 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     }
     let header = chart.columns().join(",");
     let total = chart.x.values.len() * chart.y.values.len();
-    let mut rows: Vec<Option<String>> = vec![None; total];
+    let mut rows: Vec<Option<Vec<f64>>> = vec![None; total];
     for (_, _, p) in &shards {
         let text = std::fs::read_to_string(p).map_err(io(p))?;
         let mut lines = text.lines();
@@ -129,40 +133,40 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
                 p.display()
             )));
         }
+        let width = chart.columns().len();
         for l in lines {
-            let i: usize = l
-                .split(',')
-                .next()
-                .and_then(|s| s.parse().ok())
-                .filter(|&i| i < total)
-                .ok_or_else(|| ReportError::Unsupported(format!("{}: bad row `{l}`", p.display())))?;
-            if rows[i].replace(l.to_string()).is_some() {
+            let bad = || ReportError::Unsupported(format!("{}: bad row `{l}`", p.display()));
+            let row: Vec<f64> =
+                l.split(',').map(|v| v.parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+            let i = row[0] as usize;
+            if row.len() != width || row[0] != i as f64 || i >= total {
+                return Err(bad());
+            }
+            if rows[i].replace(row).is_some() {
                 return Err(ReportError::Unsupported(format!("point {i} appears twice")));
             }
         }
     }
-    let mut text = header + "\n";
-    for (i, r) in rows.iter().enumerate() {
-        text += r
-            .as_deref()
-            .ok_or_else(|| ReportError::Unsupported(format!("point {i} missing from the shards")))?;
-        text.push('\n');
-    }
+    let rows: Vec<Vec<f64>> = rows
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| r.ok_or_else(|| ReportError::Unsupported(format!("point {i} missing from the shards"))))
+        .collect::<Result<_, _>>()?;
     let csv = out.join(format!("{name}.csv"));
-    std::fs::write(&csv, &text).map_err(io(&csv))?;
+    std::fs::write(&csv, table_text(chart, &rows)).map_err(io(&csv))?;
     let mut files = vec![csv];
-    files.extend(plots(chart, &text, out)?);
+    files.extend(plots(chart, &rows, out)?);
     Ok(files)
 }
 
-fn plots(chart: &Chart, csv: &str, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+fn plots(chart: &Chart, rows: &[Vec<f64>], out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
     if chart.spec.output.formats.iter().any(|f| f == "parquet") {
-        files.push(parquet(chart, csv, out)?);
+        files.push(parquet(chart, rows, out)?);
     }
     for ext in &chart.spec.output.plots {
         let p = out.join(format!("{}-chart.{ext}", chart.spec.chart.name));
-        heat_map(chart, csv, &p)
+        heat_map(chart, rows, &p)
             .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
         files.push(p);
     }
@@ -326,25 +330,23 @@ where
     root.present().map_err(e)
 }
 
-fn heat_map(chart: &Chart, csv: &str, path: &Path) -> Result<(), String> {
+fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String> {
     super::plot::register_font();
-    let rows: Vec<Vec<f64>> =
-        csv.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect();
     match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => render(BitMapBackend::new(path, (900, 760)).into_drawing_area(), chart, &rows),
-        Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), chart, &rows),
+        Some("png") => render(BitMapBackend::new(path, (900, 760)).into_drawing_area(), chart, rows),
+        Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), chart, rows),
         other => Err(format!("unknown plot format {other:?}")),
     }
 }
 
 /// The merged/unsharded table as Parquet (feature `parquet`).
 #[cfg(feature = "parquet")]
-fn parquet(chart: &Chart, csv: &str, out: &Path) -> Result<PathBuf, ReportError> {
+fn parquet(chart: &Chart, rows: &[Vec<f64>], out: &Path) -> Result<PathBuf, ReportError> {
     let names = chart.columns();
     let mut cols = vec![Vec::new(); names.len()];
-    for l in csv.lines().skip(1) {
-        for (c, v) in cols.iter_mut().zip(l.split(',')) {
-            c.push(v.parse::<f64>().unwrap_or(f64::NAN));
+    for r in rows {
+        for (c, v) in cols.iter_mut().zip(r) {
+            c.push(*v);
         }
     }
     let p = out.join(format!("{}.parquet", chart.spec.chart.name));
@@ -353,7 +355,7 @@ fn parquet(chart: &Chart, csv: &str, out: &Path) -> Result<PathBuf, ReportError>
 }
 
 #[cfg(not(feature = "parquet"))]
-fn parquet(_: &Chart, _: &str, _: &Path) -> Result<PathBuf, ReportError> {
+fn parquet(_: &Chart, _: &[Vec<f64>], _: &Path) -> Result<PathBuf, ReportError> {
     Err(ReportError::Unsupported(
         "this build has no Parquet support: rebuild with `--features parquet`".into(),
     ))

@@ -7,7 +7,12 @@ use crate::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 /// Write the FRF table `<run>-frf.csv` and a Bode plot per plot format.
-pub fn write(sc: &Scenario, f: &FrfResult, dir: &Path, plots: &[String]) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write(
+    sc: &Scenario,
+    f: &FrfResult,
+    dir: &Path,
+    plots: &[String],
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
     let csv = dir.join(format!("{}-frf.csv", sc.label));
     let mut text = String::from("omega,gain,gain_db,phase_deg,distortion,ok\n");

@@ -161,4 +161,3 @@ impl Recorder for Progress {
         Flow::Continue
     }
 }
-

@@ -98,7 +98,11 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
         .map(|s| {
             let element = element_bases.contains(&base(&s.name));
             let d = dspecs.iter().position(|d| d.name == s.name).map(|i| dvalues[i]);
-            if element && n != default_n { f64::NAN } else { d.unwrap_or(f64::NAN) }
+            if element && n != default_n {
+                f64::NAN
+            } else {
+                d.unwrap_or(f64::NAN)
+            }
         })
         .collect();
     for (key, value) in &spec.params {
@@ -277,7 +281,11 @@ fn output_times(times: &[f64], t0: f64, t_end: f64) -> Result<Vec<f64>, SpecErro
         if k > 0 && t <= times[k - 1] {
             return Err(SpecError::at(
                 "output.times",
-                format!("times[{k}] = {t} does not exceed times[{}] = {}: must ascend strictly", k - 1, times[k - 1]),
+                format!(
+                    "times[{k}] = {t} does not exceed times[{}] = {}: must ascend strictly",
+                    k - 1,
+                    times[k - 1]
+                ),
             ));
         }
     }
@@ -297,7 +305,8 @@ fn initial_states(
     for (key, &value) in given {
         let path = format!("initial.{key}");
         let Some(i) = names.iter().skip(first).position(|n| n == key && !n.contains("mode")) else {
-            let known = if settable.is_empty() { "none in this set-up".to_string() } else { settable.join(", ") };
+            let known =
+                if settable.is_empty() { "none in this set-up".to_string() } else { settable.join(", ") };
             return Err(SpecError::at(
                 path,
                 format!(

@@ -337,6 +337,20 @@ impl Chart {
         c
     }
 
+    /// Evaluate the chart (or one shard of it) in parallel: one row `[index, values…]` per
+    /// point, in grid order whatever the threads (`index = iy·nx + ix`); `tick` is called once
+    /// per point (progress).
+    pub fn sweep(
+        &self,
+        shard: Option<crate::analysis::sweep::Shard>,
+        tick: impl Fn() + Sync,
+    ) -> Vec<Vec<f64>> {
+        crate::analysis::sweep::run(&self.x, &self.y, shard, |x, y| self.evaluate(x, y), tick)
+            .into_iter()
+            .map(|(i, vals)| std::iter::once(i as f64).chain(vals).collect())
+            .collect()
+    }
+
     /// Evaluate point `(x, y)` into the values of one row (after `index`).
     pub fn evaluate(&self, x: f64, y: f64) -> Vec<f64> {
         let d = self.drive(x, y);

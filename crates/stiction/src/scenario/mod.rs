@@ -90,7 +90,10 @@ pub fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) -> Result
     let path = path.trim();
     let mut keys: Vec<&str> = path.split('.').map(str::trim).collect();
     if keys.len() < 2 || keys.iter().any(|k| k.is_empty()) {
-        return Err(SpecError::at(path, "expected a path `section.key`, e.g. `friction.fs` or `friction.k[2]`"));
+        return Err(SpecError::at(
+            path,
+            "expected a path `section.key`, e.g. `friction.fs` or `friction.k[2]`",
+        ));
     }
     let mut table = doc;
     if keys[0] == "variant" {
@@ -100,7 +103,8 @@ pub fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) -> Result
             .as_ref()
             .map(|a| a.iter().filter_map(|v| v.get("name")?.as_str().map(String::from)).collect())
             .unwrap_or_default();
-        let found = variants.and_then(|a| a.iter_mut().find(|v| v.get("name").and_then(|n| n.as_str()) == Some(name)));
+        let found = variants
+            .and_then(|a| a.iter_mut().find(|v| v.get("name").and_then(|n| n.as_str()) == Some(name)));
         let Some(toml::Value::Table(t)) = found else {
             return Err(SpecError::at(
                 path,
@@ -131,12 +135,17 @@ pub fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) -> Result
             let Some(toml::Value::Array(a)) = table.get_mut(name) else {
                 return Err(SpecError::at(
                     path,
-                    format!("`{name}` is not given as an array here; set the whole array, e.g. `{name} = [...]`"),
+                    format!(
+                        "`{name}` is not given as an array here; set the whole array, e.g. `{name} = [...]`"
+                    ),
                 ));
             };
             let n = a.len();
             let slot = a.get_mut(i).ok_or_else(|| {
-                SpecError::at(path, format!("index {i} is out of range: the array has {n} elements (0-based)"))
+                SpecError::at(
+                    path,
+                    format!("index {i} is out of range: the array has {n} elements (0-based)"),
+                )
             })?;
             *slot = value;
         }

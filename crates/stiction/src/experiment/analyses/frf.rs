@@ -87,7 +87,10 @@ impl Analysis for Frf {
     fn prepare(f: &FrfConfig, sc: &Scenario) -> Result<Vec<Probe>, SpecError> {
         let ok = f.from.is_finite() && f.from > 0.0 && f.to.is_finite() && f.to >= f.from;
         if !ok {
-            return Err(SpecError::at("", format!("frequencies {}..{} must satisfy 0 < from <= to", f.from, f.to)));
+            return Err(SpecError::at(
+                "",
+                format!("frequencies {}..{} must satisfy 0 < from <= to", f.from, f.to),
+            ));
         }
         if f.n == 0 || f.n > 10_000 || f.measure == 0 || f.samples < 8 || f.samples > 100_000 {
             return Err(SpecError::at("", "need 1 <= n <= 10000, measure >= 1, 8 <= samples <= 100000"));

@@ -60,8 +60,11 @@ pub struct Entry {
     pub name: &'static str,
     /// One-line description.
     pub doc: &'static str,
-    prepare: fn(&toml::Value, &Scenario) -> Result<Box<dyn Job>, SpecError>,
+    prepare: PrepareFn,
 }
+
+/// An analysis's section parsed and checked against a built run.
+type PrepareFn = fn(&toml::Value, &Scenario) -> Result<Box<dyn Job>, SpecError>;
 
 impl std::fmt::Debug for Entry {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -118,8 +121,11 @@ impl<A: Analysis> Job for Prepared<A> {
 
 fn prepare<A: Analysis>(section: &toml::Value, sc: &Scenario) -> Result<Box<dyn Job>, SpecError> {
     let at = |e: SpecError| {
-        let path =
-            if e.path.is_empty() { format!("analysis.{}", A::NAME) } else { format!("analysis.{}.{}", A::NAME, e.path) };
+        let path = if e.path.is_empty() {
+            format!("analysis.{}", A::NAME)
+        } else {
+            format!("analysis.{}.{}", A::NAME, e.path)
+        };
         SpecError { path, ..e }
     };
     if !section.is_table() {
@@ -128,10 +134,9 @@ fn prepare<A: Analysis>(section: &toml::Value, sc: &Scenario) -> Result<Box<dyn 
             format!("must be a table `[analysis.{}]`, not a value", A::NAME),
         ));
     }
-    let cfg: A::Config = section
-        .clone()
-        .try_into()
-        .map_err(|e: toml::de::Error| at(SpecError::at("", crate::scenario::error::with_suggestion(e.message()))))?;
+    let cfg: A::Config = section.clone().try_into().map_err(|e: toml::de::Error| {
+        at(SpecError::at("", crate::scenario::error::with_suggestion(e.message())))
+    })?;
     let probes = A::prepare(&cfg, sc).map_err(at)?;
     Ok(Box::new(Prepared::<A> { cfg, probes }))
 }
@@ -219,7 +224,8 @@ pub(crate) fn positive(key: &str, v: f64) -> Result<f64, SpecError> {
 
 /// The contact velocity state of the run, or an error naming the analysis.
 pub(crate) fn velocity_index(sc: &Scenario, what: &str) -> Result<usize, SpecError> {
-    sc.velocity_index.ok_or_else(|| SpecError::at("", format!("a kinematic plant has no velocity state for {what}")))
+    sc.velocity_index
+        .ok_or_else(|| SpecError::at("", format!("a kinematic plant has no velocity state for {what}")))
 }
 
 /// One line per analysis: name and description (for `stiction models`).

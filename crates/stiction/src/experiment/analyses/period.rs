@@ -79,9 +79,9 @@ impl Analysis for Period {
         let steady = steady_cycle(&onsets, cfg.rtol, cfg.min_cycles)
             .ok_or_else(|| format!("{} slip onset(s): a period needs at least two", onsets.len()))?;
         let xi = run.scenario.position_index;
-        let at_onsets = run.crossings[0].iter().filter(|c| c.up && c.t >= steady.t_start && c.t <= steady.t_end);
-        let turning =
-            run.crossings[1].iter().filter(|c| c.t >= steady.t_start && c.t <= steady.t_end);
+        let at_onsets =
+            run.crossings[0].iter().filter(|c| c.up && c.t >= steady.t_start && c.t <= steady.t_end);
+        let turning = run.crossings[1].iter().filter(|c| c.t >= steady.t_start && c.t <= steady.t_end);
         let xs: Vec<f64> = at_onsets.chain(turning).map(|c| c.x[xi]).collect();
         let x_min = xs.iter().copied().fold(f64::INFINITY, f64::min);
         let x_max = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
