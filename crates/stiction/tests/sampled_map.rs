@@ -259,3 +259,65 @@ fn dc_motor_under_digital_p_control_is_the_exact_map() {
         }
     }
 }
+
+#[test]
+fn chart_rows_carry_the_dominant_eigenvalue_of_the_closed_form() {
+    // m x'' = u, u = -kp x_k held (c = 0): z^2 - (2 - a) z + (1 + a) = 0, a = kp ts^2 / (2 m),
+    // so z = 1 - a/2 +- i sqrt((1 + a) - (1 - a/2)^2)
+    let src = r#"
+        [chart]
+        name = "eig"
+        kind = "linear"
+        [drive]
+        m = 2.0
+        c = 0.0
+        [grid]
+        x = { param = "ts", from = 0.01, to = 0.2, n = 4 }
+        y = { param = "kp", from = 0.5, to = 20.0, n = 3 }
+    "#;
+    let chart = stiction::scenario::chart::Chart::parse(src).unwrap();
+    let cols = chart.columns();
+    let col = |n: &str| cols.iter().position(|c| c == n).unwrap();
+    let rows = chart.sweep(None, || {});
+    assert_eq!(rows.len(), 12);
+    for r in &rows {
+        let (ts, kp) = (r[col("ts")], r[col("kp")]);
+        let a = kp * ts * ts / (2.0 * 2.0);
+        let (re, im) = (1.0 - a / 2.0, ((1.0 + a) - (1.0 - a / 2.0).powi(2)).sqrt());
+        assert!((r[col("eig_re")] - re).abs() < 1e-12 && (r[col("eig_im")] - im).abs() < 1e-12, "{r:?}");
+        assert!((r[col("spectral_radius")] - re.hypot(im)).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn chart_with_an_x0_axis_rests_at_once_inside_the_dead_zone_and_not_outside() {
+    // P control on a unit mass with Coulomb friction F: from rest at x0 the mass never moves
+    // while kp |x0| <= F (the static limit holds the held control)
+    let src = r#"
+        [chart]
+        name = "x0"
+        kind = "friction"
+        [drive]
+        m = 1.0
+        c = 0.5
+        f = 0.1
+        kp = 2.0
+        [grid]
+        x = { param = "x0", from = 0.01, to = 0.2, n = 20 }
+        y = { param = "ts", from = 0.01, to = 0.05, n = 2 }
+    "#;
+    let chart = stiction::scenario::chart::Chart::parse(src).unwrap();
+    let cols = chart.columns();
+    let col = |n: &str| cols.iter().position(|c| c == n).unwrap();
+    for r in chart.sweep(None, || {}) {
+        let x0 = r[col("x0")];
+        if 2.0 * x0 <= 0.1 {
+            assert!(r[col("samples")] == 0.0 && r[col("final")] == x0, "{r:?}");
+        } else {
+            assert!(r[col("final")] != x0, "moves from {x0}: {r:?}");
+        }
+    }
+    let linear = src.replace("kind = \"friction\"", "kind = \"linear\"");
+    let e = stiction::scenario::chart::Chart::parse(&linear).unwrap_err();
+    assert!(e.message.contains("x0"), "{e}");
+}

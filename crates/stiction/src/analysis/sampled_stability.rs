@@ -120,14 +120,21 @@ pub fn spectral_radius(d: &SampledDrive) -> f64 {
     eigenvalues(d).iter().map(|z| z.0.hypot(z.1)).fold(0.0, f64::max)
 }
 
+/// The dominant (largest-modulus) eigenvalue `(Re, Im)` of the one-step matrix; of a
+/// conjugate pair, the one with `Im ≥ 0`.
+pub fn dominant_eigenvalue(d: &SampledDrive) -> Complex {
+    let z =
+        eigenvalues(d)
+            .iter()
+            .copied()
+            .fold((0.0, 0.0), |m: Complex, z| if z.0.hypot(z.1) > m.0.hypot(m.1) { z } else { m });
+    (z.0, z.1.abs())
+}
+
 /// Damping ratio of the dominant (largest-modulus) eigenvalue, from `s = ln(z)/ts`:
 /// `ζ = −Re s / |s|` (1 for a real positive eigenvalue inside the unit circle).
 pub fn dominant_damping_ratio(d: &SampledDrive) -> f64 {
-    let ev = eigenvalues(d);
-    let z = ev
-        .iter()
-        .copied()
-        .fold((0.0, 0.0), |m: Complex, z| if z.0.hypot(z.1) > m.0.hypot(m.1) { z } else { m });
+    let z = dominant_eigenvalue(d);
     let (r, phi) = (z.0.hypot(z.1), z.1.atan2(z.0));
     let s = (r.ln() / d.ts, phi / d.ts);
     let mag = s.0.hypot(s.1);

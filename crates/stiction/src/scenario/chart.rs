@@ -21,7 +21,9 @@
 use super::error::{did_you_mean, SpecError};
 use crate::analysis::sampled_friction::{classify, critical_amplitude, envelope, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
-use crate::analysis::sampled_stability::{dominant_damping_ratio, effective_damping, spectral_radius};
+use crate::analysis::sampled_stability::{
+    dominant_damping_ratio, dominant_eigenvalue, effective_damping, spectral_radius,
+};
 use crate::analysis::sweep::Axis;
 use serde::Deserialize;
 
@@ -108,7 +110,8 @@ pub struct GridSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisSpec {
-    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `m`, `theta`, `P`.
+    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `m`, `theta`, `P`, or `x0` (the initial
+    /// amplitude of a `friction` chart).
     pub param: String,
     /// First value.
     pub from: f64,
@@ -179,7 +182,7 @@ pub struct ChartOutput {
     pub formats: Vec<String>,
 }
 
-const PARAMS: [&str; 8] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P"];
+const PARAMS: [&str; 9] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P", "x0"];
 
 /// A validated chart, ready to evaluate.
 #[derive(Debug, Clone)]
@@ -279,9 +282,22 @@ impl Chart {
             }
         }
         let c = &chart.spec.classify;
-        if !(c.x0.is_finite() && c.x0 > 0.0 && c.blowup > 1.0 && c.samples > 0 && c.critical_hi > c.x0) {
-            return Err(SpecError::at("classify", "need x0 > 0, blowup > 1, samples > 0, critical_hi > x0")
-                .locate(Some(src)));
+        let on_axis = [&chart.x, &chart.y].into_iter().find(|a| a.name == "x0");
+        if on_axis.is_some() && !chart.friction {
+            return Err(SpecError::at(
+                "grid",
+                "an `x0` axis needs kind = \"friction\" (linear charts do not start anywhere)",
+            )
+            .locate(Some(src)));
+        }
+        let x0s = on_axis.map_or(vec![c.x0], |a| a.values.clone());
+        let (lo, hi) = x0s.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+        if !(lo.is_finite() && lo > 0.0 && c.blowup > 1.0 && c.samples > 0 && c.critical_hi > hi) {
+            return Err(SpecError::at(
+                "classify",
+                "need x0 > 0 (every x0 of the axis), blowup > 1, samples > 0, critical_hi > x0",
+            )
+            .locate(Some(src)));
         }
         Ok(chart)
     }
@@ -299,6 +315,7 @@ impl Chart {
                 "c" => d.c = v,
                 "f" => d.f = v,
                 "m" => d.m = v,
+                "x0" => {}
                 _ => dimless.push((name.clone(), v)),
             }
         }
@@ -310,6 +327,15 @@ impl Chart {
             }
         }
         d
+    }
+
+    /// The initial amplitude at grid values `(x, y)`: an axis, or `classify.x0`.
+    pub fn x0(&self, x: f64, y: f64) -> f64 {
+        match (self.x.name.as_str(), self.y.name.as_str()) {
+            ("x0", _) => x,
+            (_, "x0") => y,
+            _ => self.spec.classify.x0,
+        }
     }
 
     /// Whether `ts` and `kp` get columns of their own (they are not both axes already).
@@ -328,7 +354,9 @@ impl Chart {
         if kp {
             c.push("kp".into());
         }
-        c.extend(["spectral_radius", "damping_ratio", "effective_damping"].map(String::from));
+        c.extend(
+            ["spectral_radius", "damping_ratio", "eig_re", "eig_im", "effective_damping"].map(String::from),
+        );
         if self.friction {
             c.extend(
                 ["class", "samples", "final", "critical_amplitude", "concave_envelope"].map(String::from),
@@ -362,17 +390,19 @@ impl Chart {
         if kp {
             row.push(d.kp);
         }
-        row.extend([spectral_radius(&d), dominant_damping_ratio(&d), effective_damping(&d)]);
+        let eig = dominant_eigenvalue(&d);
+        row.extend([spectral_radius(&d), dominant_damping_ratio(&d), eig.0, eig.1, effective_damping(&d)]);
         if self.friction {
             let c = &self.spec.classify;
-            let o = classify(&d, c.x0, c.samples, c.blowup);
+            let x0 = self.x0(x, y);
+            let o = classify(&d, x0, c.samples, c.blowup);
             let (samples, last) = match o {
                 Outcome::Settled { samples, x } => (samples as f64, x),
                 Outcome::Diverged { samples } => (samples as f64, f64::NAN),
                 Outcome::Bounded { amplitude } => (c.samples as f64, amplitude),
             };
             let crit = if c.critical {
-                let lo = (d.f / d.kp.max(f64::MIN_POSITIVE)).min(c.x0) * 0.999;
+                let lo = (d.f / d.kp.max(f64::MIN_POSITIVE)).min(x0) * 0.999;
                 critical_amplitude(&d, lo.max(1e-12), c.critical_hi, c.samples, c.blowup, 40)
                     .unwrap_or(f64::NAN)
             } else {
@@ -381,7 +411,7 @@ impl Chart {
             // envelope of the settling decay: 1 concave, 0 not, NaN when it does not settle
             let concave = match o {
                 Outcome::Settled { samples, .. } if samples > 0 => {
-                    let e = envelope(&d, c.x0, samples);
+                    let e = envelope(&d, x0, samples);
                     if e.peaks.len() >= 3 {
                         f64::from(u8::from(e.concave))
                     } else {
