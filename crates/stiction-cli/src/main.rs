@@ -86,8 +86,21 @@ enum Command {
         #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
         set: Vec<String>,
     },
-    /// List every friction model (with its default parameters) and every controller.
+    /// List every friction model (with its default parameters), controller and analysis.
     Models,
+    /// List every parameter table (plants, inputs, controllers, compensators, sampling,
+    /// actuator) with units, defaults and allowed ranges; with FILE, that run's parameters by
+    /// path and value (the paths `--set` and `Experiment::with` take).
+    Params {
+        /// An experiment file.
+        file: Option<PathBuf>,
+        /// Override a value of the file: `--set friction.fs=1.2`.
+        #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+        set: Vec<String>,
+        /// The `[[variant]]` to list (default: the base run).
+        #[arg(long)]
+        variant: Option<String>,
+    },
     /// Write a commented starter experiment `NAME.toml`.
     New {
         /// Experiment name (file `NAME.toml` in the current folder).
@@ -166,6 +179,31 @@ fn main() -> ExitCode {
             println!("\nanalyses ([analysis.NAME]):\n");
             print!("{}", analyses::listing());
             ExitCode::SUCCESS
+        }
+        Command::Params { file: None, .. } => {
+            print!("{}", stiction::scenario::tables::listing());
+            println!("friction models: `stiction models`; analyses: [analysis.NAME], see `stiction models`");
+            ExitCode::SUCCESS
+        }
+        Command::Params { file: Some(file), set, variant } => {
+            let listed =
+                load(&file, &set).and_then(|e| e.variant(variant.as_deref())).and_then(|e| e.parameters());
+            match listed {
+                Ok(params) => {
+                    for p in params {
+                        println!(
+                            "{:<28} = {:<14} [{}] {}, allowed {}",
+                            p.path,
+                            p.value,
+                            p.spec.unit,
+                            p.spec.doc,
+                            p.spec.interval()
+                        );
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(format!("{}: {e}", file.display())),
+            }
         }
         Command::New { name, force } => {
             let path = PathBuf::from(format!("{name}.toml"));

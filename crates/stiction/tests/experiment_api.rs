@@ -264,3 +264,34 @@ fn initial_takes_controller_states_by_name() {
     let m = Experiment::from_toml(src).unwrap().with("initial.integral", 0.2).unwrap().run().unwrap_err();
     assert!(m.path == "initial.integral" && m.message.contains("integral_e"), "{m}");
 }
+
+#[test]
+fn every_listed_parameter_of_every_shipped_experiment_is_addressable_and_checked() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let e = Experiment::from_file(&path).unwrap();
+        let params = e.parameters().unwrap();
+        assert!(params.iter().any(|p| p.path.starts_with("friction.")), "{}", path.display());
+        for p in params {
+            // the value as listed round-trips through its path
+            let same = e.clone().with(&p.path, p.value).unwrap().parameters().unwrap();
+            assert!(same.iter().any(|q| q.path == p.path && q.value == p.value), "{}", p.path);
+            // a value outside the bounds (or NaN where any finite number is allowed) is refused
+            // naming the path
+            let s = &p.spec;
+            let bad = if s.min.is_finite() { s.min - 1.0 } else { f64::NAN };
+            let refused = match e.clone().with(&p.path, bad) {
+                Err(err) => err,
+                Ok(bent) => bent
+                    .runs()
+                    .err()
+                    .unwrap_or_else(|| panic!("{}: {} = {bad} accepted", path.display(), p.path)),
+            };
+            assert!(refused.path.ends_with(&p.path), "{}: {} -> {refused}", path.display(), p.path);
+            checked += 1;
+        }
+    }
+    assert!(checked > 150, "{checked} parameters checked");
+}

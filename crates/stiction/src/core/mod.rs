@@ -3,7 +3,9 @@
 
 pub mod params;
 pub mod system;
+pub mod table;
 pub mod units;
 
 pub use params::{ParamError, ParamSpec};
 pub use system::{EventAction, OdeSystem};
+pub use table::{Bound, ParamTable, REQUIRED};

@@ -23,6 +23,8 @@ pub struct ParamSpec {
     pub max_open: bool,
     /// One-line meaning.
     pub doc: &'static str,
+    /// Only whole numbers (counts: samples, levels).
+    pub integer: bool,
 }
 
 impl ParamSpec {
@@ -43,7 +45,16 @@ impl ParamSpec {
         max: f64,
         doc: &'static str,
     ) -> Self {
-        ParamSpec { name: name.to_string(), unit, min, min_open, max, max_open: max.is_infinite(), doc }
+        ParamSpec {
+            name: name.to_string(),
+            unit,
+            min,
+            min_open,
+            max,
+            max_open: max.is_infinite(),
+            doc,
+            integer: false,
+        }
     }
     /// Same spec with an open upper bound.
     pub fn below(mut self, max: f64) -> Self {
@@ -55,12 +66,13 @@ impl ParamSpec {
     pub fn contains(&self, value: f64) -> bool {
         let lo = if self.min_open { value > self.min } else { value >= self.min };
         let hi = if self.max_open { value < self.max } else { value <= self.max };
-        value.is_finite() && lo && hi
+        value.is_finite() && lo && hi && (!self.integer || value.fract() == 0.0)
     }
-    /// The allowed interval in interval notation, e.g. `(0, inf)`.
+    /// The allowed interval in interval notation, e.g. `(0, inf)` (`integers in [0, 10]`).
     pub fn interval(&self) -> String {
         format!(
-            "{}{}, {}{}",
+            "{}{}{}, {}{}",
+            if self.integer { "integers in " } else { "" },
             if self.min_open { "(" } else { "[" },
             fmt_bound(self.min),
             fmt_bound(self.max),
@@ -90,6 +102,9 @@ pub enum ParamError {
     /// A relation between parameters fails, e.g. `fs >= fc`.
     #[error("parameter `{name}` = {value} violates `{relation}` (bound {bound})")]
     Relation { name: String, value: f64, relation: String, bound: f64 },
+    /// A required parameter was not given.
+    #[error("parameter `{name}` is required [{unit}] ({doc})")]
+    Missing { name: String, unit: &'static str, doc: &'static str },
     /// The flat vector has the wrong length.
     #[error("{model}: expected {expected} parameters, got {got}")]
     WrongLength { model: &'static str, expected: usize, got: usize },

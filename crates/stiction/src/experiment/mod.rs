@@ -29,6 +29,7 @@ pub use result::{
 };
 pub use run::Run;
 
+pub use crate::scenario::tables::Parameter;
 use crate::scenario::{self, error::did_you_mean, RunSpec, SpecError};
 use std::path::Path;
 
@@ -85,11 +86,37 @@ impl Experiment {
     /// [`with`](Self::with) in place.
     pub fn set(&mut self, path: &str, value: impl Into<toml::Value>) -> Result<(), SpecError> {
         let mut doc = self.doc.clone();
-        scenario::set_path(&mut doc, path, value.into())?;
+        let mut value = value.into();
+        let keys: Vec<&str> = path.trim().split('.').collect();
+        if keys[0] != "variant" {
+            let base = scenario::run_specs(&self.text())?.swap_remove(0).spec;
+            let resolved = toml::Table::try_from(&base).unwrap_or_default();
+            // a section the file leaves to its defaults (e.g. no `[input]`: a zero constant)
+            // is written out resolved first, so `input.value` sets the value of that constant
+            if !doc.contains_key(keys[0]) {
+                if let Some(t @ toml::Value::Table(_)) = resolved.get(keys[0]) {
+                    doc.insert(keys[0].to_string(), t.clone());
+                }
+            }
+            // a whole number for a count (`sampling.delay`) is that integer
+            let current =
+                keys.iter().try_fold(&toml::Value::Table(resolved.clone()), |v, k| v.get(k.trim())).cloned();
+            if let (Some(toml::Value::Integer(_)), toml::Value::Float(f)) = (current, &value) {
+                if f.fract() == 0.0 && f.abs() < 9e15 {
+                    value = toml::Value::Integer(*f as i64);
+                }
+            }
+        }
+        scenario::set_path(&mut doc, path, value)?;
         let text = toml::to_string(&doc).map_err(|e| SpecError::at(path, e.to_string()))?;
         scenario::run_specs(&text).map_err(|e| {
             let at = if e.path.is_empty() { path.to_string() } else { e.path };
-            SpecError { path: at, line: None, message: e.message }
+            // lines of the rewritten document mean nothing to the caller
+            let message = match e.message.strip_prefix("error at line ") {
+                Some(rest) => rest.split_once(": ").map_or(e.message.clone(), |(_, m)| m.to_string()),
+                None => e.message,
+            };
+            SpecError { path: at, line: None, message }
         })?;
         self.doc = doc;
         self.src = None;
@@ -176,6 +203,26 @@ impl Experiment {
             .find(|s| s.variant == self.selected)
             .ok_or_else(|| SpecError::at("variant", "the selected variant is gone"))?;
         self.build(spec, &text)
+    }
+
+    /// Every numeric parameter of the selected run by path (for [`with`](Self::with)), with
+    /// its unit, bounds, meaning and value: the plant, input, controller, reference,
+    /// compensation, sampling and actuator tables, then the friction model's parameters.
+    pub fn parameters(&self) -> Result<Vec<Parameter>, SpecError> {
+        let text = self.text();
+        let specs = scenario::run_specs(&text)?;
+        let spec = specs
+            .iter()
+            .find(|s| s.variant == self.selected)
+            .ok_or_else(|| SpecError::at("variant", "the selected variant is gone"))?;
+        let mut out = scenario::tables::parameters(&spec.spec);
+        let f = scenario::build::friction(&spec.spec.friction).map_err(|e| spec.locate(e, None))?;
+        out.extend(f.params().into_iter().zip(f.values()).map(|(s, value)| Parameter {
+            path: format!("friction.{}", s.name),
+            spec: s,
+            value,
+        }));
+        Ok(out)
     }
 
     /// Run the selected run, keeping its trajectory in memory.

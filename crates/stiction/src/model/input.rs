@@ -2,7 +2,50 @@
 //! (one type, `Reference` is an alias), with their first two derivatives (for feedforward)
 //! and their breakpoints (where the simulator must land).
 
-use crate::core::ParamError;
+use crate::core::{ParamError, ParamTable, REQUIRED};
+
+// The tables of the signal types. Unit `u` is the signal's own: N (N·m, V) for an input,
+// m for a position reference, m/s for a kinematic drive's velocity or a velocity reference.
+crate::param_table! {
+    /// `type = "constant"`: `u = value`.
+    pub struct ConstantParams ("constant") {
+        value: f64 = 0.0; Finite, "u", "value";
+    }
+}
+crate::param_table! {
+    /// `type = "step"`: `before` until `at`, then `after`.
+    pub struct StepParams ("step") {
+        at: f64 = 0.0; Finite, "s", "switching time";
+        before: f64 = 0.0; Finite, "u", "value before";
+        after: f64 = REQUIRED; Finite, "u", "value after";
+    }
+}
+crate::param_table! {
+    /// `type = "ramp"`: `offset + rate·max(0, t − start)`.
+    pub struct RampParams ("ramp") {
+        start: f64 = 0.0; Finite, "s", "start time";
+        offset: f64 = 0.0; Finite, "u", "value before the start";
+        rate: f64 = REQUIRED; Finite, "u/s", "slope";
+    }
+}
+crate::param_table! {
+    /// `type = "sine"`: `offset + amplitude·sin(omega t + phase)`.
+    pub struct SineParams ("sine") {
+        offset: f64 = 0.0; Finite, "u", "offset";
+        amplitude: f64 = REQUIRED; Finite, "u", "amplitude";
+        omega: f64 = REQUIRED; Finite, "rad/s", "angular frequency";
+        phase: f64 = 0.0; Finite, "rad", "phase";
+    }
+}
+crate::param_table! {
+    /// `type = "point_to_point"`: quintic move `from` → `to` over `[start, start + duration]`.
+    pub struct PointToPointParams ("point_to_point") {
+        from: f64 = 0.0; Finite, "u", "start value";
+        to: f64 = REQUIRED; Finite, "u", "end value";
+        start: f64 = 0.0; Finite, "s", "start time";
+        duration: f64 = REQUIRED; Positive, "s", "duration";
+    }
+}
 
 /// A signal of time.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,49 +66,39 @@ pub enum Input {
 }
 
 impl Input {
-    /// Check values are finite, PWL times increase, durations are positive.
+    /// Check values against the signal's table (finite values, positive durations), PWL
+    /// times strictly increasing.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let fin = |name: &str, v: f64| {
-            if v.is_finite() {
-                Ok(())
-            } else {
-                Err(ParamError::OutOfRange {
-                    name: name.into(),
-                    value: v,
-                    allowed: "finite".into(),
-                    unit: "-",
-                })
-            }
-        };
         match self {
-            Input::Constant(v) => fin("value", *v),
+            Input::Constant(v) => ConstantParams { value: *v }.check(),
             Input::Step { at, before, after } => {
-                fin("at", *at).and(fin("before", *before)).and(fin("after", *after))
+                StepParams { at: *at, before: *before, after: *after }.check()
             }
             Input::Ramp { start, offset, rate } => {
-                fin("start", *start).and(fin("offset", *offset)).and(fin("rate", *rate))
+                RampParams { start: *start, offset: *offset, rate: *rate }.check()
             }
-            Input::Sine { offset, amplitude, omega, phase } => fin("offset", *offset)
-                .and(fin("amplitude", *amplitude))
-                .and(fin("omega", *omega))
-                .and(fin("phase", *phase)),
+            Input::Sine { offset, amplitude, omega, phase } => {
+                SineParams { offset: *offset, amplitude: *amplitude, omega: *omega, phase: *phase }.check()
+            }
             Input::PointToPoint { from, to, start, duration } => {
-                fin("from", *from).and(fin("to", *to)).and(fin("start", *start))?;
-                if duration.is_finite() && *duration > 0.0 {
-                    Ok(())
-                } else {
-                    Err(ParamError::OutOfRange {
-                        name: "duration".into(),
-                        value: *duration,
-                        allowed: "(0, inf)".into(),
-                        unit: "s",
-                    })
-                }
+                PointToPointParams { from: *from, to: *to, start: *start, duration: *duration }.check()
             }
             Input::Pwl(pts) => {
                 if pts.is_empty() {
                     return Err(ParamError::WrongLength { model: "pwl input", expected: 1, got: 0 });
                 }
+                let fin = |name: &str, v: f64| {
+                    if v.is_finite() {
+                        Ok(())
+                    } else {
+                        Err(ParamError::OutOfRange {
+                            name: name.into(),
+                            value: v,
+                            allowed: "finite".into(),
+                            unit: "-",
+                        })
+                    }
+                };
                 for (k, (t, u)) in pts.iter().enumerate() {
                     fin("points.t", *t)?;
                     fin("points.u", *u)?;

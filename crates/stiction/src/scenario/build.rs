@@ -14,13 +14,17 @@ use crate::model::system::FrictionSystem;
 use crate::sim::{Options, Sampling};
 use crate::solve::{Method, Tolerance};
 
-fn param_err(prefix: &str, e: ParamError) -> SpecError {
+/// A parameter error under `[prefix]`, as a spec error naming `prefix.name`.
+pub(crate) fn param_err(prefix: &str, e: ParamError) -> SpecError {
     let (name, msg) = match &e {
         ParamError::OutOfRange { name, value, allowed, unit } => {
             (name.clone(), format!("value {value} is out of range: allowed {allowed} [{unit}]"))
         }
         ParamError::Relation { name, value, relation, bound } => {
             (name.clone(), format!("value {value} violates `{relation}` (bound {bound})"))
+        }
+        ParamError::Missing { name, unit, doc } => {
+            (name.clone(), format!("missing: required [{unit}] ({doc})"))
         }
         ParamError::WrongLength { .. } => (String::new(), e.to_string()),
     };
@@ -171,17 +175,15 @@ fn treatment(t: &TreatmentSpec) -> Result<Treatment, SpecError> {
 /// Build a signal (`[input]` or `[reference]`, named by `section`).
 pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
     let u = match i {
-        InputSpec::Constant { value } => Input::Constant(*value),
-        InputSpec::Step { at, before, after } => Input::Step { at: *at, before: *before, after: *after },
-        InputSpec::Ramp { start, offset, rate } => {
-            Input::Ramp { start: *start, offset: *offset, rate: *rate }
-        }
-        InputSpec::Sine { offset, amplitude, omega, phase } => {
-            Input::Sine { offset: *offset, amplitude: *amplitude, omega: *omega, phase: *phase }
+        InputSpec::Constant(p) => Input::Constant(p.value),
+        InputSpec::Step(p) => Input::Step { at: p.at, before: p.before, after: p.after },
+        InputSpec::Ramp(p) => Input::Ramp { start: p.start, offset: p.offset, rate: p.rate },
+        InputSpec::Sine(p) => {
+            Input::Sine { offset: p.offset, amplitude: p.amplitude, omega: p.omega, phase: p.phase }
         }
         InputSpec::Pwl { points } => Input::Pwl(points.iter().map(|p| (p[0], p[1])).collect()),
-        InputSpec::PointToPoint { from, to, start, duration } => {
-            Input::PointToPoint { from: *from, to: *to, start: *start, duration: *duration }
+        InputSpec::PointToPoint(p) => {
+            Input::PointToPoint { from: p.from, to: p.to, start: p.start, duration: p.duration }
         }
     };
     u.validate().map_err(|e| param_err(section, e))?;
@@ -191,10 +193,10 @@ pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
 fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
     let e = |e| param_err("plant", e);
     Ok(Some(match p {
-        PlantSpec::Mass { m, k } => Box::new(Mass::new(*m, *k).map_err(e)?),
-        PlantSpec::StickSlipRig { m, k, vp, y0 } => Box::new(StickSlipRig::new(*m, *k, *vp, *y0).map_err(e)?),
-        PlantSpec::FirstOrderDrive { j, d } => Box::new(FirstOrderDrive::new(*j, *d).map_err(e)?),
-        PlantSpec::DcMotor { r, l, km, j, b } => Box::new(DcMotor::new(*r, *l, *km, *j, *b).map_err(e)?),
+        PlantSpec::Mass(p) => Box::new(Mass::from_params(p).map_err(e)?),
+        PlantSpec::StickSlipRig(p) => Box::new(StickSlipRig::from_params(p).map_err(e)?),
+        PlantSpec::FirstOrderDrive(p) => Box::new(FirstOrderDrive::from_params(p).map_err(e)?),
+        PlantSpec::DcMotor(p) => Box::new(DcMotor::from_params(p).map_err(e)?),
         PlantSpec::Kinematic {} => return Ok(None),
     }))
 }
@@ -441,8 +443,8 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         t_end,
         options,
         units: match spec.plant {
-            PlantSpec::FirstOrderDrive { .. } => crate::core::units::UnitSystem::Rotary,
-            PlantSpec::DcMotor { .. } => crate::core::units::UnitSystem::Motor,
+            PlantSpec::FirstOrderDrive(_) => crate::core::units::UnitSystem::Rotary,
+            PlantSpec::DcMotor(_) => crate::core::units::UnitSystem::Motor,
             _ => crate::core::units::UnitSystem::Linear,
         },
         velocity_index,

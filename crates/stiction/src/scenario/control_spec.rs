@@ -4,6 +4,7 @@
 
 use super::error::SpecError;
 use super::spec::InputSpec;
+use crate::core::{ParamTable, REQUIRED};
 use crate::model::control::{
     Actuation, Actuator, AntiWindup, Compensated, Controller, DisturbanceObserver, Feedback, Feedforward,
     FrictionObserver, LuGreObserver, PiVelocity, Pid, ResetIntegral, ResetRule, Sampler, SlidingMode,
@@ -13,92 +14,150 @@ use crate::model::friction::{FrictionModel, LuGre};
 use crate::model::input::Input;
 use serde::{Deserialize, Serialize};
 
-/// `[controller]`, tagged by `type`.
+crate::param_table! {
+    /// `type = "pid"`: `u = Kp e + Ki ∫e + Kd ė_f (+ m_ff r̈)` (`ki = 0`: P/PD, `kd = 0`: P/PI).
+    pub struct PidParams ("pid") {
+        kp: f64 = REQUIRED; NonNegative, "N/m", "proportional gain";
+        ki: f64 = 0.0; NonNegative, "N/(m*s)", "integral gain";
+        kd: f64 = 0.0; NonNegative, "N*s/m", "derivative gain";
+        tf: f64 = 0.0; NonNegative, "s", "derivative filter time constant (0: measured velocity)";
+        tt: f64 = 1.0; Positive, "s", "back-calculation tracking time";
+        mass_ff: f64 = 0.0; NonNegative, "kg", "inertia feedforward m_ff r''";
+    }
+    choices {
+        /// Anti-windup: `none`, `clamping`, `back_calculation`.
+        anti_windup: AntiWindupChoice = AntiWindupChoice::None;
+    }
+}
+
+/// `anti_windup` of `[controller] type = "pid"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AntiWindupChoice {
+    /// No protection.
+    #[default]
+    None,
+    /// Conditional integration (exact sliding along the limit in continuous use).
+    Clamping,
+    /// Back-calculation with tracking time `tt`.
+    BackCalculation,
+}
+
+crate::param_table! {
+    /// `type = "reset_integral"`: PID with the integrator reset at error zero crossings
+    /// (Beerens et al. 2019).
+    pub struct ResetIntegralParams ("reset_integral") {
+        kp: f64 = REQUIRED; NonNegative, "N/m", "proportional gain";
+        ki: f64 = REQUIRED; Positive, "N/(m*s)", "integral gain";
+        kd: f64 = 0.0; NonNegative, "N*s/m", "derivative gain";
+        tf: f64 = 0.0; NonNegative, "s", "derivative filter time constant (0: measured velocity)";
+    }
+    choices {
+        /// Reset rule: `sign_condition` (when the integrator would push past the set-point) or
+        /// `every_crossing` (Clegg).
+        rule: ResetRuleChoice = ResetRuleChoice::SignCondition;
+    }
+}
+
+/// `rule` of `[controller] type = "reset_integral"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ResetRuleChoice {
+    /// Reset where the integrator would push past the set-point.
+    #[default]
+    SignCondition,
+    /// Reset at every error zero crossing (Clegg integrator).
+    EveryCrossing,
+}
+
+crate::param_table! {
+    /// `type = "pi_velocity"`: PI control of the velocity (the reference is a velocity).
+    pub struct PiVelocityParams ("pi_velocity") {
+        kp: f64 = REQUIRED; NonNegative, "N*s/m", "proportional gain";
+        ki: f64 = REQUIRED; NonNegative, "N/m", "integral gain";
+    }
+}
+
+crate::param_table! {
+    /// `type = "relay_smc"`: `u = −k sgn(ε̇ + λ ε)`.
+    pub struct RelaySmcParams ("relay_smc") {
+        k: f64 = REQUIRED; Positive, "N", "relay amplitude";
+        lambda: f64 = REQUIRED; NonNegative, "1/s", "surface slope";
+    }
+}
+
+crate::param_table! {
+    /// `type = "terminal_smc"`: `u = −k sgn(ε̇ + β |ε|^{q/p} sgn ε)`.
+    pub struct TerminalSmcParams ("terminal_smc") {
+        k: f64 = REQUIRED; Positive, "N", "relay amplitude";
+        beta: f64 = REQUIRED; Positive, "-", "surface gain";
+        q_over_p: f64 = REQUIRED; Open(0.0, 1.0), "-", "exponent q/p (finite-time)";
+    }
+}
+
+crate::param_table! {
+    /// `type = "time_optimal_smc"`: `u = −U sgn(ε + α m/U ε̇² sgn ε̇)`.
+    pub struct TimeOptimalSmcParams ("time_optimal_smc") {
+        u_max: f64 = REQUIRED; Positive, "N", "relay amplitude U";
+        alpha: f64 = REQUIRED; Positive, "-", "surface factor (> 1/2 sliding, <= 1/2 twisting)";
+        m: f64 = REQUIRED; Positive, "kg", "the mass the law assumes";
+    }
+}
+
+/// `[controller]`, tagged by `type`; each type's keys are its parameter table.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ControllerSpec {
-    /// PID family (`ki = 0`: P/PD, `kd = 0`: P/PI).
-    Pid {
-        /// [N/m]
-        kp: f64,
-        /// [N/(m s)]
-        #[serde(default)]
-        ki: f64,
-        /// [N s/m]
-        #[serde(default)]
-        kd: f64,
-        /// Derivative filter time constant [s] (0: measured velocity).
-        #[serde(default)]
-        tf: f64,
-        /// `none`, `clamping`, `back_calculation`.
-        #[serde(default = "none")]
-        anti_windup: String,
-        /// Back-calculation tracking time [s].
-        #[serde(default = "one")]
-        tt: f64,
-        /// Inertia feedforward m_ff r'' [kg].
-        #[serde(default)]
-        mass_ff: f64,
-    },
-    /// PID with the integrator reset at error zero crossings (Beerens et al. 2019).
-    ResetIntegral {
-        /// [N/m]
-        kp: f64,
-        /// [N/(m s)], > 0
-        ki: f64,
-        /// [N s/m]
-        #[serde(default)]
-        kd: f64,
-        /// Derivative filter time constant [s] (0: measured velocity).
-        #[serde(default)]
-        tf: f64,
-        /// `sign_condition` (reset when the integrator would push past the set-point) or
-        /// `every_crossing` (Clegg).
-        #[serde(default = "sign_condition")]
-        rule: String,
-    },
-    /// PI velocity control (the reference is a velocity).
-    PiVelocity {
-        /// [N s/m]
-        kp: f64,
-        /// [N/m]
-        ki: f64,
-    },
-    /// `u = −k sgn(ε̇ + λ ε)`.
-    RelaySmc {
-        /// [N]
-        k: f64,
-        /// [1/s]
-        lambda: f64,
-    },
-    /// `u = −k sgn(ε̇ + β |ε|^{q/p} sgn ε)`.
-    TerminalSmc {
-        /// [N]
-        k: f64,
-        /// surface gain
-        beta: f64,
-        /// exponent q/p in (0, 1)
-        q_over_p: f64,
-    },
-    /// `u = −U sgn(ε + α m/U ε̇² sgn ε̇)`.
-    TimeOptimalSmc {
-        /// `U` [N]
-        u_max: f64,
-        /// α (> 0.5 sliding, ≤ 0.5 twisting)
-        alpha: f64,
-        /// the mass the law assumes [kg]
-        m: f64,
-    },
+    /// PID family.
+    Pid(PidParams),
+    /// PID with the integrator reset at error zero crossings.
+    ResetIntegral(ResetIntegralParams),
+    /// PI velocity control.
+    PiVelocity(PiVelocityParams),
+    /// Relay sliding mode on a linear surface.
+    RelaySmc(RelaySmcParams),
+    /// Terminal sliding mode.
+    TerminalSmc(TerminalSmcParams),
+    /// Time-optimal terminal sliding mode (lecture, Part III).
+    TimeOptimalSmc(TimeOptimalSmcParams),
 }
 
-fn none() -> String {
-    "none".into()
+crate::param_table! {
+    /// `type = "feedforward"`: `u += F̂(ṙ) + m r̈` with the `[friction]` model.
+    pub struct FeedforwardParams ("feedforward") {
+        mass: f64 = 0.0; NonNegative, "kg", "inertia feedforward";
+    }
 }
-fn one() -> f64 {
-    1.0
+
+crate::param_table! {
+    /// `type = "disturbance_observer"`: on the nominal mass, filter `1/(tau s + 1)`.
+    pub struct DisturbanceObserverParams ("disturbance_observer") {
+        mass: f64 = REQUIRED; Positive, "kg", "nominal mass";
+        tau: f64 = REQUIRED; Positive, "s", "filter time constant";
+    }
 }
-fn sign_condition() -> String {
-    "sign_condition".into()
+
+crate::param_table! {
+    /// `type = "friction_observer"`: observer on the lecture's dynamic-extended friction law
+    /// (viscous part with lag, Dahl-type Coulomb part), from velocity and force.
+    pub struct FrictionObserverParams ("friction_observer") {
+        mass: f64 = REQUIRED; Positive, "kg", "nominal mass";
+        d: f64 = REQUIRED; NonNegative, "N*s/m", "viscous coefficient D";
+        b: f64 = REQUIRED; Positive, "s", "viscous lag b";
+        c: f64 = REQUIRED; Positive, "N", "Coulomb level C";
+        sigma: f64 = REQUIRED; Positive, "N/m", "presliding stiffness";
+        l1: f64 = REQUIRED; NonNegative, "1/s", "velocity injection gain";
+        l2: f64 = REQUIRED; NonNegative, "N/m", "friction injection gain";
+    }
+}
+
+crate::param_table! {
+    /// `type = "lugre_observer"`: LuGre observer with gain `k` on the position error (paper:
+    /// 10); needs `model = "lugre"`.
+    pub struct LugreObserverParams ("lugre_observer") {
+        k: f64 = REQUIRED; NonNegative, "-", "observer gain";
+        mass: f64 = 0.0; NonNegative, "kg", "inertia feedforward";
+    }
 }
 
 /// `[compensation]`: uses the `[friction]` model (a perfect-model compensator).
@@ -107,162 +166,77 @@ fn sign_condition() -> String {
 pub enum CompensationSpec {
     /// No compensation (lets a variant switch it off).
     None,
-    /// `u += F̂(ṙ) + m r̈`.
-    Feedforward {
-        /// Inertia feedforward [kg].
-        #[serde(default)]
-        mass: f64,
-    },
-    /// Disturbance observer on the nominal mass, filter `1/(tau s + 1)`.
-    DisturbanceObserver {
-        /// Nominal mass [kg].
-        mass: f64,
-        /// Filter time constant [s].
-        tau: f64,
-    },
-    /// Observer on the dynamic-extended friction law (lecture): viscous part with lag, Dahl-type
-    /// Coulomb part, estimated from velocity and force.
-    FrictionObserver {
-        /// Nominal mass [kg].
-        mass: f64,
-        /// Viscous coefficient D [N*s/m].
-        d: f64,
-        /// Viscous lag b [s].
-        b: f64,
-        /// Coulomb level C [N].
-        c: f64,
-        /// Presliding stiffness sigma [N/m].
-        sigma: f64,
-        /// Velocity injection gain [1/s].
-        l1: f64,
-        /// Friction injection gain [N/m].
-        l2: f64,
-    },
-    /// LuGre observer, `k` on the position error (paper: 10).
-    LugreObserver {
-        /// Observer gain.
-        k: f64,
-        /// Inertia feedforward [kg].
-        #[serde(default)]
-        mass: f64,
-    },
+    /// Model feedforward.
+    Feedforward(FeedforwardParams),
+    /// Disturbance observer.
+    DisturbanceObserver(DisturbanceObserverParams),
+    /// Friction observer on the dynamic-extended law.
+    FrictionObserver(FrictionObserverParams),
+    /// LuGre observer.
+    LugreObserver(LugreObserverParams),
 }
 
-/// `[sampling]`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct SamplingSpec {
-    /// Sample period [s].
-    pub ts: f64,
-    /// Computation delay [samples].
-    #[serde(default)]
-    pub delay: usize,
-    /// Encoder resolution [counts per m or rad].
-    #[serde(default)]
-    pub counts_per_unit: Option<f64>,
-}
-
-/// `[actuator]`.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorSpec {
-    /// `|u| ≤ saturation`.
-    #[serde(default)]
-    pub saturation: Option<f64>,
-    /// PWM duty-cycle levels over ±saturation.
-    #[serde(default)]
-    pub pwm_levels: Option<u32>,
-}
-
-/// Longest computation delay accepted [samples] (the pipeline holds one value per sample).
-const MAX_DELAY: usize = 100_000;
-
-fn pos(path: &str, v: f64) -> Result<f64, SpecError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(SpecError::at(path, format!("value {v} is out of range: allowed (0, inf)")))
+crate::param_table! {
+    /// `[sampling]`: a digital controller.
+    pub struct SamplingSpec ("sampling") {
+        ts: f64 = REQUIRED; Positive, "s", "sample period";
+        delay: usize = 0; Count(0, 100_000), "samples", "computation delay";
+        counts_per_unit: Option<f64> = None; Positive, "1/m", "encoder resolution (counts per m or rad)";
     }
 }
 
-fn nonneg(path: &str, v: f64) -> Result<f64, SpecError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(SpecError::at(path, format!("value {v} is out of range: allowed [0, inf)")))
+crate::param_table! {
+    /// `[actuator]`: limits of the actuator.
+    pub struct ActuatorSpec ("actuator") {
+        saturation: Option<f64> = None; Positive, "u", "|u| <= saturation";
+        pwm_levels: Option<u32> = None; Count(1, 4_294_967_295), "levels", "PWM duty-cycle levels over +-saturation";
     }
+}
+
+/// A table's check, its errors under `[section]`.
+fn checked<T: ParamTable>(section: &str, t: &T) -> Result<(), SpecError> {
+    t.check().map_err(|e| super::build::param_err(section, e))
 }
 
 fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
+    let at = "controller";
     Ok(match c {
-        ControllerSpec::Pid { kp, ki, kd, tf, anti_windup, tt, mass_ff } => {
-            let aw = match anti_windup.as_str() {
-                "none" => AntiWindup::None,
-                "clamping" => AntiWindup::Clamping,
-                "back_calculation" => AntiWindup::BackCalculation { tt: pos("controller.tt", *tt)? },
-                o => {
-                    return Err(SpecError::at(
-                        "controller.anti_windup",
-                        format!("unknown `{o}`; allowed: none, clamping, back_calculation"),
-                    ))
-                }
+        ControllerSpec::Pid(p) => {
+            checked(at, p)?;
+            let anti_windup = match p.anti_windup {
+                AntiWindupChoice::None => AntiWindup::None,
+                AntiWindupChoice::Clamping => AntiWindup::Clamping,
+                AntiWindupChoice::BackCalculation => AntiWindup::BackCalculation { tt: p.tt },
             };
-            Box::new(Pid {
-                kp: nonneg("controller.kp", *kp)?,
-                ki: nonneg("controller.ki", *ki)?,
-                kd: nonneg("controller.kd", *kd)?,
-                tf: nonneg("controller.tf", *tf)?,
-                anti_windup: aw,
-                mass_ff: nonneg("controller.mass_ff", *mass_ff)?,
-            })
+            Box::new(Pid { kp: p.kp, ki: p.ki, kd: p.kd, tf: p.tf, anti_windup, mass_ff: p.mass_ff })
         }
-        ControllerSpec::ResetIntegral { kp, ki, kd, tf, rule } => {
-            let rule = match rule.as_str() {
-                "sign_condition" => ResetRule::SignCondition,
-                "every_crossing" => ResetRule::EveryCrossing,
-                o => {
-                    return Err(SpecError::at(
-                        "controller.rule",
-                        format!("unknown `{o}`; allowed: sign_condition, every_crossing"),
-                    ))
-                }
+        ControllerSpec::ResetIntegral(p) => {
+            checked(at, p)?;
+            let rule = match p.rule {
+                ResetRuleChoice::SignCondition => ResetRule::SignCondition,
+                ResetRuleChoice::EveryCrossing => ResetRule::EveryCrossing,
             };
-            let pid = Pid {
-                tf: nonneg("controller.tf", *tf)?,
-                ..Pid::pid(
-                    nonneg("controller.kp", *kp)?,
-                    pos("controller.ki", *ki)?,
-                    nonneg("controller.kd", *kd)?,
-                )
-            };
-            Box::new(ResetIntegral { pid, rule })
+            Box::new(ResetIntegral { pid: Pid { tf: p.tf, ..Pid::pid(p.kp, p.ki, p.kd) }, rule })
         }
-        ControllerSpec::PiVelocity { kp, ki } => {
-            Box::new(PiVelocity { kp: nonneg("controller.kp", *kp)?, ki: nonneg("controller.ki", *ki)? })
+        ControllerSpec::PiVelocity(p) => {
+            checked(at, p)?;
+            Box::new(PiVelocity { kp: p.kp, ki: p.ki })
         }
-        ControllerSpec::RelaySmc { k, lambda } => Box::new(SlidingMode {
-            k: pos("controller.k", *k)?,
-            surface: Surface::Linear { lambda: nonneg("controller.lambda", *lambda)? },
-        }),
-        ControllerSpec::TerminalSmc { k, beta, q_over_p } => {
-            if !(*q_over_p > 0.0 && *q_over_p < 1.0) {
-                return Err(SpecError::at(
-                    "controller.q_over_p",
-                    format!("value {q_over_p} is out of range: allowed (0, 1)"),
-                ));
-            }
+        ControllerSpec::RelaySmc(p) => {
+            checked(at, p)?;
+            Box::new(SlidingMode { k: p.k, surface: Surface::Linear { lambda: p.lambda } })
+        }
+        ControllerSpec::TerminalSmc(p) => {
+            checked(at, p)?;
             Box::new(SlidingMode {
-                k: pos("controller.k", *k)?,
-                surface: Surface::Terminal { beta: pos("controller.beta", *beta)?, q_over_p: *q_over_p },
+                k: p.k,
+                surface: Surface::Terminal { beta: p.beta, q_over_p: p.q_over_p },
             })
         }
-        ControllerSpec::TimeOptimalSmc { u_max, alpha, m } => Box::new(SlidingMode {
-            k: pos("controller.u_max", *u_max)?,
-            surface: Surface::TimeOptimal {
-                alpha: pos("controller.alpha", *alpha)?,
-                m: pos("controller.m", *m)?,
-            },
-        }),
+        ControllerSpec::TimeOptimalSmc(p) => {
+            checked(at, p)?;
+            Box::new(SlidingMode { k: p.u_max, surface: Surface::TimeOptimal { alpha: p.alpha, m: p.m } })
+        }
     })
 }
 
@@ -271,7 +245,7 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
 /// dynamic model) with a saturating actuator. They run; where the output would slide along
 /// the limit the run ends with `event_chatter` instead.
 pub fn clamping_warning(spec: &super::spec::ScenarioSpec, act: &Actuation) -> Option<String> {
-    let clamping = matches!(&spec.controller, Some(ControllerSpec::Pid { anti_windup, ki, .. }) if anti_windup == "clamping" && *ki > 0.0);
+    let clamping = matches!(&spec.controller, Some(ControllerSpec::Pid(p)) if p.anti_windup == AntiWindupChoice::Clamping && p.ki > 0.0);
     let continuous_saturated = spec.sampling.is_none() && spec.actuator.saturation.is_some();
     (clamping && continuous_saturated && !act.law_keeps_limit()).then(|| {
         "continuous clamping anti-windup under this [compensation] with a saturating actuator: the \
@@ -305,30 +279,23 @@ pub fn actuation(
     let mut law = controller(c)?;
     match comp {
         None | Some(CompensationSpec::None) => {}
-        Some(CompensationSpec::Feedforward { mass }) => {
-            let ff = Feedforward { model: friction.clone_box(), mass: nonneg("compensation.mass", *mass)? };
+        Some(CompensationSpec::Feedforward(p)) => {
+            checked("compensation", p)?;
+            let ff = Feedforward { model: friction.clone_box(), mass: p.mass };
             law = Box::new(Compensated::new(law, ff));
         }
-        Some(CompensationSpec::DisturbanceObserver { mass, tau }) => {
-            let dob = DisturbanceObserver {
-                mass: pos("compensation.mass", *mass)?,
-                tau: pos("compensation.tau", *tau)?,
-            };
-            law = Box::new(Compensated::new(law, dob));
+        Some(CompensationSpec::DisturbanceObserver(p)) => {
+            checked("compensation", p)?;
+            law = Box::new(Compensated::new(law, DisturbanceObserver { mass: p.mass, tau: p.tau }));
         }
-        Some(CompensationSpec::FrictionObserver { mass, d, b, c, sigma, l1, l2 }) => {
-            let obs = FrictionObserver {
-                mass: pos("compensation.mass", *mass)?,
-                d: nonneg("compensation.d", *d)?,
-                b: pos("compensation.b", *b)?,
-                c: pos("compensation.c", *c)?,
-                sigma: pos("compensation.sigma", *sigma)?,
-                l1: nonneg("compensation.l1", *l1)?,
-                l2: nonneg("compensation.l2", *l2)?,
-            };
+        Some(CompensationSpec::FrictionObserver(p)) => {
+            checked("compensation", p)?;
+            let obs =
+                FrictionObserver { mass: p.mass, d: p.d, b: p.b, c: p.c, sigma: p.sigma, l1: p.l1, l2: p.l2 };
             law = Box::new(Compensated::new(law, obs));
         }
-        Some(CompensationSpec::LugreObserver { k, mass }) => {
+        Some(CompensationSpec::LugreObserver(p)) => {
+            checked("compensation", p)?;
             let model = LuGre::from_values(&friction.values())
                 .ok()
                 .filter(|_| friction.name() == "lugre")
@@ -338,41 +305,20 @@ pub fn actuation(
                         "the LuGre observer needs `model = \"lugre\"` in [friction]",
                     )
                 })?;
-            let obs = LuGreObserver {
-                model,
-                k: nonneg("compensation.k", *k)?,
-                mass: nonneg("compensation.mass", *mass)?,
-            };
-            law = Box::new(Compensated::new(law, obs));
+            law = Box::new(Compensated::new(law, LuGreObserver { model, k: p.k, mass: p.mass }));
         }
     }
     let sampler = sampling
         .map(|s| -> Result<Sampler, SpecError> {
-            let counts = s.counts_per_unit.map(|c| pos("sampling.counts_per_unit", c)).transpose()?;
-            if s.delay > MAX_DELAY {
-                return Err(SpecError::at(
-                    "sampling.delay",
-                    format!("value {} is out of range: allowed [0, {MAX_DELAY}] samples", s.delay),
-                ));
-            }
-            Ok(Sampler {
-                ts: pos("sampling.ts", s.ts)?,
-                delay: s.delay,
-                counts_per_unit: counts,
-                t_first: t0,
-            })
+            checked("sampling", s)?;
+            Ok(Sampler { ts: s.ts, delay: s.delay, counts_per_unit: s.counts_per_unit, t_first: t0 })
         })
         .transpose()?;
-    if act.pwm_levels == Some(0) {
-        return Err(SpecError::at("actuator.pwm_levels", "value 0 is out of range: allowed [1, 4294967295]"));
-    }
+    checked("actuator", act)?;
     if act.pwm_levels.is_some() && act.saturation.is_none() {
         return Err(SpecError::at("actuator.pwm_levels", "needs `saturation` (the full-scale force)"));
     }
-    let actuator = Actuator {
-        saturation: act.saturation.map(|s| pos("actuator.saturation", s)).transpose()?,
-        pwm_levels: act.pwm_levels,
-    };
+    let actuator = Actuator { saturation: act.saturation, pwm_levels: act.pwm_levels };
     let mut fb = Feedback::new(law, super::build::signal("reference", r)?, actuator, sampler);
     fb.disturbance = input;
     Ok(Actuation::Feedback(fb))

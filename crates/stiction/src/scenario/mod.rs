@@ -11,6 +11,7 @@ pub mod control_spec;
 pub mod error;
 pub mod merge;
 pub mod spec;
+pub mod tables;
 
 pub use error::SpecError;
 
@@ -150,6 +151,16 @@ pub fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) -> Result
             *slot = value;
         }
         None => {
+            // a whole number for a key that holds an integer (a count: `sampling.delay`) stays
+            // an integer, so numeric sweeps and fits can set counts too
+            let value = match (table.get(*last), value) {
+                (Some(toml::Value::Integer(_)), toml::Value::Float(f))
+                    if f.fract() == 0.0 && f.abs() < 9e15 =>
+                {
+                    toml::Value::Integer(f as i64)
+                }
+                (_, v) => v,
+            };
             table.insert(last.to_string(), value);
         }
     }

@@ -1,6 +1,8 @@
 //! The experiment file: a typed TOML spec (`deny_unknown_fields` everywhere but the friction
 //! parameters, which are checked against the model's own parameter table).
 
+use crate::model::input::{ConstantParams, PointToPointParams, RampParams, SineParams, StepParams};
+use crate::model::plant::{DcMotorParams, FirstOrderDriveParams, MassParams, StickSlipRigParams};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -72,68 +74,19 @@ pub struct ExperimentSpec {
     pub t_end: f64,
 }
 
-fn one() -> f64 {
-    1.0
-}
-fn two() -> f64 {
-    2.0
-}
-fn pull() -> f64 {
-    0.1
-}
-
-/// `[plant]`, tagged by `type`.
+/// `[plant]`, tagged by `type`; each type's keys are its parameter table
+/// (`model::plant::*Params`).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PlantSpec {
     /// `m ẍ = u − F − k x`.
-    Mass {
-        /// Mass [kg].
-        #[serde(default = "one")]
-        m: f64,
-        /// Spring to ground [N/m].
-        #[serde(default)]
-        k: f64,
-    },
+    Mass(MassParams),
     /// `m ẍ = k (y0 + vp t − x) + u − F` (LuGre paper Figs. 5-6).
-    StickSlipRig {
-        /// Mass [kg].
-        #[serde(default = "one")]
-        m: f64,
-        /// Spring [N/m].
-        #[serde(default = "two")]
-        k: f64,
-        /// Pulling velocity [m/s].
-        #[serde(default = "pull")]
-        vp: f64,
-        /// Spring end at t = 0 [m].
-        #[serde(default)]
-        y0: f64,
-    },
+    StickSlipRig(StickSlipRigParams),
     /// `J ẇ + D w + F = u` (lecture).
-    FirstOrderDrive {
-        /// Inertia [kg·m²].
-        #[serde(default = "one")]
-        j: f64,
-        /// Damping [N·m·s/rad].
-        #[serde(default)]
-        d: f64,
-    },
+    FirstOrderDrive(FirstOrderDriveParams),
     /// Brushed DC motor, voltage input (dissertation, seeds/001).
-    DcMotor {
-        /// Armature resistance [ohm].
-        r: f64,
-        /// Armature inductance [H] (0: neglected).
-        #[serde(default)]
-        l: f64,
-        /// Torque constant [N*m/A].
-        km: f64,
-        /// Inertia [kg*m^2].
-        j: f64,
-        /// Viscous friction [N*m*s/rad].
-        #[serde(default)]
-        b: f64,
-    },
+    DcMotor(DcMotorParams),
     /// No mechanics: the input is the prescribed velocity [m/s].
     Kinematic {},
 }
@@ -185,74 +138,31 @@ pub enum TreatmentSpec {
 }
 
 /// A signal of time, tagged by `type`: `[input]` (force [N], or velocity [m/s] for a
-/// kinematic plant) and `[reference]` (position [m]) share it.
+/// kinematic plant) and `[reference]` (position [m]) share it; each type's keys are its
+/// parameter table (`model::input::*Params`).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InputSpec {
     /// `u = value`.
-    Constant {
-        /// Value [N].
-        #[serde(default)]
-        value: f64,
-    },
+    Constant(ConstantParams),
     /// Jump from `before` to `after` at `at`.
-    Step {
-        /// Switching time [s].
-        #[serde(default)]
-        at: f64,
-        /// Value before [N].
-        #[serde(default)]
-        before: f64,
-        /// Value after [N].
-        after: f64,
-    },
+    Step(StepParams),
     /// `offset + rate·max(0, t − start)`.
-    Ramp {
-        /// Start time [s].
-        #[serde(default)]
-        start: f64,
-        /// Offset [N].
-        #[serde(default)]
-        offset: f64,
-        /// Rate [N/s].
-        rate: f64,
-    },
+    Ramp(RampParams),
     /// `offset + amplitude·sin(omega t + phase)`.
-    Sine {
-        /// Offset [N].
-        #[serde(default)]
-        offset: f64,
-        /// Amplitude [N].
-        amplitude: f64,
-        /// Angular frequency [rad/s].
-        omega: f64,
-        /// Phase [rad].
-        #[serde(default)]
-        phase: f64,
-    },
+    Sine(SineParams),
     /// Piecewise-linear through `[[t, u], …]`.
     Pwl {
         /// Points `[t, u]`.
         points: Vec<[f64; 2]>,
     },
     /// Quintic point-to-point move `from` → `to` over `[start, start + duration]`.
-    PointToPoint {
-        /// Start value.
-        #[serde(default)]
-        from: f64,
-        /// End value.
-        to: f64,
-        /// Start time [s].
-        #[serde(default)]
-        start: f64,
-        /// Duration [s].
-        duration: f64,
-    },
+    PointToPoint(PointToPointParams),
 }
 
 impl Default for InputSpec {
     fn default() -> Self {
-        InputSpec::Constant { value: 0.0 }
+        InputSpec::Constant(ConstantParams::default())
     }
 }
 

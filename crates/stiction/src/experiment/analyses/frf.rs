@@ -6,6 +6,7 @@
 use super::{positive, Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
 use crate::analysis::frf::{frequency_response, FrfPoint, FrfSettings};
+use crate::model::input::SineParams;
 use crate::scenario::error::did_you_mean;
 use crate::scenario::spec::InputSpec;
 use crate::scenario::{build, Scenario, SpecError};
@@ -130,7 +131,8 @@ impl Analysis for Frf {
         let (base, label) = (&sc.spec, &sc.label);
         let points = frequency_response(&f.omegas(), &settings, &sc.options, output, |w| {
             let mut spec = base.clone();
-            spec.input = InputSpec::Sine { offset: 0.0, amplitude: f.amplitude, omega: w, phase: 0.0 };
+            spec.input =
+                InputSpec::Sine(SineParams { offset: 0.0, amplitude: f.amplitude, omega: w, phase: 0.0 });
             spec.analysis = Default::default();
             spec.variant.clear();
             build::build(&spec, label.clone()).ok().map(|s| (s.system, s.x0))

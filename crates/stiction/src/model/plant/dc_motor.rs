@@ -8,8 +8,19 @@
 //! `J φ̈ + (b + Km²/R) φ̇ + τf = (Km/R) V` of the exact map;
 //! `L > 0`: `L i̇ = V − R i − Km ω`, `J ω̇ = Km i − b ω − τf` (states `[phi, w, i]`).
 
-use super::{non_negative, positive, Plant};
-use crate::core::ParamError;
+use super::Plant;
+use crate::core::{ParamError, ParamTable, REQUIRED};
+
+crate::param_table! {
+    /// `[plant] type = "dc_motor"`.
+    pub struct DcMotorParams ("dc_motor") {
+        r: f64 = REQUIRED; Positive, "ohm", "armature resistance";
+        l: f64 = 0.0; NonNegative, "H", "armature inductance (0: neglected)";
+        km: f64 = REQUIRED; Positive, "N*m/A", "torque constant";
+        j: f64 = REQUIRED; Positive, "kg*m^2", "rotor and load inertia";
+        b: f64 = 0.0; NonNegative, "N*m*s/rad", "viscous friction";
+    }
+}
 
 /// DC motor drive.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,12 +40,12 @@ pub struct DcMotor {
 impl DcMotor {
     /// Validated constructor.
     pub fn new(r: f64, l: f64, km: f64, j: f64, b: f64) -> Result<Self, ParamError> {
-        positive("plant.r", r, "ohm")?;
-        non_negative("plant.l", l, "H")?;
-        positive("plant.km", km, "N*m/A")?;
-        positive("plant.j", j, "kg*m^2")?;
-        non_negative("plant.b", b, "N*m*s/rad")?;
-        Ok(DcMotor { r, l, km, j, b })
+        Self::from_params(&DcMotorParams { r, l, km, j, b })
+    }
+    /// From its checked table.
+    pub fn from_params(p: &DcMotorParams) -> Result<Self, ParamError> {
+        p.check()?;
+        Ok(DcMotor { r: p.r, l: p.l, km: p.km, j: p.j, b: p.b })
     }
     /// Equivalent viscous damping `b + Km²/R` [N·m·s/rad] of the `L = 0` model.
     pub fn damping(&self) -> f64 {

@@ -2,8 +2,16 @@
 //! cases (i) no friction, (ii) `F = sgn(w)`, (iii) any friction model; `θ̇ = w` is carried
 //! along for the contact position. The lecture uses `J = 1`.
 
-use super::{non_negative, positive, Plant};
-use crate::core::ParamError;
+use super::Plant;
+use crate::core::{ParamError, ParamTable};
+
+crate::param_table! {
+    /// `[plant] type = "first_order_drive"`.
+    pub struct FirstOrderDriveParams ("first_order_drive") {
+        j: f64 = 1.0; Positive, "kg*m^2", "inertia";
+        d: f64 = 0.0; NonNegative, "N*m*s/rad", "linear damping";
+    }
+}
 
 /// First-order drive. States `[theta, w]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,9 +25,12 @@ pub struct FirstOrderDrive {
 impl FirstOrderDrive {
     /// Validated constructor.
     pub fn new(j: f64, d: f64) -> Result<Self, ParamError> {
-        positive("plant.j", j, "kg*m^2")?;
-        non_negative("plant.d", d, "N*m*s/rad")?;
-        Ok(FirstOrderDrive { j, d })
+        Self::from_params(&FirstOrderDriveParams { j, d })
+    }
+    /// From its checked table.
+    pub fn from_params(p: &FirstOrderDriveParams) -> Result<Self, ParamError> {
+        p.check()?;
+        Ok(FirstOrderDrive { j: p.j, d: p.d })
     }
 }
 

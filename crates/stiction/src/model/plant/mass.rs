@@ -1,7 +1,15 @@
 //! A mass with friction and an applied force: `m ẍ = u − F − k x` (optional spring to ground).
 
-use super::{non_negative, positive, Plant};
-use crate::core::ParamError;
+use super::Plant;
+use crate::core::{ParamError, ParamTable};
+
+crate::param_table! {
+    /// `[plant] type = "mass"`.
+    pub struct MassParams ("mass") {
+        m: f64 = 1.0; Positive, "kg", "mass";
+        k: f64 = 0.0; NonNegative, "N/m", "spring to ground";
+    }
+}
 
 /// Mass `m` [kg] on a rough surface, optional spring `k` [N/m] to a fixed point at `x = 0`.
 /// States `[x, v]`.
@@ -16,9 +24,12 @@ pub struct Mass {
 impl Mass {
     /// Validated constructor.
     pub fn new(m: f64, k: f64) -> Result<Self, ParamError> {
-        positive("plant.m", m, "kg")?;
-        non_negative("plant.k", k, "N/m")?;
-        Ok(Mass { m, k })
+        Self::from_params(&MassParams { m, k })
+    }
+    /// From its checked table.
+    pub fn from_params(p: &MassParams) -> Result<Self, ParamError> {
+        p.check()?;
+        Ok(Mass { m: p.m, k: p.k })
     }
 }
 

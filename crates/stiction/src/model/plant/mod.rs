@@ -6,10 +6,10 @@ mod first_order;
 mod mass;
 mod stick_slip_rig;
 
-pub use dc_motor::DcMotor;
-pub use first_order::FirstOrderDrive;
-pub use mass::Mass;
-pub use stick_slip_rig::StickSlipRig;
+pub use dc_motor::{DcMotor, DcMotorParams};
+pub use first_order::{FirstOrderDrive, FirstOrderDriveParams};
+pub use mass::{Mass, MassParams};
+pub use stick_slip_rig::{StickSlipRig, StickSlipRigParams};
 
 /// Mechanics with one friction contact whose relative velocity is a state.
 pub trait Plant: Send + Sync + std::fmt::Debug {
@@ -32,37 +32,5 @@ pub trait Plant: Send + Sync + std::fmt::Debug {
 impl Clone for Box<dyn Plant> {
     fn clone(&self) -> Self {
         self.clone_box()
-    }
-}
-
-/// Refuse a non-positive or non-finite plant parameter.
-pub(crate) fn positive(name: &str, value: f64, unit: &'static str) -> Result<(), crate::core::ParamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(crate::core::ParamError::OutOfRange {
-            name: name.into(),
-            value,
-            allowed: "(0, inf)".into(),
-            unit,
-        })
-    }
-}
-
-/// Refuse a negative or non-finite plant parameter.
-pub(crate) fn non_negative(
-    name: &str,
-    value: f64,
-    unit: &'static str,
-) -> Result<(), crate::core::ParamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(crate::core::ParamError::OutOfRange {
-            name: name.into(),
-            value,
-            allowed: "[0, inf)".into(),
-            unit,
-        })
     }
 }

@@ -2,8 +2,18 @@
 //! far end moves at constant velocity, `m ẍ = k (y − x) + u − F`, `y = y0 + vp t`.
 //! Paper values: `m = 1`, `k = 2 N/m`, `vp = 0.1 m/s`.
 
-use super::{positive, Plant};
-use crate::core::ParamError;
+use super::Plant;
+use crate::core::{ParamError, ParamTable};
+
+crate::param_table! {
+    /// `[plant] type = "stick_slip_rig"` (defaults: the paper's rig).
+    pub struct StickSlipRigParams ("stick_slip_rig") {
+        m: f64 = 1.0; Positive, "kg", "mass";
+        k: f64 = 2.0; Positive, "N/m", "spring stiffness";
+        vp: f64 = 0.1; Finite, "m/s", "pulling velocity of the spring end";
+        y0: f64 = 0.0; Finite, "m", "spring end at t = 0";
+    }
+}
 
 /// Stick-slip rig. States `[x, v]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,25 +31,12 @@ pub struct StickSlipRig {
 impl StickSlipRig {
     /// Validated constructor.
     pub fn new(m: f64, k: f64, vp: f64, y0: f64) -> Result<Self, ParamError> {
-        positive("plant.m", m, "kg")?;
-        positive("plant.k", k, "N/m")?;
-        if !vp.is_finite() {
-            return Err(ParamError::OutOfRange {
-                name: "plant.vp".into(),
-                value: vp,
-                allowed: "finite".into(),
-                unit: "m/s",
-            });
-        }
-        if !y0.is_finite() {
-            return Err(ParamError::OutOfRange {
-                name: "plant.y0".into(),
-                value: y0,
-                allowed: "finite".into(),
-                unit: "m",
-            });
-        }
-        Ok(StickSlipRig { m, k, vp, y0 })
+        Self::from_params(&StickSlipRigParams { m, k, vp, y0 })
+    }
+    /// From its checked table.
+    pub fn from_params(p: &StickSlipRigParams) -> Result<Self, ParamError> {
+        p.check()?;
+        Ok(StickSlipRig { m: p.m, k: p.k, vp: p.vp, y0: p.y0 })
     }
     /// The paper's rig: `m = 1`, `k = 2`, `vp = 0.1`.
     pub fn paper() -> Self {

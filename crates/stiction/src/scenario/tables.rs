@@ -1,0 +1,148 @@
+//! Every parameter table an experiment file uses, by section and type: for `stiction
+//! params` and for listing a run's numeric parameters by path (`Experiment::parameters`).
+
+use super::control_spec::*;
+use super::spec::{InputSpec, PlantSpec, ScenarioSpec};
+use crate::core::table::{format_rows, ParamTable};
+use crate::core::ParamSpec;
+use crate::model::input::{ConstantParams, PointToPointParams, RampParams, SineParams, StepParams};
+use crate::model::plant::{DcMotorParams, FirstOrderDriveParams, MassParams, StickSlipRigParams};
+
+/// One table: its section, its `type` (empty for untyped sections) and its rows.
+pub struct Table {
+    /// Section, e.g. `plant`.
+    pub section: &'static str,
+    /// Value of `type` selecting it (empty for `[sampling]`, `[actuator]`).
+    pub kind: &'static str,
+    /// The entries with their defaults.
+    pub rows: Vec<(ParamSpec, Option<f64>)>,
+    /// Which entries are optional.
+    pub optional: Vec<bool>,
+}
+
+fn table<T: ParamTable>(section: &'static str, kind: &'static str) -> Table {
+    Table { section, kind, rows: T::listing_rows(), optional: T::optional() }
+}
+
+/// Every table, in file order. (Friction models are listed by `stiction models`.)
+pub fn all() -> Vec<Table> {
+    vec![
+        table::<MassParams>("plant", "mass"),
+        table::<StickSlipRigParams>("plant", "stick_slip_rig"),
+        table::<FirstOrderDriveParams>("plant", "first_order_drive"),
+        table::<DcMotorParams>("plant", "dc_motor"),
+        table::<ConstantParams>("input / reference", "constant"),
+        table::<StepParams>("input / reference", "step"),
+        table::<RampParams>("input / reference", "ramp"),
+        table::<SineParams>("input / reference", "sine"),
+        table::<PointToPointParams>("input / reference", "point_to_point"),
+        table::<PidParams>("controller", "pid"),
+        table::<ResetIntegralParams>("controller", "reset_integral"),
+        table::<PiVelocityParams>("controller", "pi_velocity"),
+        table::<RelaySmcParams>("controller", "relay_smc"),
+        table::<TerminalSmcParams>("controller", "terminal_smc"),
+        table::<TimeOptimalSmcParams>("controller", "time_optimal_smc"),
+        table::<FeedforwardParams>("compensation", "feedforward"),
+        table::<DisturbanceObserverParams>("compensation", "disturbance_observer"),
+        table::<FrictionObserverParams>("compensation", "friction_observer"),
+        table::<LugreObserverParams>("compensation", "lugre_observer"),
+        table::<SamplingSpec>("sampling", ""),
+        table::<ActuatorSpec>("actuator", ""),
+    ]
+}
+
+/// The listing of `stiction params`.
+pub fn listing() -> String {
+    let mut s = String::new();
+    for t in all() {
+        let head = if t.kind.is_empty() {
+            format!("[{}]", t.section)
+        } else {
+            format!("[{}] type = \"{}\"", t.section, t.kind)
+        };
+        s += &format!("{head}\n{}", format_rows(&t.rows, &t.optional));
+    }
+    s += "[input] type = \"pwl\"\n    points           = [[t, u], ...]  piecewise-linear, times strictly increasing\n";
+    s
+}
+
+/// One numeric parameter of a run: its path, spec and value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    /// Path for `Experiment::with`, e.g. `plant.m`.
+    pub path: String,
+    /// Name, unit, bounds, meaning.
+    pub spec: ParamSpec,
+    /// Value in the run.
+    pub value: f64,
+}
+
+fn rows_of<T: ParamTable>(t: &T) -> Vec<(ParamSpec, f64)> {
+    t.rows()
+}
+
+fn input_rows(i: &InputSpec) -> Vec<(ParamSpec, f64)> {
+    match i {
+        InputSpec::Constant(p) => rows_of(p),
+        InputSpec::Step(p) => rows_of(p),
+        InputSpec::Ramp(p) => rows_of(p),
+        InputSpec::Sine(p) => rows_of(p),
+        InputSpec::Pwl { .. } => Vec::new(),
+        InputSpec::PointToPoint(p) => rows_of(p),
+    }
+}
+
+/// The tabled numeric parameters of a spec (plant, input, controller, compensation,
+/// reference, sampling, actuator) by path. Friction parameters come from the built model.
+pub fn parameters(spec: &ScenarioSpec) -> Vec<Parameter> {
+    let mut out = Vec::new();
+    let mut push = |section: &str, rows: Vec<(ParamSpec, f64)>| {
+        out.extend(rows.into_iter().map(|(s, v)| Parameter {
+            path: format!("{section}.{}", s.name),
+            spec: s,
+            value: v,
+        }));
+    };
+    push(
+        "plant",
+        match &spec.plant {
+            PlantSpec::Mass(p) => rows_of(p),
+            PlantSpec::StickSlipRig(p) => rows_of(p),
+            PlantSpec::FirstOrderDrive(p) => rows_of(p),
+            PlantSpec::DcMotor(p) => rows_of(p),
+            PlantSpec::Kinematic {} => Vec::new(),
+        },
+    );
+    push("input", input_rows(&spec.input));
+    if let Some(c) = &spec.controller {
+        push(
+            "controller",
+            match c {
+                ControllerSpec::Pid(p) => rows_of(p),
+                ControllerSpec::ResetIntegral(p) => rows_of(p),
+                ControllerSpec::PiVelocity(p) => rows_of(p),
+                ControllerSpec::RelaySmc(p) => rows_of(p),
+                ControllerSpec::TerminalSmc(p) => rows_of(p),
+                ControllerSpec::TimeOptimalSmc(p) => rows_of(p),
+            },
+        );
+        push("reference", input_rows(&spec.reference));
+    }
+    if let Some(c) = &spec.compensation {
+        push(
+            "compensation",
+            match c {
+                CompensationSpec::None => Vec::new(),
+                CompensationSpec::Feedforward(p) => rows_of(p),
+                CompensationSpec::DisturbanceObserver(p) => rows_of(p),
+                CompensationSpec::FrictionObserver(p) => rows_of(p),
+                CompensationSpec::LugreObserver(p) => rows_of(p),
+            },
+        );
+    }
+    if let Some(s) = &spec.sampling {
+        push("sampling", rows_of(s));
+    }
+    push("actuator", rows_of(&spec.actuator));
+    out
+}
