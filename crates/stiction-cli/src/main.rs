@@ -283,23 +283,30 @@ fn main() -> ExitCode {
                 Err(e) => return bad_input(format!("{}: {e}", file.display())),
             };
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&runs[0].scenario.name));
-            let name = |f: &Format| match f {
-                Format::Csv => "csv",
-                Format::Parquet => "parquet",
-                Format::Json => "json",
+            use stiction::scenario::spec::{DataFormat, PlotFormat as Plot};
+            let data = |f: &Format| match f {
+                Format::Csv => DataFormat::Csv,
+                Format::Parquet => DataFormat::Parquet,
+                Format::Json => DataFormat::Json,
             };
+            let formats: Option<Vec<DataFormat>> = (!format.is_empty()).then(|| {
+                let mut f: Vec<DataFormat> = format.iter().map(data).collect();
+                if !f.contains(&DataFormat::Json) {
+                    f.push(DataFormat::Json); // the summary is always written
+                }
+                f
+            });
+            if let Err(e) =
+                stiction::scenario::spec::check_parquet("--format", formats.as_deref().unwrap_or(&[]))
+            {
+                return bad_input(e);
+            }
             let opts = stiction::report::RunOptions {
                 out_dir,
-                formats: (!format.is_empty()).then(|| {
-                    let mut f: Vec<String> = format.iter().map(|f| name(f).to_string()).collect();
-                    if !f.iter().any(|x| x == "json") {
-                        f.push("json".into()); // the summary is always written
-                    }
-                    f
-                }),
+                formats,
                 plots: (!plot.is_empty()).then(|| {
                     plot.iter()
-                        .map(|p| if matches!(p, PlotFormat::Png) { "png" } else { "svg" }.to_string())
+                        .map(|p| if matches!(p, PlotFormat::Png) { Plot::Png } else { Plot::Svg })
                         .collect()
                 }),
                 progress: !quiet && std::io::stderr().is_terminal(),

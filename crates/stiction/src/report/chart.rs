@@ -161,11 +161,11 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
 
 fn plots(chart: &Chart, rows: &[Vec<f64>], out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
-    if chart.spec.output.formats.iter().any(|f| f == "parquet") {
+    if chart.spec.output.formats.contains(&crate::scenario::spec::DataFormat::Parquet) {
         files.push(parquet(chart, rows, out)?);
     }
-    for ext in &chart.spec.output.plots {
-        let p = out.join(format!("{}-chart.{ext}", chart.spec.chart.name));
+    for f in &chart.spec.output.plots {
+        let p = out.join(format!("{}-chart.{}", chart.spec.chart.name, f.ext()));
         heat_map(chart, rows, &p)
             .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
         files.push(p);

@@ -3,6 +3,7 @@
 
 use super::{io, plot, ReportError};
 use crate::experiment::analyses::FrfResult;
+use crate::scenario::spec::PlotFormat;
 use crate::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -11,7 +12,7 @@ pub fn write(
     sc: &Scenario,
     f: &FrfResult,
     dir: &Path,
-    plots: &[String],
+    plots: &[PlotFormat],
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
     let csv = dir.join(format!("{}-frf.csv", sc.label));
@@ -29,8 +30,8 @@ pub fn write(
     }
     std::fs::write(&csv, text).map_err(io(&csv))?;
     files.push(csv);
-    for ext in plots {
-        let path = dir.join(format!("{}-bode.{ext}", sc.label));
+    for p in plots {
+        let path = dir.join(format!("{}-bode.{}", sc.label, p.ext()));
         bode(&path, &sc.name, &[(sc.label.as_str(), f)])?;
         files.push(path);
     }

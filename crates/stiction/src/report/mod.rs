@@ -11,6 +11,7 @@ pub use crate::core::units;
 
 use crate::experiment::analyses::FrfResult;
 use crate::experiment::{Run, RunResult};
+use crate::scenario::spec::{DataFormat, PlotFormat};
 use crate::scenario::Scenario;
 use recorders::{CsvRecorder, PlotBuffer, Progress, Tee};
 use std::path::{Path, PathBuf};
@@ -21,9 +22,9 @@ pub struct RunOptions {
     /// Output folder.
     pub out_dir: PathBuf,
     /// Data formats overriding the file's `output.formats`.
-    pub formats: Option<Vec<String>>,
+    pub formats: Option<Vec<DataFormat>>,
     /// Plot formats overriding the file's `output.plots`.
-    pub plots: Option<Vec<String>>,
+    pub plots: Option<Vec<PlotFormat>>,
     /// Show a progress bar for long runs (on a terminal).
     pub progress: bool,
 }
@@ -58,7 +59,7 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         let plots = o.plots.clone().unwrap_or_else(|| sc.output.plots.clone());
         let mut files = Vec::new();
         let csv_path = o.out_dir.join(format!("{}.csv", sc.label));
-        let mut csv = if formats.iter().any(|f| f == "csv") {
+        let mut csv = if formats.contains(&DataFormat::Csv) {
             let f = std::fs::File::create(&csv_path).map_err(io(&csv_path))?;
             Some(CsvRecorder::new(std::io::BufWriter::new(f)))
         } else {
@@ -67,13 +68,13 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         #[cfg(feature = "parquet")]
         let pq_path = o.out_dir.join(format!("{}.parquet", sc.label));
         #[cfg(feature = "parquet")]
-        let mut pq = if formats.iter().any(|f| f == "parquet") {
+        let mut pq = if formats.contains(&DataFormat::Parquet) {
             Some(parquet_out::ParquetRecorder::create(&pq_path).map_err(io(&pq_path))?)
         } else {
             None
         };
         #[cfg(not(feature = "parquet"))]
-        if formats.iter().any(|f| f == "parquet") {
+        if formats.contains(&DataFormat::Parquet) {
             return Err(ReportError::Unsupported(
                 "this build has no Parquet support: rebuild with `--features parquet`".into(),
             ));
@@ -102,14 +103,14 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
             p.finish().map_err(io(&pq_path))?;
             files.push(pq_path);
         }
-        for ext in &plots {
-            files.extend(draw_plots(sc, &[(&sc.label, &buf)], &o.out_dir, ext, "")?);
+        for p in &plots {
+            files.extend(draw_plots(sc, &[(&sc.label, &buf)], &o.out_dir, p.ext(), "")?);
         }
         if let Some(frf) = result.analysis.get::<FrfResult>() {
             files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
         }
         result.files = files.iter().map(|p| p.display().to_string()).collect();
-        if formats.iter().any(|f| f == "json") {
+        if formats.contains(&DataFormat::Json) {
             let p = o.out_dir.join(format!("{}.json", sc.label));
             std::fs::write(&p, result.to_json()).map_err(io(&p))?;
         }
@@ -122,8 +123,8 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
     let name = runs[0].scenario.name.clone();
     if with_frf.len() > 1 {
         let mut written = Vec::new();
-        for ext in &buffers[0].2 {
-            let p = o.out_dir.join(format!("{name}-bode-compare.{ext}"));
+        for f in &buffers[0].2 {
+            let p = o.out_dir.join(format!("{name}-bode-compare.{}", f.ext()));
             frf_out::bode(&p, &name, &with_frf)?;
             written.push(p.display().to_string());
         }
@@ -131,8 +132,8 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
     }
     if runs.len() > 1 {
         let all: Vec<(&str, &PlotBuffer)> = buffers.iter().map(|(l, b, _)| (l.as_str(), b)).collect();
-        for ext in &buffers[0].2 {
-            let files = draw_plots(&runs[0].scenario, &all, &o.out_dir, ext, "-compare")?;
+        for f in &buffers[0].2 {
+            let files = draw_plots(&runs[0].scenario, &all, &o.out_dir, f.ext(), "-compare")?;
             out[0].files.extend(files.iter().map(|p| p.display().to_string()));
         }
     }

@@ -323,23 +323,7 @@ fn initial_states(
 }
 
 fn check_output(o: &OutputSpec) -> Result<(), SpecError> {
-    for f in &o.formats {
-        if !["csv", "json", "parquet"].contains(&f.as_str()) {
-            return Err(SpecError::at(
-                "output.formats",
-                format!("unknown format `{f}`; allowed: csv, json, parquet"),
-            ));
-        }
-    }
-    for f in &o.plots {
-        if !["png", "svg"].contains(&f.as_str()) {
-            return Err(SpecError::at(
-                "output.plots",
-                format!("unknown plot format `{f}`; allowed: png, svg"),
-            ));
-        }
-    }
-    Ok(())
+    check_parquet("output.formats", &o.formats)
 }
 
 /// Build one run from a parsed spec.

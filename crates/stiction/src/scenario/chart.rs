@@ -52,13 +52,23 @@ pub struct ChartHead {
     /// Name (file stem).
     pub name: String,
     /// `linear` or `friction`.
-    pub kind: String,
+    pub kind: ChartKind,
     /// What it shows.
     #[serde(default)]
     pub description: String,
     /// Where it comes from.
     #[serde(default)]
     pub source: String,
+}
+
+/// What a chart evaluates at each point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ChartKind {
+    /// Spectral radius of the frictionless one-step matrix.
+    Linear,
+    /// The dry-friction outcome from `x(0) = x0`.
+    Friction,
 }
 
 fn one() -> f64 {
@@ -176,10 +186,10 @@ impl Default for ClassifySpec {
 pub struct ChartOutput {
     /// Plot formats: `png`, `svg`.
     #[serde(default)]
-    pub plots: Vec<String>,
+    pub plots: Vec<super::spec::PlotFormat>,
     /// Extra data formats besides CSV: `parquet`.
     #[serde(default)]
-    pub formats: Vec<String>,
+    pub formats: Vec<super::spec::DataFormat>,
 }
 
 const PARAMS: [&str; 9] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P", "x0"];
@@ -239,17 +249,7 @@ impl Chart {
                 },
             )
         })?;
-        let friction = match spec.chart.kind.as_str() {
-            "linear" => false,
-            "friction" => true,
-            k => {
-                return Err(SpecError::at(
-                    "chart.kind",
-                    format!("unknown kind `{k}`; allowed: linear, friction"),
-                )
-                .locate(Some(src)))
-            }
-        };
+        let friction = spec.chart.kind == ChartKind::Friction;
         let x = axis("grid.x", &spec.grid.x).map_err(|e| e.locate(Some(src)))?;
         let y = axis("grid.y", &spec.grid.y).map_err(|e| e.locate(Some(src)))?;
         if x.values.len() * y.values.len() > 10_000_000 {
@@ -263,24 +263,12 @@ impl Chart {
                 .validate()
                 .map_err(|e| SpecError::at("drive", e.to_string()).locate(Some(src)))?;
         }
-        for f in &chart.spec.output.formats {
-            if f != "parquet" && f != "csv" {
-                return Err(SpecError::at(
-                    "output.formats",
-                    format!("unknown format `{f}`; allowed: csv, parquet"),
-                )
+        if chart.spec.output.formats.contains(&super::spec::DataFormat::Json) {
+            return Err(SpecError::at("output.formats", "unknown format `json`; allowed: csv, parquet")
                 .locate(Some(src)));
-            }
         }
-        for f in &chart.spec.output.plots {
-            if f != "png" && f != "svg" {
-                return Err(SpecError::at(
-                    "output.plots",
-                    format!("unknown plot format `{f}`; allowed: png, svg"),
-                )
-                .locate(Some(src)));
-            }
-        }
+        super::spec::check_parquet("output.formats", &chart.spec.output.formats)
+            .map_err(|e| e.locate(Some(src)))?;
         let c = &chart.spec.classify;
         let on_axis = [&chart.x, &chart.y].into_iter().find(|a| a.name == "x0");
         if on_axis.is_some() && !chart.friction {

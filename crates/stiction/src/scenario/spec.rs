@@ -254,17 +254,60 @@ pub struct OutputSpec {
     pub t_start: Option<f64>,
     /// Data formats: `csv`, `json`, `parquet`.
     #[serde(default = "default_formats")]
-    pub formats: Vec<String>,
+    pub formats: Vec<DataFormat>,
     /// Plot formats: `png`, `svg`.
     #[serde(default)]
-    pub plots: Vec<String>,
+    pub plots: Vec<PlotFormat>,
     /// Plots to draw (default: time series of the states and friction, and the phase portrait).
     #[serde(default)]
     pub plot: Vec<PlotSpec>,
 }
 
-fn default_formats() -> Vec<String> {
-    vec!["csv".into(), "json".into()]
+fn default_formats() -> Vec<DataFormat> {
+    vec![DataFormat::Csv, DataFormat::Json]
+}
+
+/// A data format of `output.formats`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DataFormat {
+    /// Comma-separated values, streamed.
+    Csv,
+    /// The JSON summary.
+    Json,
+    /// Apache Parquet (cargo feature `parquet`).
+    Parquet,
+}
+
+/// A plot format of `output.plots`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlotFormat {
+    /// Raster.
+    Png,
+    /// Vector.
+    Svg,
+}
+
+impl PlotFormat {
+    /// File extension.
+    pub fn ext(self) -> &'static str {
+        match self {
+            PlotFormat::Png => "png",
+            PlotFormat::Svg => "svg",
+        }
+    }
+}
+
+/// Refuse Parquet in a build without it (at validation, not after a run left files behind).
+pub fn check_parquet(path: &str, formats: &[DataFormat]) -> Result<(), super::SpecError> {
+    if formats.contains(&DataFormat::Parquet) && !cfg!(feature = "parquet") {
+        return Err(super::SpecError::at(
+            path,
+            "`parquet`: this build has no Parquet support (rebuild with `--features parquet`)",
+        ));
+    }
+    Ok(())
 }
 
 impl Default for OutputSpec {
@@ -305,4 +348,18 @@ pub struct VariantSpec {
     /// Overriding sections.
     #[serde(flatten)]
     pub sections: BTreeMap<String, toml::Value>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parquet_is_refused_at_validation_exactly_when_the_build_lacks_it() {
+        let r = check_parquet("output.formats", &[DataFormat::Csv, DataFormat::Parquet]);
+        assert_eq!(r.is_ok(), cfg!(feature = "parquet"), "{r:?}");
+        assert!(check_parquet("output.formats", &[DataFormat::Csv, DataFormat::Json]).is_ok());
+        let e = toml::from_str::<OutputSpec>("formats = [\"csv\", \"xml\"]").unwrap_err().to_string();
+        assert!(e.contains("unknown variant `xml`") && e.contains("parquet"), "{e}");
+    }
 }
