@@ -27,6 +27,7 @@ pub fn unit_of(name: &str, units: UnitSystem) -> &'static str {
         "u" | "friction" | "f_applied" | "dahl_force" => force,
         "integral_e" if rot => "rad*s",
         "integral_e" => "m*s",
+        "integral_ev" | "deriv_filter" => pos,
         "fv_hat" | "fc_hat" | "dob_xi" => force,
         "v_hat" => vel,
         "mode" | "error_side" => "-",
