@@ -30,6 +30,7 @@
 //! as links, hence the allowance below.
 
 #![allow(rustdoc::broken_intra_doc_links)]
+#![warn(missing_docs)]
 
 pub mod analysis;
 pub mod core;
@@ -42,7 +43,8 @@ pub mod sim;
 pub mod solve;
 
 pub use experiment::analyses;
-pub use experiment::{Experiment, Run, RunResult};
+pub use experiment::{Column, Experiment, Parameter, Run, RunResult};
+pub use model::friction::FrictionModel;
 pub use scenario::SpecError;
 pub use sim::Status;
 /// A parameter value for [`Experiment::with`] (a number, string, boolean or array).

@@ -5,7 +5,7 @@
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::report::parquet_out::ParquetRecorder;
-use stiction::report::recorders::Tee;
+use stiction::sim::Tee;
 use stiction::sim::{MemoryRecorder, Options, Sampling, Simulator};
 
 #[test]

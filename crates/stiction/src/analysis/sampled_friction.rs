@@ -9,11 +9,22 @@ use super::sampled_map::{MapState, SampledDrive};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Outcome {
     /// Rests for good after `samples` samples at position `x` (inside the dead zone).
-    Settled { samples: usize, x: f64 },
+    Settled {
+        /// Samples simulated.
+        samples: usize,
+        /// Rest position [m].
+        x: f64,
+    },
     /// `|x|` exceeded the divergence bound after `samples` samples.
-    Diverged { samples: usize },
+    Diverged {
+        /// Samples simulated.
+        samples: usize,
+    },
     /// Neither within the horizon; `amplitude` is the largest `|x|` of the last tenth.
-    Bounded { amplitude: f64 },
+    Bounded {
+        /// Largest |x| over the run [m].
+        amplitude: f64,
+    },
 }
 
 impl Outcome {

@@ -98,16 +98,48 @@ fn fmt_bound(v: f64) -> String {
 pub enum ParamError {
     /// A value outside its interval (including NaN and infinities).
     #[error("parameter `{name}` = {value} is out of range: allowed {allowed} [{unit}]")]
-    OutOfRange { name: String, value: f64, allowed: String, unit: &'static str },
+    OutOfRange {
+        /// Parameter name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The allowed interval.
+        allowed: String,
+        /// Unit.
+        unit: &'static str,
+    },
     /// A relation between parameters fails, e.g. `fs >= fc`.
     #[error("parameter `{name}` = {value} violates `{relation}` (bound {bound})")]
-    Relation { name: String, value: f64, relation: String, bound: f64 },
+    Relation {
+        /// Parameter name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The relation, e.g. `fs >= fc`.
+        relation: String,
+        /// The bound it violates.
+        bound: f64,
+    },
     /// A required parameter was not given.
     #[error("parameter `{name}` is required [{unit}] ({doc})")]
-    Missing { name: String, unit: &'static str, doc: &'static str },
+    Missing {
+        /// Parameter name.
+        name: String,
+        /// Unit.
+        unit: &'static str,
+        /// Meaning.
+        doc: &'static str,
+    },
     /// The flat vector has the wrong length.
     #[error("{model}: expected {expected} parameters, got {got}")]
-    WrongLength { model: &'static str, expected: usize, got: usize },
+    WrongLength {
+        /// Model or table.
+        model: &'static str,
+        /// Expected count.
+        expected: usize,
+        /// Count given.
+        got: usize,
+    },
 }
 
 /// A non-fatal remark on a parameter set, e.g. LuGre's passivity condition failing above

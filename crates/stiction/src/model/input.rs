@@ -53,16 +53,48 @@ pub enum Input {
     /// `u = value`.
     Constant(f64),
     /// `u = before` for `t < at`, `after` from `at` on.
-    Step { at: f64, before: f64, after: f64 },
+    Step {
+        /// Switching time [s].
+        at: f64,
+        /// Value before.
+        before: f64,
+        /// Value from `at` on.
+        after: f64,
+    },
     /// `u = offset + rate·max(0, t − start)`.
-    Ramp { start: f64, offset: f64, rate: f64 },
+    Ramp {
+        /// Start time [s].
+        start: f64,
+        /// Offset.
+        offset: f64,
+        /// Slope [1/s].
+        rate: f64,
+    },
     /// `u = offset + amplitude·sin(ω t + phase)`.
-    Sine { offset: f64, amplitude: f64, omega: f64, phase: f64 },
+    Sine {
+        /// Offset.
+        offset: f64,
+        /// Amplitude.
+        amplitude: f64,
+        /// Angular frequency [rad/s].
+        omega: f64,
+        /// Phase [rad].
+        phase: f64,
+    },
     /// Piecewise-linear through `(t_k, u_k)` (times strictly increasing), constant outside.
     Pwl(Vec<(f64, f64)>),
     /// Smooth move from `from` to `to` over `[start, start + duration]` with the quintic
     /// `10τ³ − 15τ⁴ + 6τ⁵` (zero rate and acceleration at both ends).
-    PointToPoint { from: f64, to: f64, start: f64, duration: f64 },
+    PointToPoint {
+        /// Start value.
+        from: f64,
+        /// End value.
+        to: f64,
+        /// Start time [s].
+        start: f64,
+        /// Duration [s].
+        duration: f64,
+    },
 }
 
 impl Input {

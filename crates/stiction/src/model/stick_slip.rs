@@ -20,9 +20,15 @@ pub enum Treatment {
     /// Exact stick/slip mode machine with located events (default).
     Exact,
     /// `F = tanh(v/eps)·|F_ss(|v|)|`: smooth, no true stick. `eps` [m/s].
-    Tanh { eps: f64 },
+    Tanh {
+        /// Velocity scale [m/s].
+        eps: f64,
+    },
     /// Karnopp band of half-width `dv` [m/s] around `v = 0`.
-    Karnopp { dv: f64 },
+    Karnopp {
+        /// Band half-width [m/s].
+        dv: f64,
+    },
     /// The plain map with `sgn(0) = 0`: what a naive fixed-step simulation integrates.
     Sign,
 }

@@ -5,8 +5,8 @@ pub mod chart;
 mod frf_out;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
-pub mod plot;
-pub mod recorders;
+pub(crate) mod plot;
+pub(crate) mod recorders;
 pub use crate::core::units;
 
 use crate::experiment::analyses::FrfResult;
@@ -34,10 +34,20 @@ pub struct RunOptions {
 pub enum ReportError {
     /// File system trouble.
     #[error("{path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// Plotting trouble.
     #[error("plot {path}: {message}")]
-    Plot { path: String, message: String },
+    Plot {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
     /// A format this build cannot write.
     #[error("{0}")]
     Unsupported(String),

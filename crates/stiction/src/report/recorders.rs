@@ -1,8 +1,8 @@
 //! Recorders used by experiment runs: CSV streamed to disk (bounded memory), a decimating
 //! buffer for plots, an event log, a progress bar, and a tee over several of them.
 
+pub use crate::sim::Tee;
 use crate::sim::{Event, Flow, Recorder};
-pub use crate::sim::{EventLog, Tee};
 use std::io::Write;
 
 /// Streams every sample as a CSV row (`t`, states, outputs) through a buffered writer.

@@ -244,7 +244,7 @@ fn controller(c: &ControllerSpec) -> Result<Box<dyn Controller>, SpecError> {
 /// compensator whose estimate rate cannot be formed (LuGre observer, feedforward through a
 /// dynamic model) with a saturating actuator. They run; where the output would slide along
 /// the limit the run ends with `event_chatter` instead.
-pub fn clamping_warning(spec: &super::spec::ScenarioSpec, act: &Actuation) -> Option<String> {
+pub(crate) fn clamping_warning(spec: &super::spec::ScenarioSpec, act: &Actuation) -> Option<String> {
     let clamping = matches!(&spec.controller, Some(ControllerSpec::Pid(p)) if p.anti_windup == AntiWindupChoice::Clamping && p.ki > 0.0);
     let continuous_saturated = spec.sampling.is_none() && spec.actuator.saturation.is_some();
     (clamping && continuous_saturated && !act.law_keeps_limit()).then(|| {
@@ -257,7 +257,7 @@ pub fn clamping_warning(spec: &super::spec::ScenarioSpec, act: &Actuation) -> Op
 
 /// Build the actuation: feedback if `[controller]` is given (then `input` is a disturbance).
 #[allow(clippy::too_many_arguments)]
-pub fn actuation(
+pub(crate) fn actuation(
     ctrl: Option<&ControllerSpec>,
     comp: Option<&CompensationSpec>,
     r: &InputSpec,

@@ -5,11 +5,11 @@
 //! own `ParamSpec` table, so file keys, error messages, `stiction models` and identification
 //! vectors all come from one table.
 
-pub mod build;
+pub(crate) mod build;
 pub mod chart;
 pub mod control_spec;
 pub mod error;
-pub mod merge;
+pub(crate) mod merge;
 pub mod spec;
 pub mod tables;
 

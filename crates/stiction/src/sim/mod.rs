@@ -1,7 +1,7 @@
 //! The one simulation loop ([`Simulator`]): steps, events, stop instants, recording, status.
 
 mod recorder;
-pub mod simulator;
+pub(crate) mod simulator;
 mod solution;
 
 pub use recorder::{EventLog, Flow, MemoryRecorder, NullRecorder, Recorder, Sampling, Tee};

@@ -8,18 +8,42 @@ pub enum Status {
     /// Reached the end time.
     Success,
     /// The step size fell below the representable minimum at `t`.
-    StepSizeTooSmall { t: f64, h: f64 },
+    StepSizeTooSmall {
+        /// Time [s].
+        t: f64,
+        /// Step size [s].
+        h: f64,
+    },
     /// The state became NaN or infinite at `t` and step reduction did not help.
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Time [s].
+        t: f64,
+    },
     /// The step budget ran out at `t`.
-    MaxSteps { t: f64, steps: u64 },
+    MaxSteps {
+        /// Time [s].
+        t: f64,
+        /// Steps taken.
+        steps: u64,
+    },
     /// A recorder asked to stop (e.g. limit cycle detected) at `t`.
-    StoppedByRecorder { t: f64 },
+    StoppedByRecorder {
+        /// Time [s].
+        t: f64,
+    },
     /// An event handler asked to stop at `t`.
-    StoppedByEvent { t: f64 },
+    StoppedByEvent {
+        /// Time [s].
+        t: f64,
+    },
     /// Guards kept firing at one instant (`count` times at `t`), or `count` events accumulated
     /// within a relative span of 1e-9 before `t`: a chattering or Zeno point.
-    EventChatter { t: f64, count: u32 },
+    EventChatter {
+        /// Time [s].
+        t: f64,
+        /// Events counted.
+        count: u32,
+    },
 }
 
 impl Status {

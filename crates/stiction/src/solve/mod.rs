@@ -2,12 +2,12 @@
 //! Rosenbrock-W method for stiff friction ([`rosenbrock`]), error norms and step-size
 //! control ([`control`]), root finding for events ([`root`]). Knows nothing of friction.
 
-pub mod control;
-pub mod erk;
-pub mod linalg;
-pub mod root;
-pub mod rosenbrock;
-pub mod tableau;
+pub(crate) mod control;
+pub(crate) mod erk;
+pub(crate) mod linalg;
+pub(crate) mod root;
+pub(crate) mod rosenbrock;
+pub(crate) mod tableau;
 
 use crate::core::OdeSystem;
 pub use control::Tolerance;

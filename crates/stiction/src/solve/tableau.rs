@@ -4,7 +4,8 @@
 /// `b`, optional embedded weights `b_hat`, FSAL flag, optional DOPRI-type dense weights.
 #[derive(Debug, Clone, Copy)]
 pub struct Tableau {
-    /// Method name.
+    /// Method name (messages of the tableau tests).
+    #[cfg_attr(not(test), allow(dead_code))]
     pub name: &'static str,
     /// Stage count `s`.
     pub stages: usize,

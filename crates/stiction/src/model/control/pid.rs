@@ -22,7 +22,10 @@ pub enum AntiWindup {
     /// Conditional integration.
     Clamping,
     /// Back-calculation with tracking time constant `tt` [s].
-    BackCalculation { tt: f64 },
+    BackCalculation {
+        /// Tracking time constant [s].
+        tt: f64,
+    },
 }
 
 /// PID family. `ki = 0` gives P/PD (no integrator state), `kd = 0` P/PI.

@@ -18,11 +18,24 @@ use crate::model::friction::sgn;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Surface {
     /// `s = ε̇ + λ ε`.
-    Linear { lambda: f64 },
+    Linear {
+        /// Surface slope λ [1/s].
+        lambda: f64,
+    },
     /// `s = ε̇ + β |ε|^{q/p} sgn ε`.
-    Terminal { beta: f64, q_over_p: f64 },
+    Terminal {
+        /// Surface gain β.
+        beta: f64,
+        /// Exponent q/p in (0, 1).
+        q_over_p: f64,
+    },
     /// `s = ε + α m/U ε̇² sgn ε̇` (with `U = k`).
-    TimeOptimal { alpha: f64, m: f64 },
+    TimeOptimal {
+        /// Surface factor α.
+        alpha: f64,
+        /// The mass the law assumes [kg].
+        m: f64,
+    },
 }
 
 /// `u = −k sgn(s(ε, ε̇))`.
