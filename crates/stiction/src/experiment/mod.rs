@@ -196,25 +196,25 @@ impl Experiment {
 
     /// Build the selected run (the base unless [`variant`](Self::variant) chose one).
     pub fn build_selected(&self) -> Result<Run, SpecError> {
+        let (spec, text) = self.selected_spec()?;
+        self.build(&spec, &text)
+    }
+
+    /// The spec of the selected run, and the document text it came from.
+    fn selected_spec(&self) -> Result<(RunSpec, String), SpecError> {
         let text = self.text();
-        let specs = scenario::run_specs(&text)?;
-        let spec = specs
-            .iter()
+        let spec = scenario::run_specs(&text)?
+            .into_iter()
             .find(|s| s.variant == self.selected)
             .ok_or_else(|| SpecError::at("variant", "the selected variant is gone"))?;
-        self.build(spec, &text)
+        Ok((spec, text))
     }
 
     /// Every numeric parameter of the selected run by path (for [`with`](Self::with)), with
     /// its unit, bounds, meaning and value: the plant, input, controller, reference,
     /// compensation, sampling and actuator tables, then the friction model's parameters.
     pub fn parameters(&self) -> Result<Vec<Parameter>, SpecError> {
-        let text = self.text();
-        let specs = scenario::run_specs(&text)?;
-        let spec = specs
-            .iter()
-            .find(|s| s.variant == self.selected)
-            .ok_or_else(|| SpecError::at("variant", "the selected variant is gone"))?;
+        let (spec, _) = self.selected_spec()?;
         let mut out = scenario::tables::parameters(&spec.spec);
         let f = scenario::build::friction(&spec.spec.friction).map_err(|e| spec.locate(e, None))?;
         out.extend(f.params().into_iter().zip(f.values()).map(|(s, value)| Parameter {
