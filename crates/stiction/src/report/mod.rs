@@ -119,9 +119,10 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         if let Some(frf) = result.analysis.get::<FrfResult>() {
             files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
         }
+        let json = formats.contains(&DataFormat::Json).then(|| o.out_dir.join(format!("{}.json", sc.label)));
+        files.extend(json.clone());
         result.files = files.iter().map(|p| p.display().to_string()).collect();
-        if formats.contains(&DataFormat::Json) {
-            let p = o.out_dir.join(format!("{}.json", sc.label));
+        if let Some(p) = json {
             std::fs::write(&p, result.to_json()).map_err(io(&p))?;
         }
         out.push(result);
