@@ -295,3 +295,48 @@ fn every_listed_parameter_of_every_shipped_experiment_is_addressable_and_checked
     }
     assert!(checked > 150, "{checked} parameters checked");
 }
+
+#[test]
+fn sampled_map_analysis_agrees_with_the_simulator_and_refuses_other_drives() {
+    // P control at ts = 0.05 s on a unit mass with Fc = Fs = 0.1 N and c = 0.2 N s/m: the exact
+    // map and the general simulator are independent; both must rest at the same position
+    let src = r#"
+        [experiment]
+        name = "zoh"
+        t_end = 40.0
+        [plant]
+        type = "mass"
+        [friction]
+        model = "coulomb_viscous"
+        fc = 0.1
+        fs = 0.1
+        sigma2 = 0.2
+        [controller]
+        type = "pid"
+        kp = 10.0
+        kd = 0.5
+        [reference]
+        type = "constant"
+        value = 0.25
+        [sampling]
+        ts = 0.05
+        [initial]
+        x = 1.0
+        [solver]
+        rtol = 1e-11
+        atol = 1e-13
+        [output]
+        interval = 1.0
+        [analysis.sampled_map]
+    "#;
+    let r = Experiment::from_toml(src).unwrap().run().unwrap();
+    let m = r.analysis.get::<stiction::analyses::SampledMapResult>().unwrap();
+    assert_eq!(m.class, "settled", "{m:?}");
+    assert!(m.settles_within_run && m.spectral_radius < 1.0, "{m:?}");
+    let rest = m.rest_x.unwrap();
+    assert!((rest - 0.25).abs() <= 0.1 / 10.0 + 1e-12, "inside the dead zone |e| <= F/kp: {rest}");
+    assert!((m.simulated_x - rest).abs() < 1e-9, "simulator {} vs map {rest}", m.simulated_x);
+    // a drive the map does not describe is refused when the analysis is prepared
+    let e = Experiment::from_toml(src).unwrap().with("controller.ki", 1.0).unwrap().run().unwrap_err();
+    assert!(e.path == "analysis.sampled_map" && e.message.contains("ki = 0"), "{e}");
+}

@@ -10,11 +10,13 @@ mod breakaway;
 mod extrema;
 mod frf;
 mod period;
+mod sampled_map;
 
 pub use breakaway::{Breakaway, BreakawayConfig, BreakawayResult};
 pub use extrema::{Extrema, ExtremaConfig, TurningPoint};
 pub use frf::{Frf, FrfConfig, FrfResult};
 pub use period::{Period, PeriodConfig, PeriodResult};
+pub use sampled_map::{SampledMap, SampledMapConfig, SampledMapResult};
 
 use crate::analysis::crossings::{Crossing, Probe};
 use crate::scenario::error::did_you_mean;
@@ -79,7 +81,7 @@ pub const fn entry<A: Analysis>() -> Entry {
 
 /// Every analysis an experiment file can request: the one place their names appear.
 pub static ANALYSES: &[Entry] =
-    &[entry::<Period>(), entry::<Breakaway>(), entry::<Extrema>(), entry::<Frf>()];
+    &[entry::<Period>(), entry::<Breakaway>(), entry::<Extrema>(), entry::<Frf>(), entry::<SampledMap>()];
 
 /// An analysis prepared for one run (its section parsed and checked).
 pub trait Job: Send + Sync {
