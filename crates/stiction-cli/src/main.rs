@@ -56,11 +56,12 @@ enum Command {
         #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
         set: Vec<String>,
     },
-    /// Evaluate a chart file (a parameter grid over the sampled-data drive) in parallel.
+    /// Evaluate a study file (any experiment over any of its parameters) or a chart file (a
+    /// grid over the exact sampled-data map) in parallel.
     Sweep {
-        /// The chart file (TOML).
+        /// The study or chart file (TOML).
         file: PathBuf,
-        /// Output folder [default: out/<chart name>].
+        /// Output folder [default: out/<name>].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Evaluate only slice k of n (1-based, e.g. 3/8) for job arrays; join with `merge`.
@@ -168,6 +169,21 @@ fn print_summary(s: &stiction::RunResult) {
     }
 }
 
+/// A chart file (`[chart]`) or a study file (`[study]`).
+enum SweepFile {
+    Chart(stiction::scenario::chart::Chart),
+    Study(Box<stiction::experiment::study::Study>),
+}
+
+fn sweep_file(file: &std::path::Path) -> Result<SweepFile, stiction::SpecError> {
+    let text = stiction::scenario::read_text(file)?;
+    if toml::from_str::<toml::Table>(&text).is_ok_and(|t| t.contains_key("study")) {
+        Ok(SweepFile::Study(Box::new(stiction::experiment::study::Study::load(file)?)))
+    } else {
+        stiction::scenario::load_chart(file).map(SweepFile::Chart)
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -219,21 +235,23 @@ fn main() -> ExitCode {
             }
         }
         Command::Sweep { file, out, shard, quiet } => {
-            let chart = match stiction::scenario::load_chart(&file) {
-                Ok(c) => c,
-                Err(e) => return bad_input(format!("{}: {e}", file.display())),
-            };
             let shard = match shard.map(|s| stiction::analysis::sweep::Shard::parse(&s)).transpose() {
                 Ok(s) => s,
                 Err(e) => return bad_input(e),
             };
-            let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
-            match stiction::report::chart::sweep(
-                &chart,
-                &out,
-                shard,
-                !quiet && std::io::stderr().is_terminal(),
-            ) {
+            let progress = !quiet && std::io::stderr().is_terminal();
+            let written = match sweep_file(&file) {
+                Ok(SweepFile::Study(st)) => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&st.spec.study.name));
+                    stiction::report::study::sweep(&st, &out, shard, progress)
+                }
+                Ok(SweepFile::Chart(chart)) => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
+                    stiction::report::chart::sweep(&chart, &out, shard, progress)
+                }
+                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+            };
+            match written {
                 Ok(files) => {
                     if !quiet {
                         for f in files {
@@ -249,12 +267,18 @@ fn main() -> ExitCode {
             }
         }
         Command::Merge { file, out } => {
-            let chart = match stiction::scenario::load_chart(&file) {
-                Ok(c) => c,
+            let merged = match sweep_file(&file) {
+                Ok(SweepFile::Study(st)) => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&st.spec.study.name));
+                    stiction::report::study::merge(&st, &out)
+                }
+                Ok(SweepFile::Chart(chart)) => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
+                    stiction::report::chart::merge(&chart, &out)
+                }
                 Err(e) => return bad_input(format!("{}: {e}", file.display())),
             };
-            let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
-            match stiction::report::chart::merge(&chart, &out) {
+            match merged {
                 Ok(files) => {
                     for f in files {
                         println!("wrote {}", f.display());

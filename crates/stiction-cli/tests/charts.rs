@@ -106,3 +106,114 @@ fn chart_results_can_be_written_as_parquet() {
     let bytes = std::fs::read(d.join("dimensionless_friction.parquet")).unwrap();
     assert!(bytes.starts_with(b"PAR1") && bytes.ends_with(b"PAR1"));
 }
+
+fn study_file(dir: &std::path::Path, name: &str, axis: &str) -> std::path::PathBuf {
+    let base = format!("{}/../../experiments/coulomb_oscillator.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = format!(
+        "[study]\nname = \"{name}\"\nbase = \"{base}\"\n\
+         metrics = [\"final.x\", \"events.count\", \"status\"]\n[set]\n\"output.interval\" = 1.0\n{axis}\n"
+    );
+    let p = dir.join(format!("{name}.toml"));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn stiction_ok(args: &[&str]) -> std::process::Output {
+    let o = stiction(args);
+    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+#[test]
+fn studies_sweep_any_parameter_merge_bit_identically_and_refuse_foreign_shards() {
+    let d = temp_dir("study");
+    // Coulomb oscillator over the static friction level; fs < fc is refused per point (a row
+    // with its status, not an abort)
+    let f = study_file(&d, "osc_fs", "[[axis]]\npath = \"friction.fs\"\nvalues = [0.9, 1.0, 1.2, 2.0, 5.0]");
+    let fs = f.to_str().unwrap();
+    let (whole, sharded) = (d.join("whole"), d.join("sharded"));
+    stiction_ok(&["sweep", fs, "--out", whole.to_str().unwrap(), "--quiet"]);
+    for k in ["1/2", "2/2"] {
+        stiction_ok(&["sweep", fs, "--out", sharded.to_str().unwrap(), "--quiet", "--shard", k]);
+    }
+    stiction_ok(&["merge", fs, "--out", sharded.to_str().unwrap()]);
+    let a = std::fs::read_to_string(whole.join("osc_fs.csv")).unwrap();
+    assert_eq!(a, std::fs::read_to_string(sharded.join("osc_fs.csv")).unwrap(), "merge = one run");
+    let t = csv_text_rows(&a);
+    assert_eq!(t.len(), 5);
+    assert!(t[0].ends_with(",spec_error"), "fs = 0.9 < fc: {}", t[0]);
+    assert!(t[1..].iter().all(|r| r.ends_with(",success")), "{a}");
+    // the mass sticks at the first extreme (x0 - k 2Fc/k_spring, alternating) inside
+    // |x| <= Fs/k_spring: -0.0625 for Fs up to 2.5 N, -0.5625 for Fs = 5 N (k_spring 8 N/m)
+    let final_x: Vec<f64> = t[1..].iter().map(|r| r.split(',').nth(2).unwrap().parse().unwrap()).collect();
+    for (x, want) in final_x.iter().zip([-0.0625, -0.0625, -0.0625, -0.5625]) {
+        assert!((x - want).abs() < 1e-9, "final x {x} vs {want}");
+    }
+    let s = summary(&whole, "osc_fs");
+    assert_eq!(s["failed"], 1);
+    assert!(s["hash"].as_str().unwrap().len() == 16);
+    // a shard of another study (same name, other grid) is refused
+    let other = d.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    let g =
+        study_file(&other, "osc_fs", "[[axis]]\npath = \"friction.fs\"\nvalues = [1.0, 1.1, 1.2, 2.0, 5.0]");
+    for k in ["1/2", "2/2"] {
+        stiction_ok(&[
+            "sweep",
+            g.to_str().unwrap(),
+            "--out",
+            sharded.to_str().unwrap(),
+            "--quiet",
+            "--shard",
+            k,
+        ]);
+    }
+    let o = stiction(&["merge", fs, "--out", sharded.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("another study"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // a shard whose axis values were edited (NaN) is refused even with the right hash
+    for k in ["1/2", "2/2"] {
+        stiction_ok(&["sweep", fs, "--out", sharded.to_str().unwrap(), "--quiet", "--shard", k]);
+    }
+    let p = sharded.join("osc_fs.shard-1-of-2.csv");
+    let bent = std::fs::read_to_string(&p).unwrap().replacen("\n0,9e-1,", "\n0,NaN,", 1);
+    std::fs::write(&p, bent).unwrap();
+    let o = stiction(&["merge", fs, "--out", sharded.to_str().unwrap()]);
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("not a point of this study"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn csv_text_rows(text: &str) -> Vec<String> {
+    text.lines().skip(1).map(String::from).collect()
+}
+
+#[test]
+fn shipped_studies_run_and_a_two_axis_study_draws_heat_maps() {
+    let d = temp_dir("shipped-study");
+    let f = format!("{}/../../studies/lugre_rig_vp.toml", env!("CARGO_MANIFEST_DIR"));
+    stiction_ok(&["sweep", &f, "--out", d.to_str().unwrap(), "--quiet"]);
+    assert_png(&d, "lugre_rig_vp-metrics.png");
+    let text = std::fs::read_to_string(d.join("lugre_rig_vp.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| -> Vec<f64> {
+        let i = head.iter().position(|h| *h == name).unwrap();
+        text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
+    };
+    let (vp, period) = (col("plant.vp"), col("analysis.period.period_s"));
+    // at the paper's vp = 0.1 m/s the steady period is 6.3627 s (the base experiment's)
+    let k = vp.iter().position(|&v| (v - 0.1).abs() < 0.02).unwrap();
+    assert!(period[k].is_finite() && period[k] > 5.0 && period[k] < 8.0, "{}", period[k]);
+    // stick-slip disappears at high pulling velocity: no period there
+    assert!(period.last().unwrap().is_nan(), "{period:?}");
+    let g = study_file(&d, "osc_grid", "[[axis]]\npath = \"plant.m\"\nvalues = [1.0, 2.0]\n[[axis]]\npath = \"friction.fc\"\nvalues = [0.5, 1.0]\n[output]\nplots = [\"png\"]");
+    stiction_ok(&["sweep", g.to_str().unwrap(), "--out", d.to_str().unwrap(), "--quiet"]);
+    assert_png(&d, "osc_grid-final-x.png");
+    assert_png(&d, "osc_grid-status.png");
+}

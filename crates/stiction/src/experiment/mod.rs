@@ -22,6 +22,7 @@
 pub mod analyses;
 mod result;
 mod run;
+pub mod study;
 
 pub use result::{
     Column, EventRecord, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo,

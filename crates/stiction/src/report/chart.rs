@@ -2,11 +2,12 @@
 //! into exactly the unsharded file, a JSON summary, and heat maps with the closed-form
 //! stability boundaries drawn over them.
 
+use super::heatmap::Heat;
 use super::{io, ReportError};
 use crate::analysis::sampled_stability::{p_flip, p_neimark_sacker};
 use crate::analysis::sweep::Shard;
 use crate::scenario::chart::Chart;
-use plotters::prelude::*;
+use plotters::style::{RGBColor, BLACK};
 use std::path::{Path, PathBuf};
 
 /// File stem of a shard.
@@ -42,15 +43,7 @@ pub fn sweep(
 ) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(out).map_err(io(out))?;
     let total = (chart.x.values.len() * chart.y.values.len()) as u64;
-    let bar = progress.then(|| {
-        let b = indicatif::ProgressBar::new(total);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b.set_message(chart.spec.chart.name.clone());
-        b
-    });
+    let bar = super::recorders::count_bar(&chart.spec.chart.name, total, progress);
     let started = std::time::Instant::now();
     let rows = chart.sweep(shard, || {
         if let Some(b) = &bar {
@@ -215,128 +208,45 @@ fn cell_color(friction: bool, v: f64) -> RGBColor {
     }
 }
 
-/// The cells as horizontal runs of one colour, `(x_first, x_last, y, colour)` in plotted
-/// coordinates: one rectangle per run instead of per cell (an SVG chart of 120 x 120 cells
-/// shrinks from 1.2 MB to a fraction; the picture is the same).
-fn cell_runs(
-    rows: &[Vec<f64>],
-    iv: usize,
-    friction: bool,
-    tx: impl Fn(f64) -> f64,
-    ty: impl Fn(f64) -> f64,
-) -> Vec<(f64, f64, f64, RGBColor)> {
-    let mut cells: Vec<(f64, f64, RGBColor)> =
-        rows.iter().map(|r| (ty(r[2]), tx(r[1]), cell_color(friction, r[iv]))).collect();
-    cells.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut runs: Vec<(f64, f64, f64, RGBColor)> = Vec::new();
-    for (y, x, c) in cells {
-        match runs.last_mut() {
-            Some(run) if run.2 == y && run.3 == c => run.1 = x,
-            _ => runs.push((x, x, y, c)),
-        }
-    }
-    runs
-}
-
-fn axis_label(name: &str, log: bool) -> String {
+fn axis_label(name: &str) -> String {
     let unit = match name {
         "ts" => " [s]",
         "kp" => " [N/m]",
         "kd" | "c" => " [N*s/m]",
         "f" => " [N]",
         "m" => " [kg]",
+        "x0" => " [m]",
         _ => " [-]",
     };
-    if log {
-        format!("log10 {name}{unit}")
-    } else {
-        format!("{name}{unit}")
-    }
+    format!("{name}{unit}")
 }
 
-/// Axis extent (in plotted coordinates) and half cell width.
-fn extent(values: &[f64], log: bool) -> (f64, f64, f64) {
-    let t = |v: f64| if log { v.log10() } else { v };
-    let (lo, hi) = (t(values[0]), t(*values.last().unwrap()));
-    let h = if values.len() > 1 { (hi - lo).abs() / (values.len() - 1) as f64 / 2.0 } else { 0.5 };
-    (lo.min(hi) - h, lo.max(hi) + h, h)
-}
-
-fn render<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    chart: &Chart,
-    rows: &[Vec<f64>],
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String> {
     let cols = chart.columns();
-    let iv = cols.iter().position(|c| c == if chart.friction { "class" } else { "spectral_radius" }).unwrap();
-    let (lx, ly) = (chart.spec.grid.x.log, chart.spec.grid.y.log);
-    let tx = |v: f64| if lx { v.log10() } else { v };
-    let ty = |v: f64| if ly { v.log10() } else { v };
-    let (x0, x1, hx) = extent(&chart.x.values, lx);
-    let (y0, y1, hy) = extent(&chart.y.values, ly);
-    root.fill(&WHITE).map_err(e)?;
+    let iv =
+        cols.iter().position(|c| c == if chart.friction { "class" } else { "spectral_radius" }).unwrap_or(0);
     let title = if chart.friction {
         format!("{}: settled (blue) / bounded (orange) / diverged (red)", chart.spec.chart.name)
     } else {
         format!("{}: spectral radius (green: < 1, stable)", chart.spec.chart.name)
     };
-    let mut ch = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(10)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(e)?;
-    ch.configure_mesh()
-        .x_desc(axis_label(&chart.x.name, lx))
-        .y_desc(axis_label(&chart.y.name, ly))
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
-        .disable_mesh()
-        .draw()
-        .map_err(e)?;
-    ch.draw_series(
-        cell_runs(rows, iv, chart.friction, tx, ty)
+    let boundary_colors = [BLACK, RGBColor(120, 0, 160)];
+    let heat = Heat {
+        title,
+        xlabel: axis_label(&chart.x.name),
+        ylabel: axis_label(&chart.y.name),
+        xs: chart.x.values.clone(),
+        ys: chart.y.values.clone(),
+        log: (chart.spec.grid.x.log, chart.spec.grid.y.log),
+        cells: rows.iter().map(|r| (r[1], r[2], cell_color(chart.friction, r[iv]))).collect(),
+        lines: boundaries(chart)
             .into_iter()
-            .map(|(xa, xb, y, color)| Rectangle::new([(xa - hx, y - hy), (xb + hx, y + hy)], color.filled())),
-    )
-    .map_err(e)?;
-    let bounds = boundaries(chart);
-    for (k, (name, pts)) in bounds.iter().enumerate() {
-        let style = if k == 0 { BLACK.stroke_width(2) } else { RGBColor(120, 0, 160).stroke_width(2) };
-        let pts: Vec<(f64, f64)> = pts
-            .iter()
-            .filter(|p| p.1.is_finite() && p.1 > 0.0)
-            .map(|&(x, y)| (tx(x), ty(y)))
-            .filter(|p| p.1 >= y0 && p.1 <= y1)
-            .collect();
-        ch.draw_series(LineSeries::new(pts, style))
-            .map_err(e)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-    }
-    if !bounds.is_empty() {
-        ch.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(e)?;
-    }
-    root.present().map_err(e)
-}
-
-fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String> {
-    super::plot::register_font();
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => render(BitMapBackend::new(path, (900, 760)).into_drawing_area(), chart, rows),
-        Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), chart, rows),
-        other => Err(format!("unknown plot format {other:?}")),
-    }
+            .zip(boundary_colors)
+            .map(|((name, pts), c)| (name.to_string(), pts, c))
+            .collect(),
+        legend: Vec::new(),
+    };
+    super::heatmap::draw(path, &heat)
 }
 
 /// The merged/unsharded table as Parquet (feature `parquet`).
@@ -359,22 +269,4 @@ fn parquet(_: &Chart, _: &[Vec<f64>], _: &Path) -> Result<PathBuf, ReportError> 
     Err(ReportError::Unsupported(
         "this build has no Parquet support: rebuild with `--features parquet`".into(),
     ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn cells_merge_into_runs_of_one_colour_per_row_whatever_the_order() {
-        // rows: [index, x, y, class]; two rows of y, classes 0 0 1 | 2 2 2, shuffled
-        let rows: Vec<Vec<f64>> = [(3.0, 1.0, 2.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0), (3.0, 0.0, 1.0)]
-            .iter()
-            .chain(&[(1.0, 1.0, 2.0), (2.0, 1.0, 2.0)])
-            .map(|&(x, y, c)| vec![0.0, x, y, c])
-            .collect();
-        let runs = cell_runs(&rows, 3, true, |v| v, |v| v);
-        let c = |v| cell_color(true, v);
-        assert_eq!(runs, vec![(1.0, 2.0, 0.0, c(0.0)), (3.0, 3.0, 0.0, c(1.0)), (1.0, 3.0, 1.0, c(2.0))]);
-    }
 }

@@ -3,10 +3,12 @@
 
 pub mod chart;
 mod frf_out;
+pub(crate) mod heatmap;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
 pub(crate) mod plot;
 pub(crate) mod recorders;
+pub mod study;
 pub use crate::core::units;
 
 use crate::experiment::analyses::FrfResult;

@@ -161,3 +161,17 @@ impl Recorder for Progress {
         Flow::Continue
     }
 }
+
+/// A progress bar over `total` points with an ETA (sweeps of charts and studies); `None` when
+/// not `enabled` (`--quiet`, or not a terminal).
+pub fn count_bar(label: &str, total: u64, enabled: bool) -> Option<indicatif::ProgressBar> {
+    enabled.then(|| {
+        let b = indicatif::ProgressBar::new(total);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_message(label.to_string());
+        b
+    })
+}

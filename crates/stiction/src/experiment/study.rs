@@ -1,0 +1,386 @@
+//! Studies: any experiment swept over any of its parameters by path.
+//!
+//! ```toml
+//! [study]
+//! name = "hunting_kp_ki"
+//! base = "../experiments/lugre_pid_hunting.toml"   # relative to the study file
+//! sampling = "grid"                                # grid | points | lhs
+//! metrics = ["analysis.period.period_s", "analysis.period.amplitude", "final.x"]
+//! [set]                                            # fixed changes, by path
+//! "experiment.t_end" = 300.0
+//! [[axis]]
+//! path = "controller.kp"
+//! from = 1.0
+//! to = 6.0
+//! n = 11                                           # or values = [...], log = true
+//! ```
+//!
+//! Each point is the base with `[set]` and the axis values applied through
+//! [`Experiment::with`], run without keeping its trajectory, and reduced to its metrics:
+//! dotted paths into the run's summary (`analysis.NAME.key`, `stats.accepted_steps`,
+//! `t_reached`, …) or `final.COLUMN` for a final state. A point that cannot be built or whose
+//! run fails is a row with its status, never an abort. Points run in parallel (rayon) and come
+//! back in point order whatever the thread count; `Shard`s slice them for job arrays.
+
+use super::Experiment;
+use crate::analysis::sweep::Shard;
+use crate::scenario::{error::with_suggestion, read_text, SpecError};
+use crate::sim::NullRecorder;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// A study file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// Name, base, sampling, metrics.
+    pub study: StudyHead,
+    /// Fixed changes of the base by path.
+    #[serde(default)]
+    pub set: toml::Table,
+    /// The swept parameters.
+    pub axis: Vec<AxisSpec>,
+    /// Outputs.
+    #[serde(default)]
+    pub output: StudyOutput,
+}
+
+/// `[study]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyHead {
+    /// Name (file stem).
+    pub name: String,
+    /// What it shows.
+    #[serde(default)]
+    pub description: String,
+    /// The base experiment file, relative to the study file.
+    pub base: PathBuf,
+    /// A `[[variant]]` of the base to sweep instead of its base run.
+    #[serde(default)]
+    pub variant: Option<String>,
+    /// How the axes make points.
+    #[serde(default)]
+    pub sampling: Design,
+    /// Points of a Latin hypercube.
+    #[serde(default)]
+    pub n: Option<usize>,
+    /// Seed of the Latin hypercube.
+    #[serde(default)]
+    pub seed: u64,
+    /// Metrics: paths into the run summary, or `final.COLUMN`.
+    pub metrics: Vec<String>,
+}
+
+/// How axes make points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Design {
+    /// Every combination (the first axis varies fastest).
+    #[default]
+    Grid,
+    /// The axes' values side by side (all of one length).
+    Points,
+    /// A Latin hypercube of `n` points over the axes' ranges (`log` axes in log space).
+    Lhs,
+}
+
+/// One `[[axis]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisSpec {
+    /// Parameter path, e.g. `friction.fs`.
+    pub path: String,
+    /// Explicit values.
+    #[serde(default)]
+    pub values: Option<Vec<f64>>,
+    /// First value of a range.
+    #[serde(default)]
+    pub from: Option<f64>,
+    /// Last value of a range.
+    #[serde(default)]
+    pub to: Option<f64>,
+    /// Number of values of a range.
+    #[serde(default)]
+    pub n: Option<usize>,
+    /// Geometric spacing.
+    #[serde(default)]
+    pub log: bool,
+}
+
+/// `[output]` of a study.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyOutput {
+    /// Plot formats: `png`, `svg`.
+    #[serde(default)]
+    pub plots: Vec<crate::scenario::spec::PlotFormat>,
+}
+
+/// A metric value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Metric {
+    /// A number (booleans as 0/1; `NaN` where the run gave none).
+    Num(f64),
+    /// A label (e.g. a class).
+    Text(String),
+}
+
+/// One evaluated point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Point index.
+    pub index: usize,
+    /// Axis values.
+    pub x: Vec<f64>,
+    /// Metric values, in the order of `study.metrics`.
+    pub metrics: Vec<Metric>,
+    /// `success`, a numerical status, or `spec_error`.
+    pub status: String,
+    /// Why, for a point that failed.
+    pub message: String,
+}
+
+/// Most points of one study.
+const MAX_POINTS: usize = 10_000_000;
+
+/// A checked study, ready to run.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The spec.
+    pub spec: StudySpec,
+    /// The base with `[set]` applied.
+    pub base: Experiment,
+    /// The points: axis values per point.
+    pub points: Vec<Vec<f64>>,
+    /// Values of each axis (grid and points designs), for plots.
+    pub axes: Vec<Vec<f64>>,
+    /// FNV-1a hash of the study text, the base text and the variant: shards of another study
+    /// or base are refused by `merge`.
+    pub hash: String,
+}
+
+/// FNV-1a, 64 bit: a hash that is the same on every platform and version (std's is not
+/// promised to be), for telling shards of one study from another's.
+pub fn fnv1a(parts: &[&[u8]]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for &b in p.iter().chain([0u8].iter()) {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
+}
+
+/// SplitMix64: a tiny deterministic generator, so a Latin hypercube is bit-identical on every
+/// machine for a seed.
+fn splitmix(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+fn axis_values(k: usize, a: &AxisSpec) -> Result<Vec<f64>, SpecError> {
+    let at = |key: &str| format!("axis[{k}].{key}");
+    let v = match (&a.values, a.from, a.to, a.n) {
+        (Some(v), None, None, None) => v.clone(),
+        (None, Some(from), Some(to), Some(n)) => {
+            if n == 0 || n > MAX_POINTS {
+                return Err(SpecError::at(
+                    at("n"),
+                    format!("value {n} is out of range: allowed [1, {MAX_POINTS}]"),
+                ));
+            }
+            if a.log && !(from > 0.0 && to > 0.0) {
+                return Err(SpecError::at(at("from"), "a log axis needs from > 0 and to > 0"));
+            }
+            crate::analysis::sweep::Axis::new(&a.path, from, to, n, a.log).values
+        }
+        _ => {
+            return Err(SpecError::at(
+                format!("axis[{k}]"),
+                "give either `values = [...]` or `from`, `to`, `n`",
+            ))
+        }
+    };
+    if v.is_empty() {
+        return Err(SpecError::at(at("values"), "no values"));
+    }
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(SpecError::at(at("values"), format!("value {} at {i} is not finite", v[i])));
+    }
+    Ok(v)
+}
+
+impl Study {
+    /// Read a study file; its base is found relative to it.
+    pub fn load(path: &Path) -> Result<Study, SpecError> {
+        let text = read_text(path)?;
+        Study::parse(&text, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Parse a study's text, with `dir` the folder its base path is relative to.
+    pub fn parse(text: &str, dir: &Path) -> Result<Study, SpecError> {
+        let spec: StudySpec = toml::from_str(text)
+            .map_err(|e| SpecError::at("", with_suggestion(e.message())).locate(Some(text)))?;
+        let base_path = dir.join(&spec.study.base);
+        let base_text = read_text(&base_path).map_err(|e| SpecError::at("study.base", e.message))?;
+        let mut base = Experiment::from_toml(&base_text)
+            .map_err(|e| SpecError::at(format!("study.base: {}", e.path), e.message))?
+            .variant(spec.study.variant.as_deref())?;
+        for (path, value) in &spec.set {
+            base.set(path, value.clone()).map_err(|e| SpecError::at(format!("set.{path}"), e.message))?;
+        }
+        if spec.axis.is_empty() {
+            return Err(SpecError::at("axis", "a study needs at least one [[axis]]"));
+        }
+        let axes: Vec<Vec<f64>> =
+            spec.axis.iter().enumerate().map(|(k, a)| axis_values(k, a)).collect::<Result<_, _>>()?;
+        let points = design(&spec, &axes)?;
+        if spec.study.metrics.is_empty() {
+            return Err(SpecError::at("study.metrics", "name at least one metric, e.g. \"t_reached\""));
+        }
+        // every axis must be a path the base takes, checked on the first point
+        let mut probe = base.clone();
+        for (a, v) in spec.axis.iter().zip(&points[0]) {
+            probe.set(&a.path, *v).map_err(|e| SpecError::at(format!("axis `{}`", a.path), e.message))?;
+        }
+        let variant = spec.study.variant.clone().unwrap_or_default();
+        let hash = fnv1a(&[text.as_bytes(), base_text.as_bytes(), variant.as_bytes()]);
+        Ok(Study { spec, base, points, axes, hash })
+    }
+
+    /// Column names of a row: `index`, the axis paths, the metrics, `status`.
+    pub fn columns(&self) -> Vec<String> {
+        std::iter::once("index".to_string())
+            .chain(self.spec.axis.iter().map(|a| a.path.clone()))
+            .chain(self.spec.study.metrics.iter().cloned())
+            .chain(["status".to_string()])
+            .collect()
+    }
+
+    /// Evaluate point `i`.
+    pub fn evaluate(&self, i: usize) -> Row {
+        let x = self.points[i].clone();
+        let fail = |status: &str, message: String| Row {
+            index: i,
+            x: x.clone(),
+            metrics: vec![Metric::Num(f64::NAN); self.spec.study.metrics.len()],
+            status: status.into(),
+            message,
+        };
+        let mut e = self.base.clone();
+        for (a, v) in self.spec.axis.iter().zip(&x) {
+            if let Err(err) = e.set(&a.path, *v) {
+                return fail("spec_error", err.to_string());
+            }
+        }
+        let mut run = match e.build_selected() {
+            Ok(r) => r,
+            Err(err) => return fail("spec_error", err.to_string()),
+        };
+        run.scenario.options.sampling = crate::sim::Sampling::None; // metrics need no rows
+        let result = run.execute(&mut NullRecorder);
+        let json = serde_json::to_value(&result).unwrap_or_default();
+        let metrics = self.spec.study.metrics.iter().map(|m| metric(&json, &result, m)).collect();
+        let message = if result.status.is_success() { String::new() } else { format!("{:?}", result.status) };
+        Row { index: i, x, metrics, status: result.status.name().into(), message }
+    }
+
+    /// Evaluate every point (or one shard's) in parallel, in point order; `tick` once a point.
+    pub fn run(&self, shard: Option<Shard>, tick: impl Fn() + Sync) -> Vec<Row> {
+        let idx: Vec<usize> = (0..self.points.len()).filter(|&i| shard.is_none_or(|s| s.owns(i))).collect();
+        idx.into_par_iter()
+            .map(|i| {
+                let r = self.evaluate(i);
+                tick();
+                r
+            })
+            .collect()
+    }
+}
+
+fn metric(json: &serde_json::Value, r: &super::RunResult, path: &str) -> Metric {
+    if let Some(col) = path.strip_prefix("final.") {
+        let i = r.columns.iter().skip(1).position(|c| c.name == col);
+        return Metric::Num(i.and_then(|i| r.final_state.get(i)).copied().unwrap_or(f64::NAN));
+    }
+    let v = path.split('.').try_fold(json, |v, k| match v {
+        serde_json::Value::Array(a) => k.parse::<usize>().ok().and_then(|i| a.get(i)),
+        _ => v.get(k),
+    });
+    match v {
+        Some(serde_json::Value::Number(n)) => Metric::Num(n.as_f64().unwrap_or(f64::NAN)),
+        Some(serde_json::Value::Bool(b)) => Metric::Num(f64::from(u8::from(*b))),
+        Some(serde_json::Value::String(s)) => Metric::Text(s.clone()),
+        _ => Metric::Num(f64::NAN),
+    }
+}
+
+fn design(spec: &StudySpec, axes: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SpecError> {
+    let h = &spec.study;
+    let pts: Vec<Vec<f64>> = match h.sampling {
+        Design::Grid => {
+            let total =
+                axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.len()).filter(|&n| n <= MAX_POINTS));
+            let total =
+                total.ok_or_else(|| SpecError::at("axis", format!("more than {MAX_POINTS} points")))?;
+            (0..total)
+                .map(|mut i| {
+                    axes.iter()
+                        .map(|a| {
+                            let v = a[i % a.len()];
+                            i /= a.len();
+                            v
+                        })
+                        .collect()
+                })
+                .collect()
+        }
+        Design::Points => {
+            let n = axes[0].len();
+            if axes.iter().any(|a| a.len() != n) {
+                return Err(SpecError::at("axis", "sampling = \"points\" needs axes of one length"));
+            }
+            (0..n).map(|i| axes.iter().map(|a| a[i]).collect()).collect()
+        }
+        Design::Lhs => {
+            let n = h.n.filter(|&n| n > 0 && n <= MAX_POINTS).ok_or_else(|| {
+                SpecError::at("study.n", format!("sampling = \"lhs\" needs n in [1, {MAX_POINTS}]"))
+            })?;
+            let mut state = h.seed;
+            let cols: Vec<Vec<f64>> = spec
+                .axis
+                .iter()
+                .zip(axes)
+                .map(|(a, vals)| {
+                    let (lo, hi) = (vals[0], vals[vals.len() - 1]);
+                    let t = |v: f64| if a.log { v.ln() } else { v };
+                    let mut strata: Vec<usize> = (0..n).collect();
+                    for i in (1..n).rev() {
+                        strata.swap(i, (splitmix(&mut state) % (i as u64 + 1)) as usize);
+                    }
+                    strata
+                        .into_iter()
+                        .map(|s| {
+                            let u = (s as f64 + (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64)
+                                / n as f64;
+                            let v = t(lo) + (t(hi) - t(lo)) * u;
+                            if a.log {
+                                v.exp()
+                            } else {
+                                v
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            (0..n).map(|i| cols.iter().map(|c| c[i]).collect()).collect()
+        }
+    };
+    Ok(pts)
+}

@@ -1,0 +1,304 @@
+//! Writing studies (the sweep itself is `Study::run`): `<name>.csv` (or one shard's file), a
+//! JSON summary carrying the study's hash, the merge of shards — refused for shards of another
+//! study, base, grid or with non-finite axis values — and plots: a line plot of every numeric
+//! metric over one axis, a heat map of every metric over two (classes as categories).
+
+use super::heatmap::{self, Heat, CLASS_COLORS};
+use super::{io, plot, ReportError};
+use crate::analysis::sweep::Shard;
+use crate::experiment::study::{Design, Metric, Row, Study};
+use std::path::{Path, PathBuf};
+
+fn stem(study: &Study, shard: Option<Shard>) -> String {
+    let name = &study.spec.study.name;
+    shard.map_or(name.clone(), |s| format!("{name}.shard-{}-of-{}", s.k + 1, s.n))
+}
+
+fn cell(m: &Metric) -> String {
+    match m {
+        Metric::Num(v) => format!("{v:e}"),
+        Metric::Text(t) => t.clone(),
+    }
+}
+
+fn write_csv(study: &Study, rows: &[Row], path: &Path) -> Result<(), ReportError> {
+    let mut w = csv::Writer::from_path(path)
+        .map_err(|e| ReportError::Io { path: path.display().to_string(), source: e.into() })?;
+    let err = |e: csv::Error| ReportError::Io { path: path.display().to_string(), source: e.into() };
+    w.write_record(study.columns()).map_err(err)?;
+    for r in rows {
+        let rec: Vec<String> = std::iter::once(r.index.to_string())
+            .chain(r.x.iter().map(|v| format!("{v:e}")))
+            .chain(r.metrics.iter().map(cell))
+            .chain([r.status.clone()])
+            .collect();
+        w.write_record(&rec).map_err(err)?;
+    }
+    w.flush().map_err(io(path))
+}
+
+fn summary(study: &Study, rows: &[Row], shard: Option<Shard>, wall_s: f64) -> serde_json::Value {
+    let failed: Vec<serde_json::Value> = rows
+        .iter()
+        .filter(|r| r.status != "success")
+        .take(100)
+        .map(|r| serde_json::json!({ "index": r.index, "status": r.status, "message": r.message }))
+        .collect();
+    serde_json::json!({
+        "stiction_version": env!("CARGO_PKG_VERSION"),
+        "study": study.spec.study.name,
+        "description": study.spec.study.description,
+        "hash": study.hash,
+        "base": study.spec.study.base.display().to_string(),
+        "variant": study.spec.study.variant,
+        "points": rows.len(),
+        "grid_points": study.points.len(),
+        "shard": shard.map(|s| format!("{}/{}", s.k + 1, s.n)),
+        "failed": rows.iter().filter(|r| r.status != "success").count(),
+        "failures": failed,
+        "threads": rayon::current_num_threads(),
+        "wall_s": wall_s,
+        "columns": study.columns(),
+    })
+}
+
+/// Evaluate the study (or one shard) and write its table, summary and (unsharded) plots.
+pub fn sweep(
+    study: &Study,
+    out: &Path,
+    shard: Option<Shard>,
+    progress: bool,
+) -> Result<Vec<PathBuf>, ReportError> {
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    let bar = super::recorders::count_bar(&study.spec.study.name, study.points.len() as u64, progress);
+    let started = std::time::Instant::now();
+    let rows = study.run(shard, || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    });
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    write_all(study, &rows, out, shard, started.elapsed().as_secs_f64())
+}
+
+fn write_all(
+    study: &Study,
+    rows: &[Row],
+    out: &Path,
+    shard: Option<Shard>,
+    wall_s: f64,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let stem = stem(study, shard);
+    let csv = out.join(format!("{stem}.csv"));
+    write_csv(study, rows, &csv)?;
+    let json = out.join(format!("{stem}.json"));
+    let text = serde_json::to_string_pretty(&summary(study, rows, shard, wall_s)).unwrap_or_default();
+    std::fs::write(&json, text).map_err(io(&json))?;
+    let mut files = vec![csv, json];
+    if shard.is_none() {
+        files.extend(plots(study, rows, out)?);
+    }
+    Ok(files)
+}
+
+/// Join the shards of `study` in `out` into exactly the unsharded table, and plot it.
+pub fn merge(study: &Study, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let refuse = |m: String| ReportError::Unsupported(m);
+    let name = &study.spec.study.name;
+    let prefix = format!("{name}.shard-");
+    let mut shards: Vec<(usize, usize, PathBuf)> = Vec::new();
+    for e in std::fs::read_dir(out).map_err(io(out))? {
+        let p = e.map_err(io(out))?.path();
+        let f = p.file_name().and_then(|f| f.to_str()).unwrap_or("").to_string();
+        if let Some((k, n)) =
+            f.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".csv")).and_then(|r| r.split_once("-of-"))
+        {
+            if let (Ok(k), Ok(n)) = (k.parse(), n.parse()) {
+                shards.push((k, n, p));
+            }
+        }
+    }
+    let n = shards
+        .first()
+        .map(|s| s.1)
+        .ok_or_else(|| refuse(format!("no shard files {prefix}*.csv in {}", out.display())))?;
+    if shards.iter().any(|s| s.1 != n) || shards.len() != n {
+        return Err(refuse(format!(
+            "found {} shard files with mixed or missing counts (need {n} of {n})",
+            shards.len()
+        )));
+    }
+    let total = study.points.len();
+    let mut rows: Vec<Option<Row>> = vec![None; total];
+    let na = study.spec.axis.len();
+    let nm = study.spec.study.metrics.len();
+    for (k, _, p) in &shards {
+        let meta = p.with_extension("json");
+        let s: serde_json::Value = std::fs::read_to_string(&meta)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| refuse(format!("{}: shard summary missing or unreadable", meta.display())))?;
+        if s["hash"] != study.hash.as_str() {
+            return Err(refuse(format!(
+                "{}: computed for another study or base (hash {} here {})",
+                p.display(),
+                s["hash"],
+                study.hash
+            )));
+        }
+        if s["grid_points"].as_u64() != Some(total as u64) || s["shard"] != format!("{k}/{n}").as_str() {
+            return Err(refuse(format!(
+                "{}: another grid or shard ({} points, shard {})",
+                p.display(),
+                s["grid_points"],
+                s["shard"]
+            )));
+        }
+        let mut rd = csv::Reader::from_path(p).map_err(|e| refuse(format!("{}: {e}", p.display())))?;
+        let head: Vec<String> =
+            rd.headers().map(|h| h.iter().map(String::from).collect()).unwrap_or_default();
+        if head != study.columns() {
+            return Err(refuse(format!("{}: header does not match the study", p.display())));
+        }
+        for rec in rd.records() {
+            let rec = rec.map_err(|e| refuse(format!("{}: {e}", p.display())))?;
+            let bad = || refuse(format!("{}: bad row {:?}", p.display(), rec));
+            let i: usize = rec[0].parse().map_err(|_| bad())?;
+            let x: Vec<f64> =
+                (1..=na).map(|c| rec[c].parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+            if i >= total || x.iter().any(|v| !v.is_finite()) || x != study.points[i] {
+                return Err(refuse(format!(
+                    "{}: row {i} is not a point of this study's grid (axis values {x:?})",
+                    p.display()
+                )));
+            }
+            let metrics = (0..nm)
+                .map(|c| {
+                    let t = &rec[1 + na + c];
+                    t.parse::<f64>().map_or_else(|_| Metric::Text(t.to_string()), Metric::Num)
+                })
+                .collect();
+            let row =
+                Row { index: i, x, metrics, status: rec[1 + na + nm].to_string(), message: String::new() };
+            if rows[i].replace(row).is_some() {
+                return Err(refuse(format!("point {i} appears twice")));
+            }
+        }
+    }
+    let rows: Vec<Row> = rows
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| r.ok_or_else(|| refuse(format!("point {i} missing from the shards"))))
+        .collect::<Result<_, _>>()?;
+    write_all(study, &rows, out, None, 0.0)
+}
+
+/// Numeric values of metric `m`, or the classes of a text metric.
+fn values(rows: &[Row], m: usize) -> (Vec<f64>, Vec<String>) {
+    let mut classes: Vec<String> = Vec::new();
+    let v = rows
+        .iter()
+        .map(|r| match &r.metrics[m] {
+            Metric::Num(v) => *v,
+            Metric::Text(t) => {
+                let k = classes.iter().position(|c| c == t).unwrap_or_else(|| {
+                    classes.push(t.clone());
+                    classes.len() - 1
+                });
+                k as f64
+            }
+        })
+        .collect();
+    (v, classes)
+}
+
+fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let mut files = Vec::new();
+    let spec = &study.spec;
+    let grid = spec.study.sampling == Design::Grid || spec.axis.len() == 1;
+    if spec.output.plots.is_empty() || !grid || spec.axis.len() > 2 || rows.is_empty() {
+        return Ok(files);
+    }
+    let name = &spec.study.name;
+    for f in &spec.output.plots {
+        if spec.axis.len() == 1 {
+            let log = spec.axis[0].log;
+            // one line per numeric metric, over the points where it has a value (NaN: none)
+            let cols: Vec<(String, Vec<f64>, Vec<f64>)> = (0..spec.study.metrics.len())
+                .filter_map(|m| {
+                    let (v, classes) = values(rows, m);
+                    let (xs, ys): (Vec<f64>, Vec<f64>) = rows
+                        .iter()
+                        .zip(&v)
+                        .filter(|(_, y)| y.is_finite())
+                        .map(|(r, &y)| (if log { r.x[0].log10() } else { r.x[0] }, y))
+                        .unzip();
+                    classes.is_empty().then(|| (spec.study.metrics[m].clone(), xs, ys))
+                })
+                .collect();
+            let panels: Vec<plot::Panel> = cols
+                .iter()
+                .map(|(label, xs, ys)| plot::Panel {
+                    ylabel: label.clone(),
+                    series: vec![plot::Series { label: label.clone(), x: xs, y: ys }],
+                })
+                .collect();
+            let xlabel = if log { format!("log10 {}", spec.axis[0].path) } else { spec.axis[0].path.clone() };
+            let p = out.join(format!("{name}-metrics.{}", f.ext()));
+            plot::panels(
+                &p,
+                &format!("{name}: metrics over {} (points without a value left out)", spec.axis[0].path),
+                &xlabel,
+                &panels,
+            )
+            .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
+            files.push(p);
+            continue;
+        }
+        for (m, metric) in spec.study.metrics.iter().enumerate() {
+            let (v, classes) = values(rows, m);
+            let (lo, hi) = v
+                .iter()
+                .filter(|x| x.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let color = |x: f64| {
+                if !classes.is_empty() {
+                    CLASS_COLORS[(x as usize) % CLASS_COLORS.len()]
+                } else if hi > lo {
+                    heatmap::scale((x - lo) / (hi - lo))
+                } else {
+                    heatmap::scale(if x.is_finite() { 0.5 } else { f64::NAN })
+                }
+            };
+            let legend = if classes.is_empty() {
+                vec![
+                    (format!("{lo:.4e}"), color(lo)),
+                    (format!("{hi:.4e}"), color(hi)),
+                    ("none".into(), heatmap::scale(f64::NAN)),
+                ]
+            } else {
+                classes.iter().enumerate().map(|(k, c)| (c.clone(), color(k as f64))).collect()
+            };
+            let heat = Heat {
+                title: format!("{name}: {metric}"),
+                xlabel: spec.axis[0].path.clone(),
+                ylabel: spec.axis[1].path.clone(),
+                xs: study.axes[0].clone(),
+                ys: study.axes[1].clone(),
+                log: (spec.axis[0].log, spec.axis[1].log),
+                cells: rows.iter().zip(&v).map(|(r, &x)| (r.x[0], r.x[1], color(x))).collect(),
+                lines: Vec::new(),
+                legend,
+            };
+            let safe: String =
+                metric.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '-' }).collect();
+            let p = out.join(format!("{name}-{safe}.{}", f.ext()));
+            heatmap::draw(&p, &heat)
+                .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
+            files.push(p);
+        }
+    }
+    Ok(files)
+}
