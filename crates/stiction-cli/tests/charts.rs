@@ -217,3 +217,41 @@ fn shipped_studies_run_and_a_two_axis_study_draws_heat_maps() {
     assert_png(&d, "osc_grid-final-x.png");
     assert_png(&d, "osc_grid-status.png");
 }
+
+#[test]
+fn chart_merge_refuses_shards_of_another_drive_and_edited_rows() {
+    // regression: merge accepted shards computed on another grid, with another drive, or with
+    // a NaN `ts` row
+    let d = temp_dir("chart-foreign");
+    let text = |f: f64| {
+        format!(
+            "[chart]\nname = \"small\"\nkind = \"friction\"\n[drive]\nm = 1.0\nc = 0.1\nf = {f}\n\
+             [grid]\nx = {{ param = \"ts\", from = 0.01, to = 0.1, n = 4 }}\ny = {{ param = \"kp\", from = 1.0, to = 10.0, n = 3 }}\n"
+        )
+    };
+    let (a, b) = (d.join("a.toml"), d.join("b.toml"));
+    std::fs::write(&a, text(0.05)).unwrap();
+    std::fs::write(&b, text(0.07)).unwrap();
+    let out = d.join("out");
+    let (a, b, o) = (a.to_str().unwrap(), b.to_str().unwrap(), out.to_str().unwrap());
+    stiction_ok(&["sweep", a, "--out", o, "--quiet", "--shard", "1/2"]);
+    stiction_ok(&["sweep", b, "--out", o, "--quiet", "--shard", "2/2"]);
+    let r = stiction(&["merge", a, "--out", o]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&r.stderr).contains("another chart"),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    stiction_ok(&["sweep", a, "--out", o, "--quiet", "--shard", "2/2"]);
+    stiction_ok(&["merge", a, "--out", o]);
+    let p = out.join("small.shard-1-of-2.csv");
+    let bent = std::fs::read_to_string(&p).unwrap().replacen("\n0,1e-2,", "\n0,NaN,", 1);
+    std::fs::write(&p, bent).unwrap();
+    let r = stiction(&["merge", a, "--out", o]);
+    assert!(
+        String::from_utf8_lossy(&r.stderr).contains("not a point of this chart"),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+}

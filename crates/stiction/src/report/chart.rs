@@ -63,6 +63,7 @@ pub fn sweep(
     let json = out.join(format!("{stem}.json"));
     let summary = serde_json::json!({
         "stiction_version": env!("CARGO_PKG_VERSION"),
+        "hash": chart.hash,
         "chart": name,
         "kind": chart.spec.chart.kind,
         "description": chart.spec.chart.description,
@@ -117,7 +118,22 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let header = chart.columns().join(",");
     let total = chart.x.values.len() * chart.y.values.len();
     let mut rows: Vec<Option<Vec<f64>>> = vec![None; total];
-    for (_, _, p) in &shards {
+    for (k, _, p) in &shards {
+        let meta = p.with_extension("json");
+        let s: serde_json::Value = std::fs::read_to_string(&meta)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| {
+                ReportError::Unsupported(format!("{}: shard summary missing or unreadable", meta.display()))
+            })?;
+        if s["hash"] != chart.hash.as_str() || s["shard"] != format!("{k}/{n}").as_str() {
+            return Err(ReportError::Unsupported(format!(
+                "{}: computed for another chart, grid or shard (hash {} here {})",
+                p.display(),
+                s["hash"],
+                chart.hash
+            )));
+        }
         let text = std::fs::read_to_string(p).map_err(io(p))?;
         let mut lines = text.lines();
         if lines.next() != Some(header.as_str()) {
@@ -134,6 +150,15 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
             let i = row[0] as usize;
             if row.len() != width || row[0] != i as f64 || i >= total {
                 return Err(bad());
+            }
+            let nx = chart.x.values.len();
+            if row[1] != chart.x.values[i % nx] || row[2] != chart.y.values[i / nx] {
+                return Err(ReportError::Unsupported(format!(
+                    "{}: row {i} is not a point of this chart's grid ({}, {})",
+                    p.display(),
+                    row[1],
+                    row[2]
+                )));
             }
             if rows[i].replace(row).is_some() {
                 return Err(ReportError::Unsupported(format!("point {i} appears twice")));

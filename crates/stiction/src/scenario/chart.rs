@@ -205,6 +205,8 @@ pub struct Chart {
     pub y: Axis,
     /// Friction classification (else linear stability only).
     pub friction: bool,
+    /// FNV-1a hash of the chart file's text: shards of another chart are refused by `merge`.
+    pub hash: String,
 }
 
 fn axis(path: &str, a: &AxisSpec) -> Result<Axis, SpecError> {
@@ -255,7 +257,8 @@ impl Chart {
         if x.values.len() * y.values.len() > 10_000_000 {
             return Err(SpecError::at("grid", format!("{} x {} points: allowed at most 1e7 per chart (use more charts or shards of a coarser grid)", x.values.len(), y.values.len())).locate(Some(src)));
         }
-        let chart = Chart { spec, x, y, friction };
+        let hash = crate::experiment::study::fnv1a(&[src.as_bytes()]);
+        let chart = Chart { spec, x, y, friction, hash };
         // every grid corner must give a valid drive
         for (px, py) in [(0, 0), (chart.x.values.len() - 1, chart.y.values.len() - 1)] {
             chart
