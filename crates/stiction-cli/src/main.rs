@@ -222,6 +222,11 @@ fn main() -> ExitCode {
             }
         }
         Command::New { name, force } => {
+            // NAME is also the experiment's name (a file stem of its outputs): a plain name,
+            // written into the current folder; no path through `..` or elsewhere
+            if let Err(e) = stiction::scenario::error::check_stem("NAME", &name) {
+                return bad_input(format!("{e}; `stiction new` writes NAME.toml into the current folder"));
+            }
             let path = PathBuf::from(format!("{name}.toml"));
             if path.exists() && !force {
                 return bad_input(format!("{} exists (use --force to overwrite)", path.display()));

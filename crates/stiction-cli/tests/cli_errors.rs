@@ -269,3 +269,47 @@ fn set_overrides_a_value_and_is_validated_like_the_file() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("section.key=value"));
 }
+
+#[test]
+fn names_that_would_write_outside_the_output_folder_are_refused() {
+    let d = temp_dir("escape");
+    let src = std::fs::read_to_string(experiment("coulomb_oscillator")).unwrap();
+    for (bad, what) in [("../escaped", "name"), ("/tmp/abs", "name"), ("", "name"), (".hidden", "name")] {
+        let f = d.join("e.toml");
+        std::fs::write(&f, src.replace("name = \"coulomb_oscillator\"", &format!("name = \"{bad}\"")))
+            .unwrap();
+        let out = d.join("out");
+        let runs = [
+            vec!["validate", f.to_str().unwrap()],
+            vec!["run", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"],
+        ];
+        for args in runs {
+            let verb = args[0];
+            let o = stiction(&args);
+            assert_eq!(o.status.code(), Some(2), "{verb} {bad:?}");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                err.contains("experiment.") && err.contains(what) && err.contains("plain file name"),
+                "{err}"
+            );
+        }
+    }
+    assert!(!d.join("escaped.csv").exists() && !std::path::Path::new("/tmp/abs.csv").exists());
+    // two variants of one name would overwrite each other's files
+    let f = d.join("dup.toml");
+    std::fs::write(&f, format!("{src}\n[[variant]]\nname = \"a\"\n[[variant]]\nname = \"a\"\n")).unwrap();
+    let o = stiction(&["validate", f.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("variant[1].name"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_stiction"))
+        .args(["new", "../evil"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!d.join("../evil.toml").exists());
+}

@@ -227,6 +227,7 @@ impl Study {
     pub fn parse(text: &str, dir: &Path) -> Result<Study, SpecError> {
         let spec: StudySpec = toml::from_str(text)
             .map_err(|e| SpecError::at("", with_suggestion(e.message())).locate(Some(text)))?;
+        crate::scenario::error::check_stem("study.name", &spec.study.name)?;
         let base_path = dir.join(&spec.study.base);
         let base_text = read_text(&base_path).map_err(|e| SpecError::at("study.base", e.message))?;
         let mut base = Experiment::from_toml(&base_text)

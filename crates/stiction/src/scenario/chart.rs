@@ -252,6 +252,7 @@ impl Chart {
             )
         })?;
         let friction = spec.chart.kind == ChartKind::Friction;
+        super::error::check_stem("chart.name", &spec.chart.name).map_err(|e| e.locate(Some(src)))?;
         let x = axis("grid.x", &spec.grid.x).map_err(|e| e.locate(Some(src)))?;
         let y = axis("grid.y", &spec.grid.y).map_err(|e| e.locate(Some(src)))?;
         if x.values.len() * y.values.len() > 10_000_000 {

@@ -152,3 +152,25 @@ mod tests {
         assert!(m.ends_with("did you mean `sigma0`?"), "{m}");
     }
 }
+
+/// A name that becomes a file stem (experiment, variant, chart, study): refused unless it is
+/// a plain stem — no path separators, no `..`, no leading dot, no control characters, not
+/// empty, at most 200 characters — so no file is written outside the output folder.
+pub fn check_stem(path: &str, name: &str) -> Result<(), SpecError> {
+    let bad = name.is_empty()
+        || name.len() > 200
+        || name.starts_with('.')
+        || name.contains(['/', '\\', ':'])
+        || name.contains("..")
+        || name.chars().any(char::is_control);
+    if bad {
+        return Err(SpecError::at(
+            path,
+            format!(
+                "`{}` is not a plain file name: use letters, digits, `_`, `-` (no separators, `..`, leading dot or control characters)",
+                name.escape_debug()
+            ),
+        ));
+    }
+    Ok(())
+}

@@ -226,6 +226,19 @@ pub fn run_specs(src: &str) -> Result<Vec<RunSpec>, SpecError> {
         return Err(SpecError::at("", "the experiment file is empty; `stiction new NAME` writes a starter"));
     }
     let spec: ScenarioSpec = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
+    error::check_stem("experiment.name", &spec.experiment.name).map_err(|e| e.locate(Some(src)))?;
+    for (k, v) in spec.variant.iter().enumerate() {
+        error::check_stem(&format!("variant[{k}].name"), &v.name)?;
+        if let Some(j) = spec.variant[..k].iter().position(|w| w.name == v.name) {
+            return Err(SpecError::at(
+                format!("variant[{k}].name"),
+                format!(
+                    "`{}` is also the name of variant[{j}]: the runs would overwrite each other's files",
+                    v.name
+                ),
+            ));
+        }
+    }
     let mut out = Vec::with_capacity(spec.variant.len() + 1);
     if !spec.variant.is_empty() {
         let doc: toml::Table = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
