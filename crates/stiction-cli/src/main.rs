@@ -1,6 +1,7 @@
 //! The `stiction` command line: a thin shell over the library (no numerics here).
 //!
-//! Exit codes: 0 success, 1 a run ended with a numerical failure status, 2 bad input.
+//! Exit codes: 0 success, 1 a run ended with a numerical failure status, 2 bad input, 3 the
+//! results could not be written (file system).
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::IsTerminal;
@@ -110,6 +111,12 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+}
+
+/// Writing results failed (the folder is a file, not writable, the disk is full): exit 3.
+fn write_failed(e: stiction::report::ReportError) -> ExitCode {
+    eprintln!("error: writing results: {e}");
+    ExitCode::from(3)
 }
 
 fn bad_input(msg: impl std::fmt::Display) -> ExitCode {
@@ -265,10 +272,7 @@ fn main() -> ExitCode {
                     }
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(1)
-                }
+                Err(e) => write_failed(e),
             }
         }
         Command::Merge { file, out } => {
@@ -343,10 +347,7 @@ fn main() -> ExitCode {
             let summaries = match stiction::report::execute(&mut runs, &opts) {
                 Ok(s) => s,
                 Err(e @ stiction::report::ReportError::Unsupported(_)) => return bad_input(e),
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(1);
-                }
+                Err(e) => return write_failed(e),
             };
             let mut failed = false;
             for s in &summaries {

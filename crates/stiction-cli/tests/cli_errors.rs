@@ -313,3 +313,25 @@ fn names_that_would_write_outside_the_output_folder_are_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(!d.join("../evil.toml").exists());
 }
+
+#[test]
+fn an_output_folder_that_cannot_be_written_has_its_own_exit_code() {
+    let d = temp_dir("outfile");
+    let file = d.join("not-a-folder");
+    std::fs::write(&file, "x").unwrap();
+    for args in [
+        vec!["run", &experiment("coulomb_oscillator"), "--out"],
+        vec![
+            "sweep",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../charts/dimensionless_linear.toml"),
+            "--out",
+        ],
+    ] {
+        let mut a: Vec<&str> = args.iter().map(|s| s.as_ref()).collect();
+        a.extend([file.to_str().unwrap(), "--quiet"]);
+        let o = stiction(&a);
+        assert_eq!(o.status.code(), Some(3), "{a:?}: {}", String::from_utf8_lossy(&o.stderr));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.starts_with("error: writing results:") && err.lines().count() == 1, "{err}");
+    }
+}
