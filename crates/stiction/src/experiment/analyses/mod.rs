@@ -232,5 +232,5 @@ pub(crate) fn velocity_index(sc: &Scenario, what: &str) -> Result<usize, SpecErr
 
 /// One line per analysis: name and description (for `stiction models`).
 pub fn listing() -> String {
-    ANALYSES.iter().map(|e| format!("  {:<10} {}\n", e.name, e.doc)).collect()
+    ANALYSES.iter().map(|e| format!("  {:<12} {}\n", e.name, e.doc)).collect()
 }
