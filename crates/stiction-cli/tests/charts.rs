@@ -255,3 +255,61 @@ fn chart_merge_refuses_shards_of_another_drive_and_edited_rows() {
         String::from_utf8_lossy(&r.stderr)
     );
 }
+
+#[test]
+fn the_sampled_study_through_the_simulator_matches_the_exact_map_chart_point_by_point() {
+    let d = temp_dir("sampled-study");
+    let f = format!("{}/../../studies/sampled_ts_kp.toml", env!("CARGO_MANIFEST_DIR"));
+    stiction_ok(&["sweep", &f, "--out", d.to_str().unwrap(), "--quiet"]);
+    // the chart of the same drive and grid, computed by the map alone
+    let chart = d.join("same_grid.toml");
+    std::fs::write(
+        &chart,
+        "[chart]\nname = \"same_grid\"\nkind = \"friction\"\n[drive]\nm = 1.0\nc = 0.1\nf = 0.05\n[grid]\n\
+         x = { param = \"ts\", from = 0.005, to = 0.2, n = 12 }\ny = { param = \"kp\", from = 0.2, to = 40.0, n = 12, log = true }\n\
+         [classify]\nx0 = 0.1\nsamples = 4000\nblowup = 100.0\n",
+    )
+    .unwrap();
+    stiction_ok(&["sweep", chart.to_str().unwrap(), "--out", d.to_str().unwrap(), "--quiet"]);
+    let c = csv(&d, "same_grid");
+    let text = std::fs::read_to_string(d.join("sampled_ts_kp.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 144);
+    let (mut settled, mut diverged) = (0, 0);
+    for (k, r) in rows.iter().enumerate() {
+        let (ts, kp): (f64, f64) =
+            (r[at("sampling.ts")].parse().unwrap(), r[at("controller.kp")].parse().unwrap());
+        assert_eq!((ts, kp), (c.col("ts")[k], c.col("kp")[k]), "same grid point");
+        let class = ["settled", "bounded", "diverged"][c.col("class")[k] as usize];
+        assert_eq!(r[at("analysis.sampled_map.class")], class, "point {k} (ts {ts}, kp {kp})");
+        let rho: f64 = r[at("analysis.sampled_map.spectral_radius")].parse().unwrap();
+        assert!((rho - c.col("spectral_radius")[k]).abs() < 1e-12);
+        if r[at("analysis.sampled_map.settles_within_run")] == "1e0" {
+            // the general simulator rests where the exact map does
+            let (map, sim): (f64, f64) = (
+                r[at("analysis.sampled_map.rest_x")].parse().unwrap(),
+                r[at("analysis.sampled_map.simulated_x")].parse().unwrap(),
+            );
+            assert!((map - sim).abs() < 1e-9, "point {k}: map {map} vs simulator {sim}");
+            settled += 1;
+        }
+        diverged += usize::from(class == "diverged");
+    }
+    assert!(settled > 50 && diverged > 20, "both regions: {settled} settled, {diverged} diverged");
+    assert_png(&d, "sampled_ts_kp-analysis-sampled_map-class.png");
+}
+
+#[test]
+fn the_status_metric_is_the_status_name() {
+    let d = temp_dir("status-metric");
+    let f = study_file(&d, "osc_status", "[[axis]]\npath = \"solver.max_steps\"\nvalues = [3.0, 1e6]");
+    let text = std::fs::read_to_string(&f).unwrap().replace("\"final.x\", ", "\"status\", ");
+    std::fs::write(&f, text).unwrap();
+    stiction_ok(&["sweep", f.to_str().unwrap(), "--out", d.to_str().unwrap(), "--quiet"]);
+    let csv = std::fs::read_to_string(d.join("osc_status.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows[0].contains(",max_steps,") && rows[0].ends_with(",max_steps"), "{csv}");
+    assert!(rows[1].contains(",success,") && rows[1].ends_with(",success"), "{csv}");
+}

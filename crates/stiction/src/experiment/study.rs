@@ -318,6 +318,10 @@ fn metric(json: &serde_json::Value, r: &super::RunResult, path: &str) -> Metric 
         Some(serde_json::Value::Number(n)) => Metric::Num(n.as_f64().unwrap_or(f64::NAN)),
         Some(serde_json::Value::Bool(b)) => Metric::Num(f64::from(u8::from(*b))),
         Some(serde_json::Value::String(s)) => Metric::Text(s.clone()),
+        // a named object (the status) is its name
+        Some(serde_json::Value::Object(o)) if o.get("name").is_some_and(|n| n.is_string()) => {
+            Metric::Text(o["name"].as_str().unwrap_or_default().to_string())
+        }
         _ => Metric::Num(f64::NAN),
     }
 }

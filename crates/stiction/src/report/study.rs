@@ -265,14 +265,25 @@ fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, Report
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
             let color = |x: f64| {
                 if !classes.is_empty() {
-                    CLASS_COLORS[(x as usize) % CLASS_COLORS.len()]
+                    // the classes the analyses name keep one colour everywhere (as in charts)
+                    let fixed =
+                        ["settled", "bounded", "diverged"].iter().position(|c| *c == classes[x as usize]);
+                    let shift =
+                        if classes.iter().any(|c| ["settled", "bounded", "diverged"].contains(&c.as_str())) {
+                            3
+                        } else {
+                            0
+                        };
+                    fixed.map_or(CLASS_COLORS[(x as usize + shift) % CLASS_COLORS.len()], |k| CLASS_COLORS[k])
                 } else if hi > lo {
                     heatmap::scale((x - lo) / (hi - lo))
                 } else {
                     heatmap::scale(if x.is_finite() { 0.5 } else { f64::NAN })
                 }
             };
-            let legend = if classes.is_empty() {
+            let legend = if classes.is_empty() && lo > hi {
+                vec![("no value".into(), heatmap::scale(f64::NAN))]
+            } else if classes.is_empty() {
                 vec![
                     (format!("{lo:.4e}"), color(lo)),
                     (format!("{hi:.4e}"), color(hi)),
