@@ -33,7 +33,8 @@ pub(crate) fn param_err(prefix: &str, e: ParamError) -> SpecError {
     SpecError::at(path, msg)
 }
 
-fn positive(path: &str, v: f64) -> Result<f64, SpecError> {
+/// A positive finite number at `path`, or the error naming it.
+pub(crate) fn positive(path: &str, v: f64) -> Result<f64, SpecError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {

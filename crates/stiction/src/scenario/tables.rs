@@ -77,18 +77,14 @@ pub struct Parameter {
     pub value: f64,
 }
 
-fn rows_of<T: ParamTable>(t: &T) -> Vec<(ParamSpec, f64)> {
-    t.rows()
-}
-
 fn input_rows(i: &InputSpec) -> Vec<(ParamSpec, f64)> {
     match i {
-        InputSpec::Constant(p) => rows_of(p),
-        InputSpec::Step(p) => rows_of(p),
-        InputSpec::Ramp(p) => rows_of(p),
-        InputSpec::Sine(p) => rows_of(p),
+        InputSpec::Constant(p) => p.rows(),
+        InputSpec::Step(p) => p.rows(),
+        InputSpec::Ramp(p) => p.rows(),
+        InputSpec::Sine(p) => p.rows(),
         InputSpec::Pwl { .. } => Vec::new(),
-        InputSpec::PointToPoint(p) => rows_of(p),
+        InputSpec::PointToPoint(p) => p.rows(),
     }
 }
 
@@ -106,10 +102,10 @@ pub fn parameters(spec: &ScenarioSpec) -> Vec<Parameter> {
     push(
         "plant",
         match &spec.plant {
-            PlantSpec::Mass(p) => rows_of(p),
-            PlantSpec::StickSlipRig(p) => rows_of(p),
-            PlantSpec::FirstOrderDrive(p) => rows_of(p),
-            PlantSpec::DcMotor(p) => rows_of(p),
+            PlantSpec::Mass(p) => p.rows(),
+            PlantSpec::StickSlipRig(p) => p.rows(),
+            PlantSpec::FirstOrderDrive(p) => p.rows(),
+            PlantSpec::DcMotor(p) => p.rows(),
             PlantSpec::Kinematic {} => Vec::new(),
         },
     );
@@ -118,12 +114,12 @@ pub fn parameters(spec: &ScenarioSpec) -> Vec<Parameter> {
         push(
             "controller",
             match c {
-                ControllerSpec::Pid(p) => rows_of(p),
-                ControllerSpec::ResetIntegral(p) => rows_of(p),
-                ControllerSpec::PiVelocity(p) => rows_of(p),
-                ControllerSpec::RelaySmc(p) => rows_of(p),
-                ControllerSpec::TerminalSmc(p) => rows_of(p),
-                ControllerSpec::TimeOptimalSmc(p) => rows_of(p),
+                ControllerSpec::Pid(p) => p.rows(),
+                ControllerSpec::ResetIntegral(p) => p.rows(),
+                ControllerSpec::PiVelocity(p) => p.rows(),
+                ControllerSpec::RelaySmc(p) => p.rows(),
+                ControllerSpec::TerminalSmc(p) => p.rows(),
+                ControllerSpec::TimeOptimalSmc(p) => p.rows(),
             },
         );
         push("reference", input_rows(&spec.reference));
@@ -133,16 +129,16 @@ pub fn parameters(spec: &ScenarioSpec) -> Vec<Parameter> {
             "compensation",
             match c {
                 CompensationSpec::None => Vec::new(),
-                CompensationSpec::Feedforward(p) => rows_of(p),
-                CompensationSpec::DisturbanceObserver(p) => rows_of(p),
-                CompensationSpec::FrictionObserver(p) => rows_of(p),
-                CompensationSpec::LugreObserver(p) => rows_of(p),
+                CompensationSpec::Feedforward(p) => p.rows(),
+                CompensationSpec::DisturbanceObserver(p) => p.rows(),
+                CompensationSpec::FrictionObserver(p) => p.rows(),
+                CompensationSpec::LugreObserver(p) => p.rows(),
             },
         );
     }
     if let Some(s) = &spec.sampling {
-        push("sampling", rows_of(s));
+        push("sampling", s.rows());
     }
-    push("actuator", rows_of(&spec.actuator));
+    push("actuator", spec.actuator.rows());
     out
 }

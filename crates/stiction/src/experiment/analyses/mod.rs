@@ -215,14 +215,7 @@ impl Serialize for Analyses {
     }
 }
 
-/// `[analysis.*]` keys: a positive finite number (errors name the key).
-pub(crate) fn positive(key: &str, v: f64) -> Result<f64, SpecError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(SpecError::at(key, format!("value {v} is out of range: allowed (0, inf)")))
-    }
-}
+pub(crate) use crate::scenario::build::positive;
 
 /// The contact velocity state of the run, or an error naming the analysis.
 pub(crate) fn velocity_index(sc: &Scenario, what: &str) -> Result<usize, SpecError> {
