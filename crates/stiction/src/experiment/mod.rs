@@ -34,6 +34,11 @@ pub use crate::scenario::tables::Parameter;
 use crate::scenario::{self, error::did_you_mean, RunSpec, SpecError};
 use std::path::Path;
 
+/// The value at the dotted `keys` of a document, if written.
+fn lookup<'a>(doc: &'a toml::Table, keys: &[&str]) -> Option<&'a toml::Value> {
+    keys[1..].iter().try_fold(doc.get(keys[0])?, |v, k| v.get(*k))
+}
+
 /// An experiment: the document of an experiment file, with the changes made from code.
 #[derive(Debug, Clone)]
 pub struct Experiment {
@@ -88,24 +93,22 @@ impl Experiment {
     pub fn set(&mut self, path: &str, value: impl Into<toml::Value>) -> Result<(), SpecError> {
         let mut doc = self.doc.clone();
         let mut value = value.into();
-        let keys: Vec<&str> = path.trim().split('.').collect();
-        if keys[0] != "variant" {
+        let keys: Vec<&str> = path.trim().split('.').map(str::trim).collect();
+        let in_doc = lookup(&doc, &keys);
+        let whole = matches!(value, toml::Value::Float(f) if f.fract() == 0.0);
+        let section_absent = !doc.contains_key(keys[0]);
+        // The resolved base answers what the file leaves to its defaults: a section it does not
+        // write (no `[input]`: a zero constant) is written out resolved first, so `input.value`
+        // sets that constant; a count it does not write (`sampling.delay`) stays an integer.
+        if keys[0] != "variant" && (section_absent || (whole && in_doc.is_none())) {
             let base = scenario::run_specs(&self.text())?.swap_remove(0).spec;
             let resolved = toml::Table::try_from(&base).unwrap_or_default();
-            // a section the file leaves to its defaults (e.g. no `[input]`: a zero constant)
-            // is written out resolved first, so `input.value` sets the value of that constant
-            if !doc.contains_key(keys[0]) {
+            if section_absent {
                 if let Some(t @ toml::Value::Table(_)) = resolved.get(keys[0]) {
                     doc.insert(keys[0].to_string(), t.clone());
                 }
-            }
-            // a whole number for a count (`sampling.delay`) is that integer
-            let current =
-                keys.iter().try_fold(&toml::Value::Table(resolved.clone()), |v, k| v.get(k.trim())).cloned();
-            if let (Some(toml::Value::Integer(_)), toml::Value::Float(f)) = (current, &value) {
-                if f.fract() == 0.0 && f.abs() < 9e15 {
-                    value = toml::Value::Integer(*f as i64);
-                }
+            } else {
+                value = scenario::keep_integer(lookup(&resolved, &keys), value);
             }
         }
         scenario::set_path(&mut doc, path, value)?;

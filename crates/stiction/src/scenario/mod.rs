@@ -151,20 +151,22 @@ pub fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) -> Result
             *slot = value;
         }
         None => {
-            // a whole number for a key that holds an integer (a count: `sampling.delay`) stays
-            // an integer, so numeric sweeps and fits can set counts too
-            let value = match (table.get(*last), value) {
-                (Some(toml::Value::Integer(_)), toml::Value::Float(f))
-                    if f.fract() == 0.0 && f.abs() < 9e15 =>
-                {
-                    toml::Value::Integer(f as i64)
-                }
-                (_, v) => v,
-            };
+            let value = keep_integer(table.get(*last), value);
             table.insert(last.to_string(), value);
         }
     }
     Ok(())
+}
+
+/// A whole number given for a key that holds an integer (a count: `sampling.delay`) is that
+/// integer, so numeric sweeps and fits can set counts too; any other value is kept.
+pub(crate) fn keep_integer(current: Option<&toml::Value>, value: toml::Value) -> toml::Value {
+    match (current, value) {
+        (Some(toml::Value::Integer(_)), toml::Value::Float(f)) if f.fract() == 0.0 && f.abs() < 9e15 => {
+            toml::Value::Integer(f as i64)
+        }
+        (_, v) => v,
+    }
 }
 
 /// A value written in TOML syntax (`1.2`, `"lugre"`, `true`, `[1, 2]`); a bare word is a
@@ -174,22 +176,6 @@ pub fn parse_value(raw: &str) -> toml::Value {
         .ok()
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| toml::Value::String(raw.trim().to_string()))
-}
-
-/// Apply `section.key=value` overrides (values in TOML syntax, see [`parse_value`]) to the
-/// document text, returning the new text.
-pub fn with_overrides(src: &str, overrides: &[String]) -> Result<String, SpecError> {
-    if overrides.is_empty() {
-        return Ok(src.to_string());
-    }
-    let mut doc: toml::Table = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
-    for o in overrides {
-        let (path, raw) = o.split_once('=').ok_or_else(|| {
-            SpecError::at("--set", format!("`{o}`: expected section.key=value, e.g. friction.fs=1.2"))
-        })?;
-        set_path(&mut doc, path, parse_value(raw))?;
-    }
-    toml::to_string(&doc).map_err(|e| SpecError::at("--set", e.to_string()))
 }
 
 /// One run of a file before it is built: its spec, its label, and the context that prefixes
@@ -272,16 +258,6 @@ pub fn read_text(path: &std::path::Path) -> Result<String, SpecError> {
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         SpecError::at("", format!("{} is not UTF-8 text (byte {at}): not an experiment file", path.display()))
-    })
-}
-
-/// Read and parse an experiment file, with `section.key=value` overrides.
-pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Vec<Scenario>, SpecError> {
-    parse(&with_overrides(&read_text(path)?, overrides)?).map_err(|mut e| {
-        if !overrides.is_empty() {
-            e.line = None; // lines of the rewritten document would not match the file
-        }
-        e
     })
 }
 
