@@ -10,11 +10,6 @@ use crate::scenario::chart::Chart;
 use plotters::style::{RGBColor, BLACK};
 use std::path::{Path, PathBuf};
 
-/// File stem of a shard.
-fn shard_stem(name: &str, s: Shard) -> String {
-    format!("{name}.shard-{}-of-{}", s.k + 1, s.n)
-}
-
 /// One CSV row: the index as an integer, the values in `{:e}` (shortest round-trip form, so
 /// a row read back and written again is byte-identical).
 fn format_row(row: &[f64]) -> String {
@@ -55,7 +50,7 @@ pub fn sweep(
     }
     let wall = started.elapsed().as_secs_f64();
     let name = &chart.spec.chart.name;
-    let stem = shard.map_or(name.clone(), |s| shard_stem(name, s));
+    let stem = super::shards::stem(name, shard);
     let text = table_text(chart, &rows);
     let csv = out.join(format!("{stem}.csv"));
     std::fs::write(&csv, &text).map_err(io(&csv))?;
@@ -93,47 +88,13 @@ pub fn sweep(
 /// unsharded run writes — and draw the plots.
 pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let name = &chart.spec.chart.name;
-    let prefix = format!("{name}.shard-");
-    let mut shards: Vec<(usize, usize, PathBuf)> = Vec::new();
-    for e in std::fs::read_dir(out).map_err(io(out))? {
-        let p = e.map_err(io(out))?.path();
-        let f = p.file_name().and_then(|f| f.to_str()).unwrap_or("").to_string();
-        if let Some(rest) = f.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".csv")) {
-            if let Some((k, n)) = rest.split_once("-of-") {
-                if let (Ok(k), Ok(n)) = (k.parse(), n.parse()) {
-                    shards.push((k, n, p));
-                }
-            }
-        }
-    }
-    let n = shards.first().map(|s| s.1).ok_or_else(|| {
-        ReportError::Unsupported(format!("no shard files {prefix}*.csv in {}", out.display()))
-    })?;
-    if shards.iter().any(|s| s.1 != n) || shards.len() != n {
-        return Err(ReportError::Unsupported(format!(
-            "found {} shard files with mixed or missing counts (need {n} of {n})",
-            shards.len()
-        )));
-    }
+    let shards = super::shards::find(out, name)?;
+    let n = shards.len();
     let header = chart.columns().join(",");
     let total = chart.x.values.len() * chart.y.values.len();
     let mut rows: Vec<Option<Vec<f64>>> = vec![None; total];
     for (k, _, p) in &shards {
-        let meta = p.with_extension("json");
-        let s: serde_json::Value = std::fs::read_to_string(&meta)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| {
-                ReportError::Unsupported(format!("{}: shard summary missing or unreadable", meta.display()))
-            })?;
-        if s["hash"] != chart.hash.as_str() || s["shard"] != format!("{k}/{n}").as_str() {
-            return Err(ReportError::Unsupported(format!(
-                "{}: computed for another chart, grid or shard (hash {} here {})",
-                p.display(),
-                s["hash"],
-                chart.hash
-            )));
-        }
+        super::shards::summary(p, *k, n, &chart.hash, "chart")?;
         let text = std::fs::read_to_string(p).map_err(io(p))?;
         let mut lines = text.lines();
         if lines.next() != Some(header.as_str()) {

@@ -8,6 +8,7 @@ pub(crate) mod heatmap;
 pub mod parquet_out;
 pub(crate) mod plot;
 pub(crate) mod recorders;
+mod shards;
 pub mod study;
 pub use crate::core::units;
 

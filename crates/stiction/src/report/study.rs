@@ -9,11 +9,6 @@ use crate::analysis::sweep::Shard;
 use crate::experiment::study::{Design, Metric, Row, Study};
 use std::path::{Path, PathBuf};
 
-fn stem(study: &Study, shard: Option<Shard>) -> String {
-    let name = &study.spec.study.name;
-    shard.map_or(name.clone(), |s| format!("{name}.shard-{}-of-{}", s.k + 1, s.n))
-}
-
 fn cell(m: &Metric) -> String {
     match m {
         Metric::Num(v) => format!("{v:e}"),
@@ -90,7 +85,7 @@ fn write_all(
     shard: Option<Shard>,
     wall_s: f64,
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let stem = stem(study, shard);
+    let stem = super::shards::stem(&study.spec.study.name, shard);
     let csv = out.join(format!("{stem}.csv"));
     write_csv(study, rows, &csv)?;
     let json = out.join(format!("{stem}.json"));
@@ -106,55 +101,16 @@ fn write_all(
 /// Join the shards of `study` in `out` into exactly the unsharded table, and plot it.
 pub fn merge(study: &Study, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let refuse = |m: String| ReportError::Unsupported(m);
-    let name = &study.spec.study.name;
-    let prefix = format!("{name}.shard-");
-    let mut shards: Vec<(usize, usize, PathBuf)> = Vec::new();
-    for e in std::fs::read_dir(out).map_err(io(out))? {
-        let p = e.map_err(io(out))?.path();
-        let f = p.file_name().and_then(|f| f.to_str()).unwrap_or("").to_string();
-        if let Some((k, n)) =
-            f.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".csv")).and_then(|r| r.split_once("-of-"))
-        {
-            if let (Ok(k), Ok(n)) = (k.parse(), n.parse()) {
-                shards.push((k, n, p));
-            }
-        }
-    }
-    let n = shards
-        .first()
-        .map(|s| s.1)
-        .ok_or_else(|| refuse(format!("no shard files {prefix}*.csv in {}", out.display())))?;
-    if shards.iter().any(|s| s.1 != n) || shards.len() != n {
-        return Err(refuse(format!(
-            "found {} shard files with mixed or missing counts (need {n} of {n})",
-            shards.len()
-        )));
-    }
+    let shards = super::shards::find(out, &study.spec.study.name)?;
+    let n = shards.len();
     let total = study.points.len();
     let mut rows: Vec<Option<Row>> = vec![None; total];
     let na = study.spec.axis.len();
     let nm = study.spec.study.metrics.len();
     for (k, _, p) in &shards {
-        let meta = p.with_extension("json");
-        let s: serde_json::Value = std::fs::read_to_string(&meta)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| refuse(format!("{}: shard summary missing or unreadable", meta.display())))?;
-        if s["hash"] != study.hash.as_str() {
-            return Err(refuse(format!(
-                "{}: computed for another study or base (hash {} here {})",
-                p.display(),
-                s["hash"],
-                study.hash
-            )));
-        }
-        if s["grid_points"].as_u64() != Some(total as u64) || s["shard"] != format!("{k}/{n}").as_str() {
-            return Err(refuse(format!(
-                "{}: another grid or shard ({} points, shard {})",
-                p.display(),
-                s["grid_points"],
-                s["shard"]
-            )));
+        let s = super::shards::summary(p, *k, n, &study.hash, "study")?;
+        if s["grid_points"].as_u64() != Some(total as u64) {
+            return Err(refuse(format!("{}: another grid ({} points)", p.display(), s["grid_points"])));
         }
         let mut rd = csv::Reader::from_path(p).map_err(|e| refuse(format!("{}: {e}", p.display())))?;
         let head: Vec<String> =
