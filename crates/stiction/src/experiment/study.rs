@@ -286,8 +286,10 @@ impl Study {
         };
         run.scenario.options.sampling = crate::sim::Sampling::None; // metrics need no rows
         let result = run.execute(&mut NullRecorder);
-        let json = serde_json::to_value(&result).unwrap_or_default();
-        let metrics = self.spec.study.metrics.iter().map(|m| metric(&json, &result, m)).collect();
+        // the whole summary (spec, up to 1e5 events) is serialised only for a metric outside
+        // the analyses and the final states, and then once per point
+        let mut json = None;
+        let metrics = self.spec.study.metrics.iter().map(|m| metric(&mut json, &result, m)).collect();
         let message = if result.status.is_success() { String::new() } else { format!("{:?}", result.status) };
         Row { index: i, x, metrics, status: result.status.name().into(), message }
     }
@@ -305,14 +307,24 @@ impl Study {
     }
 }
 
-fn metric(json: &serde_json::Value, r: &super::RunResult, path: &str) -> Metric {
+fn metric(json: &mut Option<serde_json::Value>, r: &super::RunResult, path: &str) -> Metric {
     if let Some(col) = path.strip_prefix("final.") {
         let i = r.columns.iter().skip(1).position(|c| c.name == col);
         return Metric::Num(i.and_then(|i| r.final_state.get(i)).copied().unwrap_or(f64::NAN));
     }
-    let v = path.split('.').try_fold(json, |v, k| match v {
-        serde_json::Value::Array(a) => k.parse::<usize>().ok().and_then(|i| a.get(i)),
-        _ => v.get(k),
+    let mut keys = path.split('.');
+    let root = match (keys.clone().next(), keys.clone().nth(1)) {
+        (Some("analysis"), Some(name)) => {
+            keys.nth(1);
+            r.analysis.json(name)
+        }
+        _ => Some(&*json.get_or_insert_with(|| serde_json::to_value(r).unwrap_or_default())),
+    };
+    let v = root.and_then(|root| {
+        keys.try_fold(root, |v, k| match v {
+            serde_json::Value::Array(a) => k.parse::<usize>().ok().and_then(|i| a.get(i)),
+            _ => v.get(k),
+        })
     });
     match v {
         Some(serde_json::Value::Number(n)) => Metric::Num(n.as_f64().unwrap_or(f64::NAN)),
