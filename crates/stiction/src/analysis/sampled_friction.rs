@@ -22,7 +22,7 @@ pub enum Outcome {
     },
     /// Neither within the horizon; `amplitude` is the largest `|x|` of the last tenth.
     Bounded {
-        /// Largest |x| over the run [m].
+        /// Largest |x| of the last tenth of the run [m].
         amplitude: f64,
     },
 }
