@@ -38,16 +38,10 @@ pub fn sweep(
 ) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(out).map_err(io(out))?;
     let total = (chart.x.values.len() * chart.y.values.len()) as u64;
-    let bar = super::recorders::count_bar(&chart.spec.chart.name, total, progress);
     let started = std::time::Instant::now();
-    let rows = chart.sweep(shard, || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
+    let rows = super::recorders::with_count_bar(&chart.spec.chart.name, total, progress, |tick| {
+        chart.sweep(shard, tick)
     });
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
     let wall = started.elapsed().as_secs_f64();
     let name = &chart.spec.chart.name;
     let stem = super::shards::stem(name, shard);

@@ -162,9 +162,29 @@ impl Recorder for Progress {
     }
 }
 
-/// A progress bar over `total` points with an ETA (sweeps of charts and studies); `None` when
-/// not `enabled` (`--quiet`, or not a terminal).
-pub fn count_bar(label: &str, total: u64, enabled: bool) -> Option<indicatif::ProgressBar> {
+/// Run `run` with a progress bar over `total` points and an ETA (sweeps of charts and
+/// studies): `run` gets the tick to call once a point. No bar when not `enabled` (`--quiet`,
+/// or not a terminal).
+pub fn with_count_bar<T>(
+    label: &str,
+    total: u64,
+    enabled: bool,
+    run: impl FnOnce(&(dyn Fn() + Sync)) -> T,
+) -> T {
+    let bar = count_bar(label, total, enabled);
+    let tick = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let out = run(&tick);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    out
+}
+
+fn count_bar(label: &str, total: u64, enabled: bool) -> Option<indicatif::ProgressBar> {
     enabled.then(|| {
         let b = indicatif::ProgressBar::new(total);
         b.set_style(

@@ -65,16 +65,13 @@ pub fn sweep(
     progress: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(out).map_err(io(out))?;
-    let bar = super::recorders::count_bar(&study.spec.study.name, study.points.len() as u64, progress);
     let started = std::time::Instant::now();
-    let rows = study.run(shard, || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    });
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let rows = super::recorders::with_count_bar(
+        &study.spec.study.name,
+        study.points.len() as u64,
+        progress,
+        |tick| study.run(shard, tick),
+    );
     write_all(study, &rows, out, shard, started.elapsed().as_secs_f64())
 }
 
