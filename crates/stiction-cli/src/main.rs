@@ -80,6 +80,21 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Fit friction models (or a whole experiment) to measured data: a summary table, a JSON
+    /// report, the fitted models and plots into the output folder.
+    Fit {
+        /// The fit file (TOML: [fit], [data], [[model]]).
+        file: PathBuf,
+        /// Output folder [default: out/<fit name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No plots.
+        #[arg(long)]
+        no_plots: bool,
+        /// No progress, no table.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Check an experiment file without running it.
     Validate {
         /// The experiment file (TOML).
@@ -296,6 +311,31 @@ fn main() -> ExitCode {
                 }
                 Err(e) => bad_input(e),
             }
+        }
+        Command::Fit { file, out, no_plots, quiet } => {
+            let fit = match stiction::identify::Fit::from_file(&file) {
+                Ok(f) => f,
+                Err(e) => return bad_input(e),
+            };
+            let rep = match stiction::report::fit::run_with_progress(
+                &fit,
+                !quiet && std::io::stderr().is_terminal(),
+            ) {
+                Ok(r) => r,
+                Err(e) => return bad_input(e),
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(&rep.name));
+            let files = match stiction::report::fit::write(&rep, &out, !no_plots) {
+                Ok(f) => f,
+                Err(e) => return write_failed(e),
+            };
+            if !quiet {
+                print!("{}", stiction::report::fit::table(&rep));
+                for f in files {
+                    println!("wrote {}", f.display());
+                }
+            }
+            ExitCode::SUCCESS
         }
         Command::Validate { file, set } => match load(&file, &set).and_then(|e| e.runs()) {
             Ok(runs) => {

@@ -134,7 +134,7 @@ fn out_of_range_value_names_field_value_and_range() {
     );
     refused(
         "relation",
-        GOOD.replace("sigma0 = 1e5", "fs = 0.5").as_bytes(),
+        GOOD.replace("model = \"lugre\"\nsigma0 = 1e5", "model = \"stribeck\"\nfs = 0.5").as_bytes(),
         &["friction.fs", "0.5", "fs >= fc"],
     );
     refused("plant", GOOD.replace("m = 1.0", "m = 0.0").as_bytes(), &["plant.m", "line 8", "(0, inf)"]);

@@ -35,6 +35,7 @@
 pub mod analysis;
 pub mod core;
 pub mod experiment;
+pub mod identify;
 pub mod model;
 #[cfg(feature = "report")]
 pub mod report;

@@ -81,7 +81,8 @@ impl Experiment {
 
     /// Set the value at `path` — `section.key` (`plant.m`, `friction.sigma0`,
     /// `controller.ki`, `sampling.ts`, `initial.x`, `solver.rtol`, `analysis.period.velocity`),
-    /// a per-element entry `friction.k[2]` (0-based), or `variant.NAME.section.key` — and
+    /// a per-element entry `friction.k[2]` (0-based), `variant.NAME.section.key`, or a whole
+    /// section (`with("friction", table)`) — and
     /// check that the document still parses. Values are checked against their ranges when
     /// the run is built.
     pub fn with(mut self, path: &str, value: impl Into<toml::Value>) -> Result<Self, SpecError> {
@@ -111,7 +112,13 @@ impl Experiment {
                 value = scenario::keep_integer(lookup(&resolved, &keys), value);
             }
         }
-        scenario::set_path(&mut doc, path, value)?;
+        match (&keys[..], value) {
+            // a whole section: `with("friction", table)`
+            ([section], toml::Value::Table(t)) => {
+                doc.insert(section.to_string(), toml::Value::Table(t));
+            }
+            (_, value) => scenario::set_path(&mut doc, path, value)?,
+        }
         let text = toml::to_string(&doc).map_err(|e| SpecError::at(path, e.to_string()))?;
         scenario::run_specs(&text).map_err(|e| {
             let at = if e.path.is_empty() { path.to_string() } else { e.path };
@@ -125,6 +132,11 @@ impl Experiment {
         self.doc = doc;
         self.src = None;
         Ok(())
+    }
+
+    /// The document as changed so far (what `toml::to_string` writes as an experiment file).
+    pub fn document(&self) -> &toml::Table {
+        &self.doc
     }
 
     /// Apply `section.key=value` assignments (the CLI's `--set`; values in TOML syntax).

@@ -184,6 +184,35 @@ fn splitmix(state: &mut u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// `n` Latin-hypercube points in the boxes `(lo, hi, log)` (log-uniform where `log`): each
+/// coordinate takes each of its `n` strata once, at a uniform offset inside it.
+pub(crate) fn latin_hypercube(ranges: &[(f64, f64, bool)], n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut state = seed;
+    let cols: Vec<Vec<f64>> = ranges
+        .iter()
+        .map(|&(lo, hi, log)| {
+            let t = |v: f64| if log { v.ln() } else { v };
+            let mut strata: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                strata.swap(i, (splitmix(&mut state) % (i as u64 + 1)) as usize);
+            }
+            strata
+                .into_iter()
+                .map(|s| {
+                    let u = (s as f64 + (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64) / n as f64;
+                    let v = t(lo) + (t(hi) - t(lo)) * u;
+                    if log {
+                        v.exp()
+                    } else {
+                        v
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    (0..n).map(|i| cols.iter().map(|c| c[i]).collect()).collect()
+}
+
 fn axis_values(k: usize, a: &AxisSpec) -> Result<Vec<f64>, SpecError> {
     let at = |key: &str| format!("axis[{k}].{key}");
     let v = match (&a.values, a.from, a.to, a.n) {
@@ -369,34 +398,9 @@ fn design(spec: &StudySpec, axes: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SpecErro
             let n = h.n.filter(|&n| n > 0 && n <= MAX_POINTS).ok_or_else(|| {
                 SpecError::at("study.n", format!("sampling = \"lhs\" needs n in [1, {MAX_POINTS}]"))
             })?;
-            let mut state = h.seed;
-            let cols: Vec<Vec<f64>> = spec
-                .axis
-                .iter()
-                .zip(axes)
-                .map(|(a, vals)| {
-                    let (lo, hi) = (vals[0], vals[vals.len() - 1]);
-                    let t = |v: f64| if a.log { v.ln() } else { v };
-                    let mut strata: Vec<usize> = (0..n).collect();
-                    for i in (1..n).rev() {
-                        strata.swap(i, (splitmix(&mut state) % (i as u64 + 1)) as usize);
-                    }
-                    strata
-                        .into_iter()
-                        .map(|s| {
-                            let u = (s as f64 + (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64)
-                                / n as f64;
-                            let v = t(lo) + (t(hi) - t(lo)) * u;
-                            if a.log {
-                                v.exp()
-                            } else {
-                                v
-                            }
-                        })
-                        .collect()
-                })
-                .collect();
-            (0..n).map(|i| cols.iter().map(|c| c[i]).collect()).collect()
+            let ranges: Vec<(f64, f64, bool)> =
+                spec.axis.iter().zip(axes).map(|(a, v)| (v[0], v[v.len() - 1], a.log)).collect();
+            latin_hypercube(&ranges, n, h.seed)
         }
     };
     Ok(pts)

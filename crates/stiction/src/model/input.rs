@@ -81,6 +81,13 @@ pub enum Input {
         /// Phase [rad].
         phase: f64,
     },
+    /// `offset + Σ a_k sin(ω_k t + φ_k)` over `terms = [(a_k, ω_k, φ_k)]`.
+    Multisine {
+        /// Offset.
+        offset: f64,
+        /// `(amplitude, ω [rad/s], phase [rad])` of each term.
+        terms: Vec<(f64, f64, f64)>,
+    },
     /// Piecewise-linear through `(t_k, u_k)` (times strictly increasing), constant outside.
     Pwl(Vec<(f64, f64)>),
     /// Smooth move from `from` to `to` over `[start, start + duration]` with the quintic
@@ -114,6 +121,16 @@ impl Input {
             }
             Input::PointToPoint { from, to, start, duration } => {
                 PointToPointParams { from: *from, to: *to, start: *start, duration: *duration }.check()
+            }
+            Input::Multisine { offset, terms } => {
+                if terms.is_empty() {
+                    return Err(ParamError::WrongLength { model: "multisine input", expected: 1, got: 0 });
+                }
+                ConstantParams { value: *offset }.check()?;
+                for &(amplitude, omega, phase) in terms {
+                    SineParams { offset: 0.0, amplitude, omega, phase }.check()?;
+                }
+                Ok(())
             }
             Input::Pwl(pts) => {
                 if pts.is_empty() {
@@ -173,6 +190,12 @@ impl Input {
                     -amplitude * omega * omega * a.sin(),
                 )
             }
+            Input::Multisine { offset, terms } => {
+                terms.iter().fold((*offset, 0.0, 0.0), |(u, du, ddu), &(a, w, p)| {
+                    let (s, c) = (w * t + p).sin_cos();
+                    (u + a * s, du + a * w * c, ddu - a * w * w * s)
+                })
+            }
             Input::Pwl(pts) => {
                 let k = pts.partition_point(|p| p.0 <= t);
                 if k == 0 {
@@ -204,6 +227,9 @@ impl Input {
             Input::Sine { amplitude, omega, phase, .. } => {
                 -amplitude * omega.powi(3) * (omega * t + phase).cos()
             }
+            Input::Multisine { terms, .. } => {
+                terms.iter().map(|&(a, w, p)| -a * w.powi(3) * (w * t + p).cos()).sum()
+            }
             Input::PointToPoint { from, to, start, duration } if t > *start && t < start + duration => {
                 let tau = (t - start) / duration;
                 (to - from) * (60.0 - 360.0 * tau + 360.0 * tau * tau) / duration.powi(3)
@@ -219,7 +245,21 @@ impl Input {
             Input::Sine { omega, amplitude, .. } if *omega != 0.0 && *amplitude != 0.0 => {
                 2.0 * std::f64::consts::PI / omega.abs() / 16.0
             }
+            Input::Multisine { terms, .. } => terms
+                .iter()
+                .filter(|t| t.0 != 0.0 && t.1 != 0.0)
+                .map(|t| 2.0 * std::f64::consts::PI / t.1.abs() / 16.0)
+                .fold(f64::INFINITY, f64::min),
             _ => f64::INFINITY,
+        }
+    }
+
+    /// The first breakpoint after `t` (binary search for a PWL signal: a measured velocity
+    /// of 10^5 points is looked up once per step).
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        match self {
+            Input::Pwl(pts) => pts.get(pts.partition_point(|p| p.0 <= t)).map(|p| p.0),
+            _ => self.breakpoints().into_iter().find(|&b| b > t),
         }
     }
 
@@ -245,6 +285,7 @@ mod tests {
             Input::PointToPoint { from: -1.0, to: 2.0, start: 0.5, duration: 2.0 },
             Input::Ramp { start: 0.2, offset: 1.0, rate: -0.7 },
             Input::Pwl(vec![(0.0, 0.0), (1.0, 2.0), (3.0, -1.0)]),
+            Input::Multisine { offset: 0.1, terms: vec![(1.2, 0.5, 0.0), (0.3, 3.1, 0.7)] },
         ];
         for s in &signals {
             for t in [0.7, 1.3, 2.2] {

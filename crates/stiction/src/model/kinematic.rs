@@ -58,7 +58,7 @@ impl OdeSystem for KinematicDrive {
     }
 
     fn next_tstop(&self, t: f64) -> Option<f64> {
-        self.velocity.breakpoints().into_iter().find(|&b| b > t)
+        self.velocity.next_breakpoint(t)
     }
     fn state_names(&self) -> Vec<String> {
         let mut n = vec!["x".to_string()];

@@ -2,6 +2,7 @@
 //! PNG/SVG plots. The numerics live below; this layer only writes what they return.
 
 pub mod chart;
+pub mod fit;
 mod frf_out;
 pub(crate) mod heatmap;
 #[cfg(feature = "parquet")]

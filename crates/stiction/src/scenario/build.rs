@@ -186,12 +186,26 @@ pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
         InputSpec::PointToPoint(p) => {
             Input::PointToPoint { from: p.from, to: p.to, start: p.start, duration: p.duration }
         }
+        InputSpec::Multisine { amplitudes, omegas, phases, offset } => {
+            let n = amplitudes.len();
+            let phases = phases.clone().unwrap_or_else(|| vec![0.0; n]);
+            for (key, len) in [("omegas", omegas.len()), ("phases", phases.len())] {
+                if len != n {
+                    return Err(SpecError::at(
+                        format!("{section}.{key}"),
+                        format!("{len} values for {n} amplitudes: give one per amplitude"),
+                    ));
+                }
+            }
+            let terms = (0..n).map(|k| (amplitudes[k], omegas[k], phases[k])).collect();
+            Input::Multisine { offset: *offset, terms }
+        }
     };
     u.validate().map_err(|e| param_err(section, e))?;
     Ok(u)
 }
 
-fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
+pub(crate) fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
     let e = |e| param_err("plant", e);
     Ok(Some(match p {
         PlantSpec::Mass(p) => Box::new(Mass::from_params(p).map_err(e)?),

@@ -158,6 +158,19 @@ pub enum InputSpec {
     },
     /// Quintic point-to-point move `from` → `to` over `[start, start + duration]`.
     PointToPoint(PointToPointParams),
+    /// `offset + Σ amplitudes[k]·sin(omegas[k] t + phases[k])` (identification excitation).
+    Multisine {
+        /// Amplitudes.
+        amplitudes: Vec<f64>,
+        /// Angular frequencies [rad/s].
+        omegas: Vec<f64>,
+        /// Phases [rad] (default zero).
+        #[serde(default)]
+        phases: Option<Vec<f64>>,
+        /// Offset.
+        #[serde(default)]
+        offset: f64,
+    },
 }
 
 impl Default for InputSpec {

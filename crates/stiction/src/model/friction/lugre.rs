@@ -13,10 +13,12 @@
 
 use super::shapes::stribeck_gauss;
 use super::{Contact, FrictionModel, ParamError, ParamSpec, ParamWarning};
-use crate::core::params::{require_ge, validate};
+use crate::core::params::validate;
 
 /// LuGre model. Parameters: `sigma0` [N/m] bristle stiffness, `sigma1` [N·s/m]
-/// micro-damping, `sigma2` [N·s/m] viscous, `fc` [N], `fs` [N] (`fs >= fc`), `vs` [m/s],
+/// micro-damping, `sigma2` [N·s/m] viscous, `fc` [N], `fs` [N] (usually `fs >= fc`: the
+/// Stribeck dip; `fs < fc` is allowed with a warning — `g(v)` then rises from `fs` to `fc`,
+/// still positive, and an identification may pass through such points), `vs` [m/s],
 /// `vd` [m/s] (0 = constant `sigma1`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LuGre {
@@ -45,7 +47,6 @@ impl LuGre {
     /// From the flat vector `[sigma0, sigma1, sigma2, fc, fs, vs, vd]`.
     pub fn from_values(p: &[f64]) -> Result<Self, ParamError> {
         validate("lugre", &Self::spec(), p)?;
-        require_ge("fs", p[4], "fs >= fc", p[3])?;
         Ok(LuGre { sigma0: p[0], sigma1: p[1], sigma2: p[2], fc: p[3], fs: p[4], vs: p[5], vd: p[6] })
     }
     /// Parameter specifications.
@@ -55,7 +56,7 @@ impl LuGre {
             ParamSpec::non_negative("sigma1", "N*s/m", "bristle (micro) damping"),
             ParamSpec::non_negative("sigma2", "N*s/m", "viscous friction coefficient"),
             ParamSpec::positive("fc", "N", "Coulomb friction level"),
-            ParamSpec::positive("fs", "N", "static friction level, fs >= fc"),
+            ParamSpec::positive("fs", "N", "static friction level (fs < fc warns)"),
             ParamSpec::positive("vs", "m/s", "Stribeck velocity"),
             ParamSpec::non_negative("vd", "m/s", "sigma1 roll-off velocity (0 = constant sigma1)"),
         ]
@@ -156,7 +157,13 @@ impl FrictionModel for LuGre {
         vec![self.sigma0, self.sigma1, self.sigma2, self.fc, self.fs, self.vs, self.vd]
     }
     fn warnings(&self) -> Vec<ParamWarning> {
-        self.passivity_violations()
+        let rising = (self.fs < self.fc).then(|| {
+            ParamWarning(format!(
+                "lugre: fs = {} < fc = {}: the steady curve rises with speed (no Stribeck dip)",
+                self.fs, self.fc
+            ))
+        });
+        rising.into_iter().chain(self.passivity_violations()
             .into_iter()
             .map(|(lo, hi)| {
                 ParamWarning(format!(
@@ -164,7 +171,7 @@ impl FrictionModel for LuGre {
                      (sigma1 = {}; set vd > 0 for velocity-dependent damping)",
                     self.sigma1
                 ))
-            })
+            }))
             .collect()
     }
     super::plumbing!();

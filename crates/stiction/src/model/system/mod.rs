@@ -54,7 +54,8 @@ impl FrictionSystem {
         treatment: Treatment,
         act: Actuation,
     ) -> Self {
-        let breakpoints = act.breakpoints();
+        let mut breakpoints = act.breakpoints();
+        breakpoints.sort_by(f64::total_cmp);
         let fs = friction.static_limit();
         let needs_f_app = fs.is_some() || friction.needs_applied_force();
         let relay = act.has_relay(0.0).then_some(RelayState {
@@ -299,7 +300,7 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn next_tstop(&self, t: f64) -> Option<f64> {
-        let b = self.breakpoints.iter().copied().find(|&b| b > t);
+        let b = self.breakpoints.get(self.breakpoints.partition_point(|&b| b <= t)).copied();
         match (b, self.act.next_sample(t)) {
             (Some(a), Some(s)) => Some(a.min(s)),
             (a, s) => a.or(s),

@@ -1,0 +1,360 @@
+//! Bounded Levenberg–Marquardt over a residual vector.
+//!
+//! Our own rather than a crate: `levenberg-marquardt` (nalgebra) has no bounds, `argmin`'s
+//! least-squares solvers (Gauss–Newton) have neither bounds nor damping; identification
+//! needs all of these at once: box bounds with an active set, log coordinates for parameters
+//! that span decades, a trial point whose simulation fails counted as a rejected step (never
+//! an abort), and finite-difference Jacobian columns evaluated in parallel (rayon). The
+//! linear algebra is nalgebra's (Cholesky of the damped normal equations).
+//!
+//! Algorithm: parameters `p` are mapped to internal coordinates `q` (`q = ln p` for log
+//! parameters, else `q = p`); each iteration solves `(JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr` over the
+//! free coordinates (a coordinate at a bound whose gradient pushes outwards is held), clips
+//! the trial point into the bounds and accepts it when the gain ratio
+//! `ρ = (C − C_trial)/(predicted decrease) > 1e-4`; λ follows Nielsen's update.
+
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+
+/// A least-squares problem: a model's prediction of a measurement at natural parameters.
+pub trait Problem: Sync {
+    /// The measurement the prediction is compared with.
+    fn measured(&self) -> &[f64];
+    /// The model's prediction at `p`; `Err(reason)` where the model cannot be evaluated there
+    /// (a failed simulation, an invalid parameter combination): the optimiser rejects such a
+    /// trial point.
+    fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String>;
+    /// The residuals `prediction − measurement`.
+    fn residuals(&self, p: &[f64]) -> Result<Vec<f64>, String> {
+        Ok(self.predict(p)?.iter().zip(self.measured()).map(|(m, y)| m - y).collect())
+    }
+}
+
+/// One free parameter as the optimiser sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coordinate {
+    /// Lower bound (natural units; may be `-inf`, or `0` for a log parameter).
+    pub lo: f64,
+    /// Upper bound (may be `inf`).
+    pub hi: f64,
+    /// Work in `ln p` (parameters spanning decades; keeps them positive).
+    pub log: bool,
+}
+
+impl Coordinate {
+    fn to_q(&self, p: f64) -> f64 {
+        if self.log {
+            p.ln()
+        } else {
+            p
+        }
+    }
+    fn to_p(&self, q: f64) -> f64 {
+        if self.log {
+            q.exp()
+        } else {
+            q
+        }
+    }
+    fn q_bounds(&self) -> (f64, f64) {
+        (self.to_q(self.lo.max(if self.log { 0.0 } else { f64::NEG_INFINITY })), self.to_q(self.hi))
+    }
+}
+
+/// Optimiser settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Most iterations (Jacobian evaluations).
+    pub max_iter: usize,
+    /// Stop when an accepted step lowers the cost by less than this fraction.
+    pub ftol: f64,
+    /// Stop when the step is below this (relative, internal coordinates).
+    pub xtol: f64,
+    /// Relative finite-difference step in internal coordinates; keep it well above the
+    /// integration tolerance of simulated residuals (about `sqrt(rtol)`).
+    pub fd_step: f64,
+    /// Largest change of one coordinate per step: `ln` units for log parameters (0.7: a
+    /// factor of 2), a fraction of the value for linear ones. A simulated fit has plateaus —
+    /// a friction level so high that the mass never slides gives a flat, finite cost — and
+    /// an undamped Gauss–Newton step into one never comes back.
+    pub max_step: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { max_iter: 200, ftol: 1e-10, xtol: 1e-10, fd_step: 1e-6, max_step: 0.7 }
+    }
+}
+
+/// Progress of one iteration, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Iteration number (from 1).
+    pub iteration: usize,
+    /// Cost `½ Σ r²` after the iteration.
+    pub cost: f64,
+    /// Norm of the accepted step in internal coordinates (0 if rejected).
+    pub step: f64,
+    /// Damping λ.
+    pub lambda: f64,
+}
+
+/// The result of one optimisation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Parameters at the optimum (natural units).
+    pub p: Vec<f64>,
+    /// Residuals there.
+    pub r: Vec<f64>,
+    /// Cost `½ Σ r²`.
+    pub cost: f64,
+    /// Jacobian `∂r/∂p` in natural units at the optimum (row-major `len × n`).
+    pub jacobian: DMatrix<f64>,
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Residual evaluations (Jacobian columns included).
+    pub evaluations: usize,
+    /// Trial points whose evaluation failed (penalised, rejected).
+    pub failed_evaluations: usize,
+    /// Why it stopped.
+    pub stop: &'static str,
+    /// Parameters that end on a bound.
+    pub at_bound: Vec<bool>,
+}
+
+fn cost(r: &[f64]) -> f64 {
+    0.5 * r.iter().map(|x| x * x).sum::<f64>()
+}
+
+/// Minimise `½ Σ r(p)²` from `p0` within the coordinates' bounds.
+pub fn minimise(
+    problem: &dyn Problem,
+    coords: &[Coordinate],
+    p0: &[f64],
+    opts: &Options,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Outcome, String> {
+    let n = coords.len();
+    let bounds: Vec<(f64, f64)> = coords.iter().map(Coordinate::q_bounds).collect();
+    let clip = |q: &mut [f64]| {
+        for (qi, (lo, hi)) in q.iter_mut().zip(&bounds) {
+            *qi = qi.clamp(*lo, *hi);
+        }
+    };
+    let to_p = |q: &[f64]| -> Vec<f64> { q.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect() };
+    let mut q: Vec<f64> = p0.iter().zip(coords).map(|(p, c)| c.to_q(*p)).collect();
+    clip(&mut q);
+    // the size of a linear coordinate, for its difference step and step bound: its start
+    // value, or its bounded range where it starts at zero, or 1
+    let scale: Vec<f64> = q
+        .iter()
+        .zip(coords)
+        .map(|(q, c)| match (c.log, *q != 0.0, (c.hi - c.lo).is_finite()) {
+            (true, _, _) => 1.0,
+            (false, true, _) => q.abs(),
+            (false, false, true) => c.hi - c.lo,
+            _ => 1.0,
+        })
+        .collect();
+    let mut evaluations = 1;
+    let mut failed = 0;
+    let mut r =
+        problem.residuals(&to_p(&q)).map_err(|e| format!("the start point cannot be evaluated: {e}"))?;
+    let mut c = cost(&r);
+    let (mut lambda, mut nu) = (1e-3, 2.0);
+    let mut stop = "max_iter";
+    let mut iterations = 0;
+    let mut jac = jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+    for it in 1..=opts.max_iter {
+        iterations = it;
+        let jm = &jac;
+        let rv = DVector::from_column_slice(&r);
+        let g = jm.transpose() * &rv;
+        let free: Vec<usize> = (0..n)
+            .filter(|&i| !((q[i] <= bounds[i].0 && g[i] > 0.0) || (q[i] >= bounds[i].1 && g[i] < 0.0)))
+            .collect();
+        if free.is_empty() || free.iter().all(|&i| g[i].abs() <= 1e-300) {
+            stop = "gradient";
+            break;
+        }
+        let jf = jm.select_columns(&free);
+        let a = jf.transpose() * &jf;
+        let gf = DVector::from_iterator(free.len(), free.iter().map(|&i| g[i]));
+        let dmax = a.diagonal().max().max(f64::MIN_POSITIVE);
+        let mut accepted = false;
+        let mut step_norm = 0.0;
+        // inner loop: raise λ until a step is accepted (or the step vanishes)
+        for _ in 0..40 {
+            let mut m = a.clone();
+            for k in 0..free.len() {
+                m[(k, k)] += lambda * a[(k, k)].max(1e-12 * dmax);
+            }
+            let Some(ch) = m.cholesky() else {
+                lambda *= nu;
+                nu *= 2.0;
+                continue;
+            };
+            let mut delta = ch.solve(&(-&gf));
+            // the step bound: shrink the whole step (keeping its direction)
+            let shrink = free
+                .iter()
+                .enumerate()
+                .map(|(k, &i)| {
+                    let bound = opts.max_step * if coords[i].log { 1.0 } else { q[i].abs().max(scale[i]) };
+                    (bound / delta[k].abs()).min(1.0)
+                })
+                .fold(1.0, f64::min);
+            delta *= shrink;
+            let mut qt = q.clone();
+            for (k, &i) in free.iter().enumerate() {
+                qt[i] += delta[k];
+            }
+            clip(&mut qt);
+            let d = DVector::from_iterator(free.len(), free.iter().map(|&i| qt[i] - q[i]));
+            step_norm = d.norm();
+            let qn = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if step_norm <= opts.xtol * (qn + opts.xtol) {
+                stop = "step";
+                break;
+            }
+            let predicted = -(d.dot(&gf)) - 0.5 * d.dot(&(&a * &d));
+            evaluations += 1;
+            match problem.residuals(&to_p(&qt)) {
+                Ok(rt) => {
+                    let ct = cost(&rt);
+                    let rho = if predicted > 0.0 { (c - ct) / predicted } else { -1.0 };
+                    if ct.is_finite() && rho > 1e-4 {
+                        let rel = (c - ct) / c.max(f64::MIN_POSITIVE);
+                        q = qt;
+                        r = rt;
+                        c = ct;
+                        lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
+                        nu = 2.0;
+                        accepted = true;
+                        if rel < opts.ftol {
+                            stop = "cost";
+                        }
+                        break;
+                    }
+                }
+                Err(_) => failed += 1,
+            }
+            lambda *= nu;
+            nu *= 2.0;
+        }
+        progress(&Progress { iteration: it, cost: c, step: if accepted { step_norm } else { 0.0 }, lambda });
+        if !accepted {
+            if stop == "max_iter" {
+                stop = "no_decrease";
+            }
+            break;
+        }
+        if stop != "max_iter" {
+            break;
+        }
+        jac = jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+    }
+    if stop != "max_iter" || iterations < opts.max_iter {
+        // the Jacobian at the final point (the loop refreshes it only after a continuing step)
+        jac = jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+    }
+    let p = to_p(&q);
+    // natural-unit Jacobian: ∂r/∂p = ∂r/∂q · dq/dp
+    let mut jn = jac;
+    for (i, cd) in coords.iter().enumerate() {
+        if cd.log {
+            let f = 1.0 / p[i];
+            jn.column_mut(i).scale_mut(f);
+        }
+    }
+    let at_bound = q.iter().zip(&bounds).map(|(q, (lo, hi))| q <= lo || q >= hi).collect();
+    Ok(Outcome {
+        p,
+        r,
+        cost: c,
+        jacobian: jn,
+        iterations,
+        evaluations,
+        failed_evaluations: failed,
+        stop,
+        at_bound,
+    })
+}
+
+/// Forward-difference Jacobian in internal coordinates, columns in parallel. A column whose
+/// forward point fails or leaves the bounds is taken backwards; one that fails both ways is
+/// zero (the parameter then shows as not determined).
+#[allow(clippy::too_many_arguments)]
+fn jacobian(
+    problem: &dyn Problem,
+    q: &[f64],
+    r: &[f64],
+    coords: &[Coordinate],
+    bounds: &[(f64, f64)],
+    scale: &[f64],
+    step: f64,
+    evaluations: &mut usize,
+) -> DMatrix<f64> {
+    let cols: Vec<(Vec<f64>, usize)> = (0..q.len())
+        .into_par_iter()
+        .map(|i| {
+            let h = step * q[i].abs().max(scale[i]);
+            let mut used = 0;
+            for dir in [1.0, -1.0] {
+                let mut qt = q.to_vec();
+                qt[i] += dir * h;
+                if qt[i] > bounds[i].1 || qt[i] < bounds[i].0 {
+                    continue;
+                }
+                used += 1;
+                let p: Vec<f64> = qt.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect();
+                if let Ok(rt) = problem.residuals(&p) {
+                    return (rt.iter().zip(r).map(|(a, b)| (a - b) / (dir * h)).collect(), used);
+                }
+            }
+            (vec![0.0; r.len()], used)
+        })
+        .collect();
+    let mut j = DMatrix::zeros(r.len(), q.len());
+    for (i, (col, used)) in cols.into_iter().enumerate() {
+        *evaluations += used;
+        j.set_column(i, &DVector::from_vec(col));
+    }
+    j
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Exp {
+        t: Vec<f64>,
+        y: Vec<f64>,
+    }
+    impl Problem for Exp {
+        fn measured(&self) -> &[f64] {
+            &self.y
+        }
+        fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
+            Ok(self.t.iter().map(|t| p[0] * (-p[1] * t).exp() + p[2]).collect())
+        }
+    }
+
+    #[test]
+    fn recovers_an_exponential_and_respects_bounds() {
+        let t: Vec<f64> = (0..50).map(|k| k as f64 * 0.1).collect();
+        let y = t.iter().map(|t| 2.0 * (-1.3 * t).exp() + 0.5).collect();
+        let prob = Exp { t, y };
+        let free = Coordinate { lo: f64::NEG_INFINITY, hi: f64::INFINITY, log: false };
+        let pos = Coordinate { lo: 0.0, hi: f64::INFINITY, log: true };
+        let coords = [free.clone(), pos, free.clone()];
+        let o = minimise(&prob, &coords, &[1.0, 5.0, 0.0], &Options::default(), &mut |_| {}).unwrap();
+        for (p, want) in o.p.iter().zip([2.0, 1.3, 0.5]) {
+            assert!((p - want).abs() < 1e-7, "{:?}", o.p);
+        }
+        // an upper bound below the truth holds the parameter on it
+        let capped = [free.clone(), Coordinate { lo: 0.0, hi: 1.0, log: true }, free];
+        let o = minimise(&prob, &capped, &[1.0, 0.5, 0.0], &Options::default(), &mut |_| {}).unwrap();
+        assert!((o.p[1] - 1.0).abs() < 1e-12 && o.at_bound[1] && !o.at_bound[0], "{:?}", o.p);
+    }
+}

@@ -1,0 +1,134 @@
+//! Identification: fit friction models (or whole experiments) to measured data.
+//!
+//! A fit file has `[fit]` (mode, optimiser), `[data]` (the measurement: file, column map,
+//! scales, windows; [`data`]) and one or more `[[model]]`s. Three modes share one engine —
+//! a residual vector ([`lm::Problem`]) minimised by bounded Levenberg–Marquardt
+//! ([`lm::minimise`]) and judged by the same statistics and verdict ([`stats`]):
+//!
+//! * `static` — steady sliding pairs `(v, F)` against `F_ss(v)` ([`static_fit`]);
+//! * `prescribed` — the measured motion drives the contact, the model's force is fitted to the
+//!   measured force ([`prescribed`]);
+//! * `simulation` — a whole experiment is simulated and one of its columns fitted
+//!   ([`simulated`]); any numeric parameter is freed by its path;
+//! * `lugre_recipe` — the LuGre two-stage recipe ([`recipe`]).
+//!
+//! A simulation fit can start from an inverse-dynamics (equation-error) fit ([`inverse`]).
+//!
+//! ```
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fits/tribometer_models.toml");
+//! let fit = stiction::identify::Fit::from_file(path)?;
+//! assert_eq!(fit.file.model.len(), 4);
+//! # Ok::<(), stiction::SpecError>(())
+//! ```
+
+pub mod data;
+pub mod differentiate;
+pub mod free;
+pub mod inverse;
+pub mod lm;
+pub mod prescribed;
+pub mod recipe;
+pub mod result;
+pub mod simulated;
+pub mod spec;
+pub mod static_fit;
+pub mod stats;
+
+pub use result::{FitReport, ModelFit, ParamFit};
+pub use spec::{FitFile, Mode};
+
+use crate::scenario::SpecError;
+use data::Dataset;
+use std::path::{Path, PathBuf};
+
+/// A fit, read and checked: the file, its folder and the loaded data.
+#[derive(Debug, Clone)]
+pub struct Fit {
+    /// The parsed file.
+    pub file: FitFile,
+    /// The folder paths in the file are relative to.
+    pub base: PathBuf,
+    /// The measurement, loaded and checked.
+    pub data: Dataset,
+}
+
+impl Fit {
+    /// Read a fit file and its data.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SpecError> {
+        let path = path.as_ref();
+        let src = crate::scenario::read_text(path)?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::from_toml(&src, &base)
+            .map_err(|e| SpecError { message: format!("{}: {}", path.display(), e.message), ..e })
+    }
+
+    /// A fit from the text of a fit file whose relative paths start at `base`.
+    pub fn from_toml(src: &str, base: &Path) -> Result<Self, SpecError> {
+        let file: FitFile = toml::from_str(src).map_err(|e| {
+            let line = e.span().map(|s| src[..s.start.min(src.len())].matches('\n').count() + 1);
+            let path = line.and_then(|l| crate::scenario::error::path_at_line(src, l)).unwrap_or_default();
+            SpecError { path, line, message: e.message().to_string() }
+        })?;
+        let locate = |e: SpecError| e.locate(Some(src));
+        crate::scenario::error::check_stem("fit.name", &file.fit.name).map_err(locate)?;
+        if file.model.is_empty() {
+            return Err(SpecError::at(
+                "model",
+                "no [[model]] to fit: add one, e.g. [[model]] label = \"lugre\"",
+            ));
+        }
+        for (k, m) in file.model.iter().enumerate() {
+            crate::scenario::error::check_stem(&format!("model[{k}].label"), &m.label)?;
+            if let Some(j) = file.model[..k].iter().position(|n| n.label == m.label) {
+                return Err(SpecError::at(
+                    format!("model[{k}].label"),
+                    format!(
+                        "`{}` is also the label of model[{j}]: their outputs would overwrite each other",
+                        m.label
+                    ),
+                ));
+            }
+        }
+        let f = &file.fit;
+        if f.max_iter == 0 || f.max_iter > 100_000 {
+            return Err(locate(SpecError::at(
+                "fit.max_iter",
+                format!("value {} is out of range: allowed [1, 100000]", f.max_iter),
+            )));
+        }
+        if f.multistart > 1000 {
+            return Err(locate(SpecError::at(
+                "fit.multistart",
+                format!("value {} is out of range: allowed [0, 1000]", f.multistart),
+            )));
+        }
+        if !(f.rtol > 0.0 && f.rtol < 1e-2) {
+            return Err(locate(SpecError::at(
+                "fit.rtol",
+                format!("value {} is out of range: allowed (0, 0.01)", f.rtol),
+            )));
+        }
+        let data = file.data.load(base).map_err(locate)?;
+        Ok(Fit { file, base: base.to_path_buf(), data })
+    }
+
+    /// The data role fitted (`f`, or `x` in simulation mode unless the file says).
+    pub fn signal(&self) -> &str {
+        match (&self.file.fit.signal, self.file.fit.mode) {
+            (Some(s), _) => s,
+            (None, Mode::Simulation) => "x",
+            _ => "f",
+        }
+    }
+
+    /// Fit every model, calling `progress(label, iteration)` after each iteration.
+    pub fn run(&self, progress: &mut dyn FnMut(&str, &lm::Progress)) -> Result<FitReport, SpecError> {
+        let mut models = Vec::new();
+        for (k, m) in self.file.model.iter().enumerate() {
+            let at = format!("model[{k}]");
+            let mut tick = |p: &lm::Progress| progress(&m.label, p);
+            models.push(result::fit_model(self, m, &at, &mut tick)?);
+        }
+        Ok(FitReport::new(self, models))
+    }
+}
