@@ -93,6 +93,7 @@ pub(super) fn start(
             .map(|&k| (free.paths[k].clone(), [free.coords[k].lo, free.coords[k].hi]))
             .collect(),
         linear: idx.iter().filter(|&&k| !free.coords[k].log).map(|&k| free.paths[k].clone()).collect(),
+        multistart: None,
     };
     let sub = resolve(&ms, at, &rows, &[])?;
     let problem = PrescribedProblem {

@@ -120,6 +120,9 @@ pub struct Outcome {
     pub stop: &'static str,
     /// Parameters that end on a bound.
     pub at_bound: Vec<bool>,
+    /// Parameters whose Jacobian column at the optimum could not be evaluated (the model
+    /// failed on both sides): their column is zero and their statistics unknown.
+    pub unevaluated: Vec<bool>,
 }
 
 fn cost(r: &[f64]) -> f64 {
@@ -164,7 +167,8 @@ pub fn minimise(
     let (mut lambda, mut nu) = (1e-3, 2.0);
     let mut stop = "max_iter";
     let mut iterations = 0;
-    let mut jac = jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+    let (mut jac, mut unevaluated) =
+        jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
     for it in 1..=opts.max_iter {
         iterations = it;
         let jm = &jac;
@@ -252,11 +256,13 @@ pub fn minimise(
         if stop != "max_iter" {
             break;
         }
-        jac = jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+        (jac, unevaluated) =
+            jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
     }
     if stop != "max_iter" || iterations < opts.max_iter {
         // the Jacobian at the final point (the loop refreshes it only after a continuing step)
-        jac = jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+        (jac, unevaluated) =
+            jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
     }
     let p = to_p(&q);
     // natural-unit Jacobian: ∂r/∂p = ∂r/∂q · dq/dp
@@ -278,6 +284,7 @@ pub fn minimise(
         failed_evaluations: failed,
         stop,
         at_bound,
+        unevaluated,
     })
 }
 
@@ -294,8 +301,8 @@ fn jacobian(
     scale: &[f64],
     step: f64,
     evaluations: &mut usize,
-) -> DMatrix<f64> {
-    let cols: Vec<(Vec<f64>, usize)> = (0..q.len())
+) -> (DMatrix<f64>, Vec<bool>) {
+    let cols: Vec<(Option<Vec<f64>>, usize)> = (0..q.len())
         .into_par_iter()
         .map(|i| {
             let h = step * q[i].abs().max(scale[i]);
@@ -309,18 +316,22 @@ fn jacobian(
                 used += 1;
                 let p: Vec<f64> = qt.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect();
                 if let Ok(rt) = problem.residuals(&p) {
-                    return (rt.iter().zip(r).map(|(a, b)| (a - b) / (dir * h)).collect(), used);
+                    return (Some(rt.iter().zip(r).map(|(a, b)| (a - b) / (dir * h)).collect()), used);
                 }
             }
-            (vec![0.0; r.len()], used)
+            (None, used)
         })
         .collect();
     let mut j = DMatrix::zeros(r.len(), q.len());
+    let mut failed = vec![false; q.len()];
     for (i, (col, used)) in cols.into_iter().enumerate() {
         *evaluations += used;
-        j.set_column(i, &DVector::from_vec(col));
+        match col {
+            Some(c) => j.set_column(i, &DVector::from_vec(c)),
+            None => failed[i] = true,
+        }
     }
-    j
+    (j, failed)
 }
 
 #[cfg(test)]

@@ -54,6 +54,7 @@ pub fn run(
                 bounds: m.bounds.iter().filter(|(k, _)| keep(k)).map(|(k, v)| (k.clone(), *v)).collect(),
                 linear: m.linear.iter().filter(|k| keep(k)).cloned().collect(),
                 label: m.label.clone(),
+                multistart: m.multistart,
             };
             fit_model(&f, &ms, at, progress)
         };

@@ -228,8 +228,9 @@ pub(super) fn finish(
     let f = &fit.file.fit;
     let opts = lm::Options { max_iter: f.max_iter, fd_step: s.fd_step, ..lm::Options::default() };
     let mut starts = vec![s.free.start.clone()];
-    if f.multistart > 0 {
-        starts.extend(latin_hypercube(&s.free, f.multistart, f.seed));
+    let extra = m.multistart.unwrap_or(f.multistart).min(1000);
+    if extra > 0 {
+        starts.extend(latin_hypercube(&s.free, extra, f.seed));
     }
     let (mut best, mut best_k, mut evaluations, mut failed) = (None::<lm::Outcome>, 0, 0, 0);
     let mut first_error = None;
@@ -255,7 +256,7 @@ pub(super) fn finish(
         ));
     };
     let st = stats::statistics(&o.jacobian, &o.r, &o.p);
-    let verdict = stats::verdict(&s.free.paths, &o.p, &st, &o.at_bound);
+    let verdict = stats::verdict(&s.free.paths, &o.p, &st, &o.at_bound, &o.unevaluated);
     let mut series = s.series;
     let label_err = |e: String| SpecError::at(format!("model `{}`", m.label), e);
     series.model = s.eval.predict(&o.p).map_err(label_err)?;

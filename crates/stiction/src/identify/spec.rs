@@ -147,4 +147,7 @@ pub struct ModelSpec {
     /// Paths fitted in linear coordinates (default: log for positive parameters).
     #[serde(default)]
     pub linear: Vec<String>,
+    /// Extra Latin-hypercube starts for this model (default: `fit.multistart`).
+    #[serde(default)]
+    pub multistart: Option<usize>,
 }

@@ -123,9 +123,22 @@ pub fn statistics(j: &DMatrix<f64>, r: &[f64], p: &[f64]) -> Statistics {
     Statistics { se, ci95, correlation, condition, dof, sigma: s2.sqrt() }
 }
 
-/// The verdict from the statistics (parameter `names`, values `p`, `at_bound` flags).
-pub fn verdict(names: &[String], p: &[f64], st: &Statistics, at_bound: &[bool]) -> Verdict {
+/// The verdict from the statistics (parameter `names`, values `p`, `at_bound` flags, and
+/// the parameters whose sensitivity could not be evaluated).
+pub fn verdict(
+    names: &[String],
+    p: &[f64],
+    st: &Statistics,
+    at_bound: &[bool],
+    unevaluated: &[bool],
+) -> Verdict {
     let mut words = Vec::new();
+    for (n, _) in names.iter().zip(unevaluated).filter(|(_, u)| **u) {
+        words.push(format!(
+            "the sensitivity to `{n}` could not be evaluated (the model failed on both sides of the optimum): \
+             its standard error and correlations are unknown"
+        ));
+    }
     let undetermined: Vec<String> = names
         .iter()
         .zip(p)
@@ -268,7 +281,7 @@ mod tests {
         // a duplicated column is flagged
         let jd = DMatrix::from_fn(20, 2, |i, _| x[i]);
         let sd = statistics(&jd, &r, &[1.0, 1.0]);
-        let v = verdict(&["a".into(), "b".into()], &[1.0, 1.0], &sd, &[false, false]);
+        let v = verdict(&["a".into(), "b".into()], &[1.0, 1.0], &sd, &[false, false], &[false, false]);
         assert_eq!(v.status, "ill_conditioned");
         assert!(sd.se[0].is_infinite() && v.undetermined.len() == 2, "{sd:?}");
     }

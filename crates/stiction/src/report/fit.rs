@@ -3,7 +3,7 @@
 //! and the plots — measured vs model over time with the residual, and the overlays of every
 //! model on the measurement in the force–displacement (hysteresis) and force–velocity planes.
 
-use super::plot::{panels, Panel, Series};
+use super::plot::{panels, panels_high, Panel, Series};
 use super::{io, ReportError};
 use crate::identify::{FitReport, ModelFit};
 use std::fmt::Write as _;
@@ -138,6 +138,17 @@ fn fitted_text(rep: &FitReport, m: &ModelFit) -> String {
     head + &body
 }
 
+/// The axis name of a data role.
+fn label_of(role: &str) -> &str {
+    match role {
+        "f" => "friction force F",
+        "x" => "position x",
+        "v" => "velocity v",
+        "u" => "input u",
+        other => other,
+    }
+}
+
 fn unit_of(rep: &FitReport) -> &'static str {
     match rep.data.signal.as_str() {
         "f" | "u" | "normal" => "N",
@@ -161,7 +172,7 @@ fn time_plot(rep: &FitReport, m: &ModelFit, path: &Path) -> Result<PathBuf, Repo
     );
     let p = [
         Panel {
-            ylabel: format!("{sig} [{unit}]"),
+            ylabel: format!("{} [{unit}]", label_of(sig)),
             series: vec![
                 Series { label: "measured".into(), x: &s.t, y: &s.measured },
                 Series { label: format!("{} (fitted)", m.label), x: &s.t, y: &s.model },
@@ -203,8 +214,8 @@ fn overlay(rep: &FitReport, path: &Path, by_x: bool) -> Result<PathBuf, ReportEr
     let (xlabel, what) = if by_x { ("x [mm]", "hysteresis") } else { ("v [mm/s]", "force-velocity") };
     let title =
         format!("{}: {what}, last {OVERLAY_S} s (t {:.0}-{:.0} s)", rep.name, t_end - OVERLAY_S, t_end);
-    let p = [Panel { ylabel: format!("{sig} [{unit}]"), series }];
-    panels(path, &title, xlabel, &p)
+    let p = [Panel { ylabel: format!("{} [{unit}]", label_of(sig)), series }];
+    panels_high(path, &title, xlabel, &p, 640)
         .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
     Ok(path.to_path_buf())
 }

@@ -116,8 +116,12 @@ where
 
 /// Draw `panels` stacked vertically into `path` (`.png` or `.svg`).
 pub fn panels(path: &Path, title: &str, xlabel: &str, panels: &[Panel]) -> Result<(), String> {
+    panels_high(path, title, xlabel, panels, (260 * panels.len().max(1)) as u32 + 40)
+}
+
+/// [`panels`] with a given height [px] (x–y loops read better nearly square).
+pub fn panels_high(path: &Path, title: &str, xlabel: &str, panels: &[Panel], h: u32) -> Result<(), String> {
     register_font();
-    let h = (260 * panels.len().max(1)) as u32 + 40;
     match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => draw(SVGBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels),
         Some("png") => draw(BitMapBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels),
