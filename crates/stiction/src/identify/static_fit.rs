@@ -34,7 +34,9 @@ impl Problem for StaticProblem {
 
 /// The mean `(t, v, F)` of each constant-velocity segment of `(t, v, f)`: maximal runs whose
 /// velocities stay within `tolerance·|mean|` of their running mean, at least `min_duration`
-/// long and faster than `min_speed`.
+/// long and faster than `min_speed`. The means are over each segment's second half: the
+/// force of a dynamic contact settles after a change of speed (LuGre's bristles within a few
+/// `g(v)/(σ0|v|)`), and the steady curve is what is left once it has.
 pub fn segments(t: &[f64], v: &[f64], f: &[f64], s: &SegmentSpec) -> Vec<(f64, f64, f64)> {
     let mut out = Vec::new();
     let mut start = 0;
@@ -49,11 +51,13 @@ pub fn segments(t: &[f64], v: &[f64], f: &[f64], s: &SegmentSpec) -> Vec<(f64, f
             sum += v[end];
             end += 1;
         }
-        let n = (end - start) as f64;
-        let mean_v = sum / n;
+        let mean_v = sum / (end - start) as f64;
         if end - start >= 2 && t[end - 1] - t[start] >= s.min_duration && mean_v.abs() > s.min_speed {
-            let mean_f = f[start..end].iter().sum::<f64>() / n;
-            out.push(((t[start] + t[end - 1]) / 2.0, mean_v, mean_f));
+            let half = start + (end - start) / 2;
+            let m = (end - half) as f64;
+            let mean_f = f[half..end].iter().sum::<f64>() / m;
+            let mean_v = v[half..end].iter().sum::<f64>() / m;
+            out.push(((t[half] + t[end - 1]) / 2.0, mean_v, mean_f));
         }
         start = end;
     }

@@ -139,16 +139,16 @@ pub fn verdict(
              its standard error and correlations are unknown"
         ));
     }
-    let undetermined: Vec<String> = names
-        .iter()
-        .zip(p)
-        .zip(&st.ci95)
-        .filter(|((_, p), ci)| !((ci[1] - ci[0]) / 2.0 < p.abs()))
-        .map(|((n, _), _)| n.clone())
+    // a parameter whose column could not be evaluated is named once, above, not again as
+    // undetermined or correlated (its zero column would say so for the wrong reason)
+    let known = |i: usize| !unevaluated.get(i).copied().unwrap_or(false);
+    let undetermined: Vec<String> = (0..names.len())
+        .filter(|&i| known(i) && !((st.ci95[i][1] - st.ci95[i][0]) / 2.0 < p[i].abs()))
+        .map(|i| names[i].clone())
         .collect();
     let mut correlated = Vec::new();
-    for a in 0..names.len() {
-        for b in a + 1..names.len() {
+    for a in (0..names.len()).filter(|&a| known(a)) {
+        for b in (a + 1..names.len()).filter(|&b| known(b)) {
             let c = st.correlation[a][b];
             if !(c.abs() <= CORR_LIMIT) {
                 correlated.push((names[a].clone(), names[b].clone(), c));
@@ -156,7 +156,7 @@ pub fn verdict(
         }
     }
     let at: Vec<String> = names.iter().zip(at_bound).filter(|(_, b)| **b).map(|(n, _)| n.clone()).collect();
-    if !(st.condition <= COND_LIMIT) {
+    if !(st.condition <= COND_LIMIT) && unevaluated.iter().all(|u| !u) {
         words.push(format!(
             "the Jacobian is ill-conditioned (condition number {:.3e} > {COND_LIMIT:e}): some combination \
              of parameters barely changes the output",
