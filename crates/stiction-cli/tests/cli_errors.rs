@@ -335,3 +335,20 @@ fn an_output_folder_that_cannot_be_written_has_its_own_exit_code() {
         assert!(err.starts_with("error: writing results:") && err.lines().count() == 1, "{err}");
     }
 }
+
+#[test]
+fn oversized_input_files_are_refused_without_reading_them_to_the_end() {
+    // /dev/zero never ends: the reader stops one byte past the 16 MiB cap
+    for cmd in ["validate", "run", "fit"] {
+        let o = stiction(&[cmd, "/dev/zero"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("larger than 16 MiB"), "{cmd}: {err}");
+    }
+    let big = temp_dir("big").join("big.toml");
+    let mut text = GOOD.to_string();
+    text.push_str(&format!("# {}\n", "x".repeat(17 << 20)));
+    std::fs::write(&big, text).unwrap();
+    let o = stiction(&["validate", big.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("larger than 16 MiB"), "{o:?}");
+}
