@@ -78,11 +78,15 @@ pub struct Options {
     /// a friction level so high that the mass never slides gives a flat, finite cost — and
     /// an undamped Gauss–Newton step into one never comes back.
     pub max_step: f64,
+    /// Central differences (two evaluations per column, error O(h²) instead of O(h): with
+    /// `fd_step ≈ rtol^(1/3)` the integration noise weighs `rtol^(1/3)` less than with forward
+    /// differences at `sqrt(rtol)`).
+    pub central: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { max_iter: 200, ftol: 1e-10, xtol: 1e-10, fd_step: 1e-6, max_step: 0.7 }
+        Options { max_iter: 200, ftol: 1e-10, xtol: 1e-10, fd_step: 1e-6, max_step: 0.7, central: false }
     }
 }
 
@@ -168,7 +172,7 @@ pub fn minimise(
     let mut stop = "max_iter";
     let mut iterations = 0;
     let (mut jac, mut unevaluated) =
-        jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+        jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
     for it in 1..=opts.max_iter {
         iterations = it;
         let jm = &jac;
@@ -256,13 +260,11 @@ pub fn minimise(
         if stop != "max_iter" {
             break;
         }
-        (jac, unevaluated) =
-            jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+        (jac, unevaluated) = jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
     }
     if stop != "max_iter" || iterations < opts.max_iter {
         // the Jacobian at the final point (the loop refreshes it only after a continuing step)
-        (jac, unevaluated) =
-            jacobian(problem, &q, &r, coords, &bounds, &scale, opts.fd_step, &mut evaluations);
+        (jac, unevaluated) = jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
     }
     let p = to_p(&q);
     // natural-unit Jacobian: ∂r/∂p = ∂r/∂q · dq/dp
@@ -288,9 +290,11 @@ pub fn minimise(
     })
 }
 
-/// Forward-difference Jacobian in internal coordinates, columns in parallel. A column whose
-/// forward point fails or leaves the bounds is taken backwards; one that fails both ways is
-/// zero (the parameter then shows as not determined).
+/// Finite-difference Jacobian in internal coordinates, columns in parallel: forward, or
+/// central with `opts.central`. The step is `fd_step` in `ln p` for log coordinates (a
+/// relative change of `p`) and `fd_step · max(|q|, scale)` for linear ones. A column whose
+/// point fails or leaves the bounds falls back to the other side (one-sided); one that fails
+/// both ways is reported as not evaluated.
 #[allow(clippy::too_many_arguments)]
 fn jacobian(
     problem: &dyn Problem,
@@ -299,27 +303,34 @@ fn jacobian(
     coords: &[Coordinate],
     bounds: &[(f64, f64)],
     scale: &[f64],
-    step: f64,
+    opts: &Options,
     evaluations: &mut usize,
 ) -> (DMatrix<f64>, Vec<bool>) {
     let cols: Vec<(Option<Vec<f64>>, usize)> = (0..q.len())
         .into_par_iter()
         .map(|i| {
-            let h = step * q[i].abs().max(scale[i]);
+            let h = opts.fd_step * if coords[i].log { 1.0 } else { q[i].abs().max(scale[i]) };
             let mut used = 0;
-            for dir in [1.0, -1.0] {
+            let mut eval = |dir: f64| -> Option<Vec<f64>> {
                 let mut qt = q.to_vec();
                 qt[i] += dir * h;
                 if qt[i] > bounds[i].1 || qt[i] < bounds[i].0 {
-                    continue;
+                    return None;
                 }
                 used += 1;
                 let p: Vec<f64> = qt.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect();
-                if let Ok(rt) = problem.residuals(&p) {
-                    return (Some(rt.iter().zip(r).map(|(a, b)| (a - b) / (dir * h)).collect()), used);
-                }
-            }
-            (None, used)
+                problem.residuals(&p).ok()
+            };
+            let plus = eval(1.0);
+            let col = match (opts.central, plus) {
+                (true, Some(rp)) => match eval(-1.0) {
+                    Some(rm) => Some(rp.iter().zip(&rm).map(|(a, b)| (a - b) / (2.0 * h)).collect()),
+                    None => Some(rp.iter().zip(r).map(|(a, b)| (a - b) / h).collect()),
+                },
+                (false, Some(rp)) => Some(rp.iter().zip(r).map(|(a, b)| (a - b) / h).collect()),
+                (_, None) => eval(-1.0).map(|rm| rm.iter().zip(r).map(|(a, b)| (b - a) / h).collect()),
+            };
+            (col, used)
         })
         .collect();
     let mut j = DMatrix::zeros(r.len(), q.len());

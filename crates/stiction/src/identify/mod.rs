@@ -102,6 +102,12 @@ impl Fit {
                 format!("value {} is out of range: allowed [0, 1000]", f.multistart),
             )));
         }
+        if !(f.max_step > 0.0 && f.max_step <= 10.0) {
+            return Err(locate(SpecError::at(
+                "fit.max_step",
+                format!("value {} is out of range: allowed (0, 10]", f.max_step),
+            )));
+        }
         if !(f.rtol > 0.0 && f.rtol < 1e-2) {
             return Err(locate(SpecError::at(
                 "fit.rtol",

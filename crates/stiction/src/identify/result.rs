@@ -226,7 +226,16 @@ pub(super) fn finish(
     progress: &mut dyn FnMut(&lm::Progress),
 ) -> Result<ModelFit, SpecError> {
     let f = &fit.file.fit;
-    let opts = lm::Options { max_iter: f.max_iter, fd_step: s.fd_step, ..lm::Options::default() };
+    let central = f.jacobian == super::spec::Jacobian::Central;
+    // the set-ups give the forward step sqrt(tol); the central one is tol^(1/3) = step^(2/3)
+    let fd_step = if central { s.fd_step.powf(2.0 / 3.0) } else { s.fd_step };
+    let opts = lm::Options {
+        max_iter: f.max_iter,
+        fd_step,
+        central,
+        max_step: f.max_step,
+        ..lm::Options::default()
+    };
     let mut starts = vec![s.free.start.clone()];
     let extra = m.multistart.unwrap_or(f.multistart).min(1000);
     if extra > 0 {

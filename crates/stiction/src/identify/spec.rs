@@ -68,6 +68,10 @@ pub struct FitSpec {
     /// Most Levenberg–Marquardt iterations per start.
     #[serde(default = "max_iter")]
     pub max_iter: usize,
+    /// Largest change of a log parameter per step (`ln` units; 0.7 = a factor of 2), or of a
+    /// linear one as a fraction of its value.
+    #[serde(default = "max_step")]
+    pub max_step: f64,
     /// Extra starts drawn by Latin hypercube inside the bounds (0: the given start only).
     #[serde(default)]
     pub multistart: usize,
@@ -77,6 +81,10 @@ pub struct FitSpec {
     /// Relative tolerance of the prescribed-motion integration.
     #[serde(default = "rtol")]
     pub rtol: f64,
+    /// Jacobian by `"forward"` (default) or `"central"` differences (twice the evaluations,
+    /// far less integration noise: for simulated fits with weakly visible parameters).
+    #[serde(default)]
+    pub jacobian: Jacobian,
     /// Static mode from a time series: how constant-velocity segments are found.
     #[serde(default)]
     pub segments: Option<SegmentSpec>,
@@ -104,11 +112,25 @@ fn three() -> usize {
 fn max_iter() -> usize {
     100
 }
+fn max_step() -> f64 {
+    0.7
+}
 fn seed() -> u64 {
     1
 }
 fn rtol() -> f64 {
     1e-8
+}
+
+/// How the Jacobian is differenced.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Jacobian {
+    /// Forward differences, step `sqrt(rtol)`.
+    #[default]
+    Forward,
+    /// Central differences, step `rtol^(1/3)`.
+    Central,
 }
 
 /// `[fit.segments]`: steady sliding from a time series.
