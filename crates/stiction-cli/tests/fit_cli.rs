@@ -108,3 +108,75 @@ fn bad_fit_files_exit_two_naming_the_field() {
         }
     }
 }
+
+#[test]
+fn a_prescribed_fit_writes_an_experiment_that_reruns_the_fitted_model() {
+    let d = temp_dir("rerun");
+    // triangle motion 0 -> 1 mm -> 0 -> 1 mm at 1 mm/s; two elasto-slide elements (play operator)
+    let (k, w) = ([2e4, 5e3], [0.5, 1.0]);
+    let mut z = [0.0f64; 2];
+    let mut csv = String::from("t,x_mm,F\n");
+    let mut x_prev = 0.0;
+    for i in 0..=3000 {
+        let t = i as f64 * 1e-3;
+        let ph = t.rem_euclid(2.0);
+        let x = 1e-3 * if ph < 1.0 { ph } else { 2.0 - ph };
+        for e in 0..2 {
+            z[e] = (z[e] + x - x_prev).clamp(-w[e] / k[e], w[e] / k[e]);
+        }
+        x_prev = x;
+        csv += &format!("{t},{},{}\n", x * 1e3, k[0] * z[0] + k[1] * z[1]);
+    }
+    std::fs::write(d.join("tri.csv"), csv).unwrap();
+    let fit = r#"
+[fit]
+name = "ms"
+mode = "prescribed"
+[data]
+file = "tri.csv"
+columns = { t = "t", x = "x_mm", f = "F" }
+scale = { x = 1e-3 }
+fit = [0.0, 3.0]
+[[model]]
+label = "two"
+friction = { model = "maxwell_slip", k = [2.5e4, 4e3], w = [0.4, 1.2], sigma2 = 0.0 }
+free = ["friction.k1", "friction.k2", "friction.w1", "friction.w2"]
+"#;
+    std::fs::write(d.join("fit.toml"), fit).unwrap();
+    let out = d.join("out");
+    let o = exe()
+        .args(["fit", d.join("fit.toml").to_str().unwrap(), "--out", out.to_str().unwrap(), "--no-plots"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rerun = d.join("rerun");
+    let fitted = out.join("ms_two.fitted.toml");
+    let o = exe()
+        .args(["run", fitted.to_str().unwrap(), "--out", rerun.to_str().unwrap(), "--format", "csv"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the re-run's friction at the sample times is the fit's model column
+    let read = |p: &std::path::Path| -> Vec<Vec<String>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .map(|l| l.split(',').map(String::from).collect())
+            .collect()
+    };
+    let series = read(&out.join("ms_two.csv"));
+    let run = read(&rerun.join("ms_two_fitted.csv"));
+    let col = |rows: &[Vec<String>], name: &str| rows[0].iter().position(|c| c == name).unwrap();
+    let (rt, rf) = (col(&run, "t"), col(&run, "friction"));
+    let (st, sm) = (col(&series, "t"), col(&series, "model"));
+    let mut compared = 0;
+    for row in &series[1..] {
+        let t: f64 = row[st].parse().unwrap();
+        if let Some(r) = run[1..].iter().find(|r| (r[rt].parse::<f64>().unwrap() - t).abs() < 1e-9) {
+            let (a, b): (f64, f64) = (r[rf].parse().unwrap(), row[sm].parse().unwrap());
+            assert!((a - b).abs() < 1e-6, "t = {t}: re-run {a} vs fit {b}");
+            compared += 1;
+        }
+    }
+    assert!(compared > 2900, "compared {compared} samples");
+}

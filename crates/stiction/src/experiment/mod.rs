@@ -55,8 +55,12 @@ impl Experiment {
     /// Read an experiment file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SpecError> {
         let path = path.as_ref();
-        Self::from_toml(&scenario::read_text(path)?)
-            .map_err(|e| SpecError { message: format!("{}: {}", path.display(), e.message), ..e })
+        let mut e = Self::from_toml(&scenario::read_text(path)?)
+            .map_err(|e| SpecError { message: format!("{}: {}", path.display(), e.message), ..e })?;
+        if resolve_data_files(&mut e.doc, path.parent().unwrap_or(Path::new(""))) {
+            e.src = None; // the document now differs from the text
+        }
+        Ok(e)
     }
 
     /// An experiment from the text of an experiment file.
@@ -250,4 +254,34 @@ impl Experiment {
     pub fn run_all(&self) -> Result<Vec<RunResult>, SpecError> {
         Ok(self.runs()?.iter_mut().map(Run::run).collect())
     }
+}
+
+/// Make the relative `file` of every `type = "data"` input or reference (base and variants)
+/// relative to the experiment file's folder `dir`, as the file's reader would expect; true if
+/// any was changed.
+fn resolve_data_files(doc: &mut toml::Table, dir: &Path) -> bool {
+    let mut changed = false;
+    let mut fix = |t: &mut toml::Table| {
+        for section in ["input", "reference"] {
+            let Some(toml::Value::Table(s)) = t.get_mut(section) else { continue };
+            if s.get("type").and_then(|v| v.as_str()) != Some("data") {
+                continue;
+            }
+            if let Some(toml::Value::String(f)) = s.get_mut("file") {
+                if Path::new(f.as_str()).is_relative() && !dir.as_os_str().is_empty() {
+                    *f = dir.join(f.as_str()).display().to_string();
+                    changed = true;
+                }
+            }
+        }
+    };
+    fix(doc);
+    if let Some(toml::Value::Array(vs)) = doc.get_mut("variant") {
+        for v in vs {
+            if let toml::Value::Table(t) = v {
+                fix(t);
+            }
+        }
+    }
+    changed
 }

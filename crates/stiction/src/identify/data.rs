@@ -7,14 +7,11 @@
 //! it removed ([`Dataset::rows_read`], [`Dataset::rows_kept`]).
 
 use super::differentiate::local_polynomial;
-use crate::scenario::SpecError;
+use crate::scenario::{data_file, SpecError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-
-/// Largest data file read [bytes]: 512 MiB.
-pub const MAX_DATA_BYTES: u64 = 512 << 20;
 
 /// Fewest samples a fitting window may hold.
 pub const MIN_SAMPLES: usize = 10;
@@ -121,71 +118,23 @@ impl DataSpec {
     pub fn load(&self, base: &Path) -> Result<Dataset, SpecError> {
         self.check()?;
         let path = base.join(&self.file);
-        let bytes = crate::scenario::read_capped(&path, MAX_DATA_BYTES, "a data file")
-            .map_err(|e| SpecError::at("data.file", e.message))?;
-        let delim = self.delimiter_byte(&path)?;
-        let mut rdr = csv::ReaderBuilder::new().delimiter(delim).trim(csv::Trim::All).from_reader(&bytes[..]);
-        let headers = rdr
-            .headers()
-            .map_err(|e| {
-                SpecError::at("data.file", format!("{}: cannot read the header: {e}", path.display()))
-            })?
-            .clone();
-        let mut index = Vec::new();
-        for (role, name) in &self.columns {
-            let i = headers.iter().position(|h| h == name).ok_or_else(|| {
-                SpecError::at(
-                    format!("data.columns.{role}"),
-                    format!(
-                        "no column `{name}` in {}; its columns: {}",
-                        path.display(),
-                        headers.iter().map(|h| format!("`{h}`")).collect::<Vec<_>>().join(", ")
-                    ),
-                )
-            })?;
-            index.push((role.clone(), name.clone(), i));
-        }
+        let delim = data_file::delimiter(self.delimiter.as_deref(), &path, "data.delimiter")?;
+        let wanted: Vec<(String, String)> =
+            self.columns.iter().map(|(role, name)| (format!("data.columns.{role}"), name.clone())).collect();
+        let (values, rows) = data_file::read_columns(&path, delim, &wanted)?;
         let mut cols: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-        let mut rows = 0usize;
-        for (r, rec) in rdr.records().enumerate() {
-            let line = r + 2; // 1-based, after the header
-            let rec = rec
-                .map_err(|e| SpecError::at("data.file", format!("line {line} of {}: {e}", path.display())))?;
-            for (role, name, i) in &index {
-                let field = rec.get(*i).unwrap_or("");
-                let v: f64 = field.parse().map_err(|_| {
-                    SpecError::at(
-                        format!("data.columns.{role}"),
-                        format!(
-                            "line {line} of {}: `{field}` in column `{name}` is not a number",
-                            path.display()
-                        ),
-                    )
-                })?;
-                if !v.is_finite() {
-                    return Err(SpecError::at(
-                        format!("data.columns.{role}"),
-                        format!(
-                            "line {line} of {}: column `{name}` holds {v}; every value must be finite \
-                             (remove or repair the row: nothing is dropped silently)",
-                            path.display()
-                        ),
-                    ));
-                }
-                cols.entry(role.clone()).or_default().push(v * self.factor(role));
-            }
-            rows += 1;
+        for ((role, _), mut v) in self.columns.iter().zip(values) {
+            let f = self.factor(role);
+            v.iter_mut().for_each(|x| *x *= f);
+            cols.insert(role.clone(), v);
         }
         let t = cols.remove("t").unwrap_or_default();
-        if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
+        if let Some((line, tk, prev)) = data_file::first_non_increasing(&t) {
             return Err(SpecError::at(
                 "data.columns.t",
                 format!(
-                    "line {} of {}: time {} does not increase (previous {}); times must be strictly increasing",
-                    k + 2,
-                    path.display(),
-                    t[k],
-                    t[k - 1]
+                    "line {line} of {}: time {tk} does not increase (previous {prev}); times must be strictly increasing",
+                    path.display()
                 ),
             ));
         }
@@ -231,25 +180,6 @@ impl DataSpec {
         } else {
             s
         }
-    }
-
-    fn delimiter_byte(&self, path: &Path) -> Result<u8, SpecError> {
-        Ok(match self.delimiter.as_deref() {
-            Some("tab") | Some("\t") => b'\t',
-            Some(",") => b',',
-            Some(";") => b';',
-            Some(" ") => b' ',
-            Some(d) => {
-                return Err(SpecError::at(
-                    "data.delimiter",
-                    format!("`{d}` is not a delimiter; allowed: \",\", \";\", \"tab\", \" \""),
-                ))
-            }
-            None => match path.extension().and_then(|e| e.to_str()) {
-                Some("tsv") | Some("txt") | Some("tab") => b'\t',
-                _ => b',',
-            },
-        })
     }
 
     /// The checks that need no file: known roles, a time column, scales, windows, decimation.

@@ -336,7 +336,11 @@ pub(super) fn friction_fitted(
         let m = super::free::with_free(base.as_ref(), &values, &index, p)?;
         let mut t = toml::Table::new();
         t.insert("model".into(), m.name().into());
-        if let Some(e) = &elements {
+        // the element count, always: scalars k1, w2, … alone would leave a default count
+        let has_elements = crate::model::friction::registry::find(m.name()).is_some_and(|e| e.has_elements);
+        if has_elements {
+            t.insert("elements".into(), (m.n_switches() as i64).into());
+        } else if let Some(e) = &elements {
             t.insert("elements".into(), e.clone());
         }
         for (s, v) in m.params().iter().zip(m.values()) {

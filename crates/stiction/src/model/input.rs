@@ -88,6 +88,9 @@ pub enum Input {
         /// `(amplitude, ω [rad/s], phase [rad])` of each term.
         terms: Vec<(f64, f64, f64)>,
     },
+    /// `u_k` held from `t_k` until `t_{k+1}` (zero-order hold; times strictly increasing),
+    /// `u_0` before the first sample.
+    Zoh(Vec<(f64, f64)>),
     /// Piecewise-linear through `(t_k, u_k)` (times strictly increasing), constant outside.
     Pwl(Vec<(f64, f64)>),
     /// Smooth move from `from` to `to` over `[start, start + duration]` with the quintic
@@ -132,7 +135,7 @@ impl Input {
                 }
                 Ok(())
             }
-            Input::Pwl(pts) => {
+            Input::Pwl(pts) | Input::Zoh(pts) => {
                 if pts.is_empty() {
                     return Err(ParamError::WrongLength { model: "pwl input", expected: 1, got: 0 });
                 }
@@ -196,6 +199,7 @@ impl Input {
                     (u + a * s, du + a * w * c, ddu - a * w * w * s)
                 })
             }
+            Input::Zoh(pts) => (pts[pts.partition_point(|p| p.0 <= t).saturating_sub(1)].1, 0.0, 0.0),
             Input::Pwl(pts) => {
                 let k = pts.partition_point(|p| p.0 <= t);
                 if k == 0 {
@@ -258,7 +262,7 @@ impl Input {
     /// of 10^5 points is looked up once per step).
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
         match self {
-            Input::Pwl(pts) => pts.get(pts.partition_point(|p| p.0 <= t)).map(|p| p.0),
+            Input::Pwl(pts) | Input::Zoh(pts) => pts.get(pts.partition_point(|p| p.0 <= t)).map(|p| p.0),
             _ => self.breakpoints().into_iter().find(|&b| b > t),
         }
     }
@@ -268,7 +272,7 @@ impl Input {
         match self {
             Input::Step { at, .. } => vec![*at],
             Input::Ramp { start, .. } => vec![*start],
-            Input::Pwl(pts) => pts.iter().map(|p| p.0).collect(),
+            Input::Pwl(pts) | Input::Zoh(pts) => pts.iter().map(|p| p.0).collect(),
             Input::PointToPoint { start, duration, .. } => vec![*start, start + duration],
             _ => Vec::new(),
         }

@@ -76,8 +76,20 @@ pub fn write(rep: &FitReport, out: &Path, plots: bool) -> Result<Vec<PathBuf>, R
         std::fs::write(&csv, series_csv(m)).map_err(io(&csv))?;
         files.push(csv);
         let toml_path = out.join(format!("{stem}.fitted.toml"));
-        std::fs::write(&toml_path, fitted_text(rep, m)).map_err(io(&toml_path))?;
+        let motion = format!("{stem}_motion.csv");
+        let rerun = matches!(rep.mode, "prescribed" | "lugre_recipe") && m.series.t.len() >= 2;
+        std::fs::write(&toml_path, fitted_text(rep, m, rerun.then_some(motion.as_str())))
+            .map_err(io(&toml_path))?;
         files.push(toml_path);
+        if rerun {
+            let p = out.join(&motion);
+            let mut text = String::from("t,v\n");
+            for (t, v) in m.series.t.iter().zip(&m.series.v) {
+                let _ = writeln!(text, "{t},{v}");
+            }
+            std::fs::write(&p, text).map_err(io(&p))?;
+            files.push(p);
+        }
         if plots {
             files.push(time_plot(rep, m, &out.join(format!("{stem}.png")))?);
         }
@@ -117,9 +129,10 @@ fn series_csv(m: &ModelFit) -> String {
     out
 }
 
-/// The fitted model as a file: a `[friction]` section to paste into an experiment, or the
-/// fitted experiment itself (simulation mode), headed by where it came from.
-fn fitted_text(rep: &FitReport, m: &ModelFit) -> String {
+/// The fitted model as a file, headed by where it came from: for prescribed motion a whole
+/// kinematic experiment that re-runs the fitted model on the measured velocity (`motion`, the
+/// CSV written beside it); for simulation the fitted experiment; else the `[friction]` section.
+fn fitted_text(rep: &FitReport, m: &ModelFit, motion: Option<&str>) -> String {
     let mut head = format!(
         "# Fitted by `stiction fit` ({}, model `{}`, {} mode) to {}\n# fit-window NRMSE {:.4}",
         rep.name, m.label, rep.mode, rep.data.file, m.fit.nrmse
@@ -127,15 +140,52 @@ fn fitted_text(rep: &FitReport, m: &ModelFit) -> String {
     if let Some(v) = &m.validation {
         let _ = write!(head, ", validation NRMSE {:.4}", v.nrmse);
     }
-    let _ = writeln!(head, "; verdict: {}\n", m.status);
-    let body = if rep.mode == "simulation" {
-        toml::to_string(&m.fitted).unwrap_or_default()
+    let _ = writeln!(head, "; verdict: {}", m.status);
+    let mut doc = toml::Table::new();
+    if rep.mode == "simulation" {
+        doc = m.fitted.clone();
+    } else if let Some(file) = motion {
+        let s = &m.series;
+        let _ = writeln!(
+            head,
+            "# Re-runs the fitted model on the measured velocity ({file}, t = {} to {} s); the\n\
+             # internal states start at zero at t0 (the fit started them `warmup` s earlier).",
+            s.t[0],
+            s.t[s.t.len() - 1]
+        );
+        let table = |pairs: Vec<(&str, toml::Value)>| {
+            toml::Value::Table(pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
+        };
+        let dt = (s.t[s.t.len() - 1] - s.t[0]) / (s.t.len() - 1) as f64;
+        doc.insert(
+            "experiment".into(),
+            table(vec![
+                ("name", format!("{}_{}_fitted", rep.name, m.label).into()),
+                (
+                    "description",
+                    format!("{} fitted to {}, re-run on the measured motion", m.label, rep.data.file).into(),
+                ),
+                ("t0", s.t[0].into()),
+                ("t_end", s.t[s.t.len() - 1].into()),
+            ]),
+        );
+        doc.insert("plant".into(), table(vec![("type", "kinematic".into())]));
+        doc.insert("friction".into(), toml::Value::Table(m.fitted.clone()));
+        doc.insert(
+            "input".into(),
+            table(vec![
+                ("type", "data".into()),
+                ("file", file.into()),
+                ("t", "t".into()),
+                ("column", "v".into()),
+            ]),
+        );
+        doc.insert("initial".into(), table(vec![("x", s.x.first().copied().unwrap_or(0.0).into())]));
+        doc.insert("output".into(), table(vec![("interval", dt.into())]));
     } else {
-        let mut t = toml::Table::new();
-        t.insert("friction".into(), toml::Value::Table(m.fitted.clone()));
-        toml::to_string(&t).unwrap_or_default()
-    };
-    head + &body
+        doc.insert("friction".into(), toml::Value::Table(m.fitted.clone()));
+    }
+    head + "\n" + &toml::to_string(&doc).unwrap_or_default()
 }
 
 /// The axis name of a data role.

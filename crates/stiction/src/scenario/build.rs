@@ -186,6 +186,33 @@ pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
         InputSpec::PointToPoint(p) => {
             Input::PointToPoint { from: p.from, to: p.to, start: p.start, duration: p.duration }
         }
+        InputSpec::Data { file, t, column, scale, interpolation, delimiter } => {
+            let path = std::path::Path::new(file);
+            let delim =
+                super::data_file::delimiter(delimiter.as_deref(), path, &format!("{section}.delimiter"))?;
+            if !(scale.is_finite() && *scale != 0.0) {
+                return Err(SpecError::at(
+                    format!("{section}.scale"),
+                    format!("value {scale} is out of range: a finite nonzero factor"),
+                ));
+            }
+            let wanted = [(format!("{section}.t"), t.clone()), (format!("{section}.column"), column.clone())];
+            let (cols, rows) = super::data_file::read_columns(path, delim, &wanted)?;
+            if rows == 0 {
+                return Err(SpecError::at(format!("{section}.file"), format!("{file} has no data rows")));
+            }
+            if let Some((line, tk, prev)) = super::data_file::first_non_increasing(&cols[0]) {
+                return Err(SpecError::at(
+                    format!("{section}.t"),
+                    format!("line {line} of {file}: time {tk} does not increase (previous {prev})"),
+                ));
+            }
+            let pts: Vec<(f64, f64)> = cols[0].iter().zip(&cols[1]).map(|(t, u)| (*t, u * scale)).collect();
+            match interpolation {
+                super::spec::Interpolation::Linear => Input::Pwl(pts),
+                super::spec::Interpolation::Zoh => Input::Zoh(pts),
+            }
+        }
         InputSpec::Multisine { amplitudes, omegas, phases, offset } => {
             let n = amplitudes.len();
             let phases = phases.clone().unwrap_or_else(|| vec![0.0; n]);

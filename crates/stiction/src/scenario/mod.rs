@@ -8,6 +8,7 @@
 pub(crate) mod build;
 pub mod chart;
 pub mod control_spec;
+pub mod data_file;
 pub mod error;
 pub(crate) mod merge;
 pub mod spec;

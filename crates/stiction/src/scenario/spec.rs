@@ -158,6 +158,27 @@ pub enum InputSpec {
     },
     /// Quintic point-to-point move `from` → `to` over `[start, start + duration]`.
     PointToPoint(PointToPointParams),
+    /// A measured signal: column `column` of the CSV/TSV `file` (relative to the experiment
+    /// file) over its time column `t`, times `scale`, linear or held (ZOH) between samples
+    /// and constant outside them.
+    Data {
+        /// The data file.
+        file: String,
+        /// Time column [s].
+        #[serde(default = "time_column")]
+        t: String,
+        /// Value column.
+        column: String,
+        /// Factor into the signal's unit.
+        #[serde(default = "unit_scale")]
+        scale: f64,
+        /// `linear` (default) or `zoh`.
+        #[serde(default)]
+        interpolation: Interpolation,
+        /// Field delimiter (default from the extension).
+        #[serde(default)]
+        delimiter: Option<String>,
+    },
     /// `offset + Σ amplitudes[k]·sin(omegas[k] t + phases[k])` (identification excitation).
     Multisine {
         /// Amplitudes.
@@ -171,6 +192,24 @@ pub enum InputSpec {
         #[serde(default)]
         offset: f64,
     },
+}
+
+fn time_column() -> String {
+    "t".into()
+}
+fn unit_scale() -> f64 {
+    1.0
+}
+
+/// Between the samples of a data signal.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interpolation {
+    /// Straight lines between samples.
+    #[default]
+    Linear,
+    /// Each sample held until the next (zero-order hold).
+    Zoh,
 }
 
 impl Default for InputSpec {

@@ -83,7 +83,7 @@ fn input_rows(i: &InputSpec) -> Vec<(ParamSpec, f64)> {
         InputSpec::Step(p) => p.rows(),
         InputSpec::Ramp(p) => p.rows(),
         InputSpec::Sine(p) => p.rows(),
-        InputSpec::Pwl { .. } | InputSpec::Multisine { .. } => Vec::new(),
+        InputSpec::Pwl { .. } | InputSpec::Multisine { .. } | InputSpec::Data { .. } => Vec::new(),
         InputSpec::PointToPoint(p) => p.rows(),
     }
 }

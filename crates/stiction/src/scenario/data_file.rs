@@ -1,0 +1,102 @@
+//! Numeric columns of a CSV/TSV file with one header line: the reader behind
+//! `input.type = "data"` and the `[data]` section of fit files. Every value must parse and be
+//! finite; an error names the field, the line and the column (nothing is dropped silently).
+
+use super::SpecError;
+use std::path::Path;
+
+/// Largest data file read [bytes]: 512 MiB.
+pub const MAX_DATA_BYTES: u64 = 512 << 20;
+
+/// The field delimiter: `","`, `";"`, `"tab"` or `" "`, else from the extension (`.tsv`,
+/// `.txt`, `.tab`: tab; otherwise comma). `at` names the field for the error.
+pub fn delimiter(given: Option<&str>, path: &Path, at: &str) -> Result<u8, SpecError> {
+    Ok(match given {
+        Some("tab") | Some("\t") => b'\t',
+        Some(",") => b',',
+        Some(";") => b';',
+        Some(" ") => b' ',
+        Some(d) => {
+            return Err(SpecError::at(
+                at,
+                format!("`{d}` is not a delimiter; allowed: \",\", \";\", \"tab\", \" \""),
+            ))
+        }
+        None => match path.extension().and_then(|e| e.to_str()) {
+            Some("tsv") | Some("txt") | Some("tab") => b'\t',
+            _ => b',',
+        },
+    })
+}
+
+/// Read the columns named in `wanted` — `(field path for errors, column name)` — as `f64`
+/// vectors, in that order, together with the number of rows.
+pub fn read_columns(
+    path: &Path,
+    delim: u8,
+    wanted: &[(String, String)],
+) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
+    let file_at = wanted.first().map_or("file".to_string(), |w| {
+        w.0.rsplit_once('.').map_or(w.0.clone(), |(s, _)| format!("{s}.file"))
+    });
+    let bytes = super::read_capped(path, MAX_DATA_BYTES, "a data file")
+        .map_err(|e| SpecError::at(file_at.clone(), e.message))?;
+    let mut rdr = csv::ReaderBuilder::new().delimiter(delim).trim(csv::Trim::All).from_reader(&bytes[..]);
+    let headers = rdr
+        .headers()
+        .map_err(|e| {
+            SpecError::at(file_at.clone(), format!("{}: cannot read the header: {e}", path.display()))
+        })?
+        .clone();
+    let mut index = Vec::with_capacity(wanted.len());
+    for (at, name) in wanted {
+        let i = headers.iter().position(|h| h == name).ok_or_else(|| {
+            SpecError::at(
+                at.clone(),
+                format!(
+                    "no column `{name}` in {}; its columns: {}",
+                    path.display(),
+                    headers.iter().map(|h| format!("`{h}`")).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?;
+        index.push(i);
+    }
+    let mut cols = vec![Vec::new(); wanted.len()];
+    let mut rows = 0usize;
+    for (r, rec) in rdr.records().enumerate() {
+        let line = r + 2; // 1-based, after the header
+        let rec = rec
+            .map_err(|e| SpecError::at(file_at.clone(), format!("line {line} of {}: {e}", path.display())))?;
+        for (k, ((at, name), i)) in wanted.iter().zip(&index).enumerate() {
+            let field = rec.get(*i).unwrap_or("");
+            let v: f64 = field.parse().map_err(|_| {
+                SpecError::at(
+                    at.clone(),
+                    format!(
+                        "line {line} of {}: `{field}` in column `{name}` is not a number",
+                        path.display()
+                    ),
+                )
+            })?;
+            if !v.is_finite() {
+                return Err(SpecError::at(
+                    at.clone(),
+                    format!(
+                        "line {line} of {}: column `{name}` holds {v}; every value must be finite \
+                         (remove or repair the row: nothing is dropped silently)",
+                        path.display()
+                    ),
+                ));
+            }
+            cols[k].push(v);
+        }
+        rows += 1;
+    }
+    Ok((cols, rows))
+}
+
+/// The line (1-based, header = 1) of the first time that does not increase, with the two times.
+pub fn first_non_increasing(t: &[f64]) -> Option<(usize, f64, f64)> {
+    (1..t.len()).find(|&k| t[k] <= t[k - 1]).map(|k| (k + 2, t[k], t[k - 1]))
+}
