@@ -382,7 +382,17 @@ fn main() -> ExitCode {
                         .map(|p| if matches!(p, PlotFormat::Png) { Plot::Png } else { Plot::Svg })
                         .collect()
                 }),
-                progress: !quiet && std::io::stderr().is_terminal(),
+                progress: match (quiet, std::io::stderr().is_terminal()) {
+                    (true, _) => stiction::report::recorders::ProgressMode::Off,
+                    (false, true) => stiction::report::recorders::ProgressMode::Bar,
+                    (false, false) => stiction::report::recorders::ProgressMode::Lines(
+                        std::env::var("STICTION_PROGRESS_EVERY_S")
+                            .ok()
+                            .and_then(|v| v.parse().ok())
+                            .filter(|s: &f64| *s > 0.0)
+                            .unwrap_or(stiction::report::recorders::LINE_EVERY_S),
+                    ),
+                },
             };
             let summaries = match stiction::report::execute(&mut runs, &opts) {
                 Ok(s) => s,

@@ -27,7 +27,7 @@ fn facade_runs_a_shipped_experiment_with_three_changes_and_its_json_is_the_resul
         out_dir: out.clone(),
         formats: None,
         plots: Some(vec![]),
-        progress: false,
+        progress: stiction::report::recorders::ProgressMode::Off,
     };
     let results = stiction::report::execute(&mut runs, &opts).unwrap();
     let r = &results[0];

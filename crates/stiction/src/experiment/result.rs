@@ -198,7 +198,9 @@ fn status<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
         Status::NonFinite { t } | Status::StoppedByRecorder { t } | Status::StoppedByEvent { t } => {
             Some(Detail { t: Some(t), ..none })
         }
-        Status::MaxSteps { t, steps } => Some(Detail { t: Some(t), steps: Some(steps), ..none }),
+        Status::MaxSteps { t, steps } | Status::WallTime { t, steps } => {
+            Some(Detail { t: Some(t), steps: Some(steps), ..none })
+        }
         Status::EventChatter { t, count } => Some(Detail { t: Some(t), count: Some(count), ..none }),
     };
     Out { name: s.name(), success: s.is_success(), detail }.serialize(ser)

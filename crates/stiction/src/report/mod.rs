@@ -8,7 +8,7 @@ pub(crate) mod heatmap;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
 pub(crate) mod plot;
-pub(crate) mod recorders;
+pub mod recorders;
 mod shards;
 pub mod study;
 pub use crate::core::units;
@@ -29,8 +29,8 @@ pub struct RunOptions {
     pub formats: Option<Vec<DataFormat>>,
     /// Plot formats overriding the file's `output.plots`.
     pub plots: Option<Vec<PlotFormat>>,
-    /// Show a progress bar for long runs (on a terminal).
-    pub progress: bool,
+    /// Progress of long runs: a bar on a terminal, lines in a log, or nothing.
+    pub progress: recorders::ProgressMode,
 }
 
 /// A failure writing results (the numerics themselves report through `Status`).

@@ -102,20 +102,38 @@ impl Recorder for PlotBuffer {
     }
 }
 
-/// A progress bar over simulated time, drawn only once a run has taken about a second and
-/// only on a terminal (indicatif hides itself otherwise).
+/// How a long run reports its progress.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum ProgressMode {
+    /// Nothing (`--quiet`, tests).
+    #[default]
+    Off,
+    /// A bar on a terminal, drawn once a run has taken about a second.
+    Bar,
+    /// Off a terminal (a log, CI): one line on stderr every so many seconds
+    /// ([`LINE_EVERY_S`] from the CLI).
+    Lines(f64),
+}
+
+/// Seconds between progress lines off a terminal (the CLI's default).
+pub const LINE_EVERY_S: f64 = 5.0;
+
+/// Progress over simulated time: a bar on a terminal, or lines in a log.
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
+    lines: Option<f64>,
+    label: String,
     started: std::time::Instant,
     shown: bool,
+    last_line: f64,
     t0: f64,
     span: f64,
 }
 
 impl Progress {
-    /// Progress over `[t0, t_end]`; `enabled = false` (e.g. `--quiet`) draws nothing.
-    pub fn new(label: &str, t0: f64, t_end: f64, enabled: bool) -> Self {
-        let bar = enabled.then(|| {
+    /// Progress over `[t0, t_end]`.
+    pub fn new(label: &str, t0: f64, t_end: f64, mode: ProgressMode) -> Self {
+        let bar = (mode == ProgressMode::Bar).then(|| {
             let b =
                 indicatif::ProgressBar::with_draw_target(Some(1000), indicatif::ProgressDrawTarget::hidden());
             b.set_style(
@@ -129,19 +147,39 @@ impl Progress {
         });
         Progress {
             bar,
+            lines: match mode {
+                ProgressMode::Lines(every) => Some(every),
+                _ => None,
+            },
+            label: label.to_string(),
             started: std::time::Instant::now(),
             shown: false,
+            last_line: 0.0,
             t0,
             span: (t_end - t0).max(f64::MIN_POSITIVE),
         }
     }
     fn update(&mut self, t: f64) {
+        let frac = ((t - self.t0) / self.span).clamp(0.0, 1.0);
+        if let Some(every) = self.lines {
+            let el = self.started.elapsed().as_secs_f64();
+            if el - self.last_line >= every {
+                self.last_line = el;
+                let eta = if frac > 0.0 { el * (1.0 - frac) / frac } else { f64::NAN };
+                eprintln!(
+                    "{}: t = {t:.6e} s of {:.6e} ({:.1} %), {el:.1} s elapsed, about {eta:.0} s left",
+                    self.label,
+                    self.t0 + self.span,
+                    100.0 * frac
+                );
+            }
+        }
         let Some(b) = &self.bar else { return };
         if !self.shown && self.started.elapsed().as_secs_f64() > 1.0 {
             b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
             self.shown = true;
         }
-        b.set_position((((t - self.t0) / self.span) * 1000.0).clamp(0.0, 1000.0) as u64);
+        b.set_position((frac * 1000.0) as u64);
     }
     /// Remove the bar.
     pub fn finish(&self) {

@@ -261,6 +261,9 @@ pub struct SolverSpec {
     /// Step budget.
     #[serde(default = "default_max_steps")]
     pub max_steps: u64,
+    /// Wall-clock budget [s]: the run ends with status `wall_time` when it is spent.
+    #[serde(default)]
+    pub max_wall_s: Option<f64>,
 }
 
 fn default_method() -> String {
@@ -286,6 +289,7 @@ impl Default for SolverSpec {
             fixed_step: false,
             h_max: None,
             max_steps: default_max_steps(),
+            max_wall_s: None,
         }
     }
 }

@@ -26,6 +26,8 @@ pub struct Options {
     pub h_max: f64,
     /// Step budget (accepted + rejected).
     pub max_steps: u64,
+    /// Wall-clock budget [s] (checked every 1024 steps); `None`: unbounded.
+    pub max_wall_s: Option<f64>,
     /// What to push to the recorder.
     pub sampling: Sampling,
 }
@@ -39,6 +41,7 @@ impl Default for Options {
             fixed_step: false,
             h_max: f64::INFINITY,
             max_steps: 50_000_000,
+            max_wall_s: None,
             sampling: Sampling::EverySteps,
         }
     }
@@ -196,11 +199,20 @@ impl Simulator {
         let h_hint = sys.max_step();
         let mut after_reject = false;
         let mut steps = 0u64;
+        let wall = std::time::Instant::now();
 
         'outer: while t < t_end {
             if steps >= o.max_steps {
                 status = Status::MaxSteps { t, steps };
                 break;
+            }
+            if steps % 1024 == 0 {
+                if let Some(w) = o.max_wall_s {
+                    if wall.elapsed().as_secs_f64() > w {
+                        status = Status::WallTime { t, steps };
+                        break;
+                    }
+                }
             }
             steps += 1;
             let t_target = sys.next_tstop(t).map_or(t_end, |s| s.min(t_end));

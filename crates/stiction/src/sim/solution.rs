@@ -26,6 +26,13 @@ pub enum Status {
         /// Steps taken.
         steps: u64,
     },
+    /// The wall-clock budget (`solver.max_wall_s`) ran out at simulated time `t`.
+    WallTime {
+        /// Time [s].
+        t: f64,
+        /// Steps taken.
+        steps: u64,
+    },
     /// A recorder asked to stop (e.g. limit cycle detected) at `t`.
     StoppedByRecorder {
         /// Time [s].
@@ -58,6 +65,7 @@ impl Status {
             Status::StepSizeTooSmall { .. } => "step_size_too_small",
             Status::NonFinite { .. } => "non_finite_state",
             Status::MaxSteps { .. } => "max_steps",
+            Status::WallTime { .. } => "wall_time",
             Status::StoppedByRecorder { .. } => "stopped_by_recorder",
             Status::StoppedByEvent { .. } => "stopped_by_event",
             Status::EventChatter { .. } => "event_chatter",
