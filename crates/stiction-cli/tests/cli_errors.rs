@@ -352,3 +352,33 @@ fn oversized_input_files_are_refused_without_reading_them_to_the_end() {
     let o = stiction(&["validate", big.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("larger than 16 MiB"), "{o:?}");
 }
+
+#[test]
+fn non_numbers_and_bad_assignments_are_named_as_such() {
+    let dir = temp_dir("nan");
+    let f = dir.join("nan.toml");
+    std::fs::write(&f, GOOD.replace("sigma0 = 1e5", "sigma0 = nan")).unwrap();
+    let o = stiction(&["validate", f.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2)
+            && err.contains("friction.sigma0")
+            && err.contains("NaN is not a finite number"),
+        "{err}"
+    );
+    std::fs::write(&f, GOOD).unwrap();
+    for (set, needles) in [
+        ("friction.fs=abc", vec!["--set friction.fs=abc", "expected a number or an array"]),
+        ("friction.fs=1=2", vec!["--set friction.fs=1=2", "expected a number"]),
+        ("frction.fs=1", vec!["--set frction.fs=1", "unknown field `frction`", "did you mean `friction`"]),
+        ("friction.fs=inf", vec!["friction.fs", "inf is not a finite number"]),
+    ] {
+        let o = stiction(&["validate", f.to_str().unwrap(), "--set", set]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{set}: {err}");
+        assert!(!err.contains("untagged") && !err.contains("line 5"), "{set}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{set}: `{n}` not in {err}");
+        }
+    }
+}

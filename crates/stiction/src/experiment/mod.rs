@@ -149,7 +149,8 @@ impl Experiment {
             let (path, raw) = a.split_once('=').ok_or_else(|| {
                 SpecError::at("--set", format!("`{a}`: expected section.key=value, e.g. friction.fs=1.2"))
             })?;
-            self.set(path, scenario::parse_value(raw))?;
+            self.set(path, scenario::parse_value(raw))
+                .map_err(|e| SpecError { message: format!("--set {a}: {}", e.message), ..e })?;
         }
         Ok(self)
     }

@@ -112,6 +112,14 @@ pub fn friction(spec: &FrictionSpec) -> Result<Box<dyn FrictionModel>, SpecError
         .collect();
     for (key, value) in &spec.params {
         let path = format!("friction.{key}");
+        // NaN marks a missing value below: an explicit NaN (or inf) is refused here by name
+        let bad = match value {
+            ParamValue::Scalar(v) => (!v.is_finite()).then_some(*v),
+            ParamValue::Array(a) => a.iter().copied().find(|v| !v.is_finite()),
+        };
+        if let Some(v) = bad {
+            return Err(SpecError::at(path, format!("value {v} is not a finite number")));
+        }
         match value {
             ParamValue::Scalar(v) => {
                 let Some(i) = specs.iter().position(|s| &s.name == key) else {

@@ -120,6 +120,10 @@ pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str
 
 /// Add a suggestion to serde's "unknown field/variant `x`, expected one of `a`, `b`" messages.
 pub fn with_suggestion(message: &str) -> String {
+    // serde's words for a friction parameter that is neither a number nor an array
+    if message.contains("did not match any variant of untagged enum ParamValue") {
+        return "expected a number or an array of numbers (one per element)".to_string();
+    }
     for marker in ["unknown field `", "unknown variant `"] {
         if let Some(p) = message.find(marker) {
             let rest = &message[p + marker.len()..];
