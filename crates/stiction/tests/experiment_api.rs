@@ -340,3 +340,22 @@ fn sampled_map_analysis_agrees_with_the_simulator_and_refuses_other_drives() {
     let e = Experiment::from_toml(src).unwrap().with("controller.ki", 1.0).unwrap().run().unwrap_err();
     assert!(e.path == "analysis.sampled_map" && e.message.contains("ki = 0"), "{e}");
 }
+
+#[test]
+fn a_variant_is_merged_into_the_base_without_the_other_variants() {
+    // merging each variant into a base that still held every variant made validation
+    // quadratic (4000 variants: 24 s; now 0.18 s, measured with `stiction validate`)
+    let mut src = String::from("[experiment]\nname = \"p\"\nt_end = 1.0\n[plant]\ntype = \"mass\"\nm = 1.0\n[friction]\nmodel = \"coulomb\"\n");
+    for k in 0..50 {
+        src += &format!("[[variant]]\nname = \"v{k}\"\n[variant.plant]\nm = {}\n", 1.0 + k as f64);
+    }
+    let specs = stiction::scenario::run_specs(&src).unwrap();
+    assert_eq!(specs.len(), 51);
+    assert_eq!(specs[0].spec.variant.len(), 50);
+    for (k, s) in specs[1..].iter().enumerate() {
+        assert!(s.spec.variant.is_empty(), "variant {k} carries {} variants", s.spec.variant.len());
+        assert!(
+            matches!(&s.spec.plant, stiction::scenario::spec::PlantSpec::Mass(p) if p.m == 1.0 + k as f64)
+        );
+    }
+}

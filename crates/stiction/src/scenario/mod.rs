@@ -214,9 +214,10 @@ pub fn run_specs(src: &str) -> Result<Vec<RunSpec>, SpecError> {
     }
     let spec: ScenarioSpec = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
     error::check_stem("experiment.name", &spec.experiment.name).map_err(|e| e.locate(Some(src)))?;
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
     for (k, v) in spec.variant.iter().enumerate() {
         error::check_stem(&format!("variant[{k}].name"), &v.name)?;
-        if let Some(j) = spec.variant[..k].iter().position(|w| w.name == v.name) {
+        if let Some(&j) = seen.get(v.name.as_str()) {
             return Err(SpecError::at(
                 format!("variant[{k}].name"),
                 format!(
@@ -225,11 +226,18 @@ pub fn run_specs(src: &str) -> Result<Vec<RunSpec>, SpecError> {
                 ),
             ));
         }
+        seen.insert(&v.name, k);
     }
     let mut out = Vec::with_capacity(spec.variant.len() + 1);
     if !spec.variant.is_empty() {
         let doc: toml::Table = toml::from_str(src).map_err(|e| toml_error(src, e, ""))?;
-        let variants = doc.get("variant").and_then(|v| v.as_array()).cloned().unwrap_or_default();
+        let mut doc = doc;
+        // the base without its variants: merging each variant into a base that still held all
+        // of them made validation quadratic (4000 variants took 24 s)
+        let variants = match doc.remove("variant") {
+            Some(toml::Value::Array(a)) => a,
+            _ => Vec::new(),
+        };
         for (k, v) in variants.iter().enumerate() {
             let name = &spec.variant[k].name;
             let ctx = format!("variant[{k}] `{name}`");
