@@ -30,15 +30,29 @@ pub fn delimiter(given: Option<&str>, path: &Path, at: &str) -> Result<u8, SpecE
 }
 
 /// Read the columns named in `wanted` — `(field path for errors, column name)` — as `f64`
-/// vectors, in that order, together with the number of rows.
+/// vectors, in that order, together with the number of rows. A `.parquet` file is read
+/// through arrow (feature `parquet`; numeric columns of any float or integer width).
 pub fn read_columns(
     path: &Path,
     delim: u8,
     wanted: &[(String, String)],
 ) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
+    // the section's `file` key: `data.columns.f` -> `data.file`, `input.column` -> `input.file`
     let file_at = wanted.first().map_or("file".to_string(), |w| {
-        w.0.rsplit_once('.').map_or(w.0.clone(), |(s, _)| format!("{s}.file"))
+        w.0.split_once('.').map_or(w.0.clone(), |(s, _)| format!("{s}.file"))
     });
+    if path.extension().and_then(|e| e.to_str()) == Some("parquet") {
+        #[cfg(feature = "parquet")]
+        return read_parquet(path, wanted, &file_at);
+        #[cfg(not(feature = "parquet"))]
+        return Err(SpecError::at(
+            file_at,
+            format!(
+                "{}: reading Parquet needs the `parquet` feature (build with --features parquet)",
+                path.display()
+            ),
+        ));
+    }
     let bytes = super::read_capped(path, MAX_DATA_BYTES, "a data file")
         .map_err(|e| SpecError::at(file_at.clone(), e.message))?;
     let mut rdr = csv::ReaderBuilder::new().delimiter(delim).trim(csv::Trim::All).from_reader(&bytes[..]);
@@ -92,6 +106,79 @@ pub fn read_columns(
             cols[k].push(v);
         }
         rows += 1;
+    }
+    Ok((cols, rows))
+}
+
+#[cfg(feature = "parquet")]
+fn read_parquet(
+    path: &Path,
+    wanted: &[(String, String)],
+    file_at: &str,
+) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type};
+    use arrow_array::Array;
+    use arrow_schema::DataType;
+    let fail = |e: &dyn std::fmt::Display| SpecError::at(file_at, format!("{}: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(|e| fail(&e))?;
+    let builder =
+        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| fail(&e))?;
+    let schema = builder.schema().clone();
+    let mut index = Vec::with_capacity(wanted.len());
+    for (at, name) in wanted {
+        let i = schema.index_of(name).map_err(|_| {
+            SpecError::at(
+                at.clone(),
+                format!(
+                    "no column `{name}` in {}; its columns: {}",
+                    path.display(),
+                    schema.fields().iter().map(|f| format!("`{}`", f.name())).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?;
+        index.push(i);
+    }
+    let mut cols = vec![Vec::new(); wanted.len()];
+    let mut rows = 0usize;
+    for batch in builder.build().map_err(|e| fail(&e))? {
+        let batch = batch.map_err(|e| fail(&e))?;
+        for (k, ((at, name), &i)) in wanted.iter().zip(&index).enumerate() {
+            let a = batch.column(i);
+            let values: Vec<f64> = match a.data_type() {
+                DataType::Float64 => {
+                    a.as_primitive::<Float64Type>().iter().map(|v| v.unwrap_or(f64::NAN)).collect()
+                }
+                DataType::Float32 => {
+                    a.as_primitive::<Float32Type>().iter().map(|v| v.map_or(f64::NAN, f64::from)).collect()
+                }
+                DataType::Int64 => {
+                    a.as_primitive::<Int64Type>().iter().map(|v| v.map_or(f64::NAN, |v| v as f64)).collect()
+                }
+                DataType::Int32 => {
+                    a.as_primitive::<Int32Type>().iter().map(|v| v.map_or(f64::NAN, f64::from)).collect()
+                }
+                other => {
+                    return Err(SpecError::at(
+                        at.clone(),
+                        format!("column `{name}` holds {other}, not numbers"),
+                    ))
+                }
+            };
+            if let Some(r) = values.iter().position(|v| !v.is_finite()) {
+                return Err(SpecError::at(
+                    at.clone(),
+                    format!(
+                        "row {} of {}: column `{name}` holds a null or {}; every value must be finite",
+                        rows + r + 1,
+                        path.display(),
+                        values[r]
+                    ),
+                ));
+            }
+            cols[k].extend(values);
+        }
+        rows += batch.num_rows();
     }
     Ok((cols, rows))
 }
