@@ -76,6 +76,8 @@ impl Run {
                 scenario: sc,
                 report: &report,
                 crossings: &crossings[k..k + n],
+                events: &log.events,
+                event_count: log.count,
             }));
             k += n;
         }

@@ -220,14 +220,20 @@ fn time_plot(rep: &FitReport, m: &ModelFit, path: &Path) -> Result<PathBuf, Repo
         m.fit.nrmse,
         m.validation.as_ref().map_or(String::new(), |v| format!(", validation {:.4}", v.nrmse))
     );
+    // the start of the held-out window as a vertical line across the measurement's range
+    let (lo, hi) =
+        s.measured.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let split_t: Vec<f64> = s.validation.as_ref().map(|w| vec![s.t[w.start]; 2]).unwrap_or_default();
+    let split_y = [lo, hi];
+    let mut top = vec![
+        Series { label: "measured".into(), x: &s.t, y: &s.measured },
+        Series { label: format!("{} (fitted)", m.label), x: &s.t, y: &s.model },
+    ];
+    if !split_t.is_empty() {
+        top.push(Series { label: format!("validation from t = {} s", split_t[0]), x: &split_t, y: &split_y });
+    }
     let p = [
-        Panel {
-            ylabel: format!("{} [{unit}]", label_of(sig)),
-            series: vec![
-                Series { label: "measured".into(), x: &s.t, y: &s.measured },
-                Series { label: format!("{} (fitted)", m.label), x: &s.t, y: &s.model },
-            ],
-        },
+        Panel { ylabel: format!("{} [{unit}]", label_of(sig)), series: top },
         Panel {
             ylabel: format!("residual [{unit}]"),
             series: vec![Series { label: "model − measured".into(), x: &s.t, y: &res }],

@@ -11,12 +11,14 @@ mod extrema;
 mod frf;
 mod period;
 mod sampled_map;
+mod stuck;
 
 pub use breakaway::{Breakaway, BreakawayConfig, BreakawayResult};
 pub use extrema::{Extrema, ExtremaConfig, TurningPoint};
 pub use frf::{Frf, FrfConfig, FrfResult};
 pub use period::{Period, PeriodConfig, PeriodResult};
 pub use sampled_map::{SampledMap, SampledMapConfig, SampledMapResult};
+pub use stuck::{Stuck, StuckConfig, StuckResult};
 
 use crate::analysis::crossings::{Crossing, Probe};
 use crate::scenario::error::did_you_mean;
@@ -36,6 +38,10 @@ pub struct BaseRun<'a> {
     /// The crossings of this analysis's probes, one list per probe, in the order
     /// [`Analysis::prepare`] returned them.
     pub crossings: &'a [Vec<Crossing>],
+    /// The located events of the run (the first 100 000 of them).
+    pub events: &'a [crate::sim::Event],
+    /// How many events there were in all (more than `events.len()` when truncated).
+    pub event_count: u64,
 }
 
 /// One analysis: a section, checks, probes and a typed result.
@@ -80,8 +86,14 @@ pub const fn entry<A: Analysis>() -> Entry {
 }
 
 /// Every analysis an experiment file can request: the one place their names appear.
-pub static ANALYSES: &[Entry] =
-    &[entry::<Period>(), entry::<Breakaway>(), entry::<Extrema>(), entry::<Frf>(), entry::<SampledMap>()];
+pub static ANALYSES: &[Entry] = &[
+    entry::<Period>(),
+    entry::<Breakaway>(),
+    entry::<Extrema>(),
+    entry::<Frf>(),
+    entry::<SampledMap>(),
+    entry::<Stuck>(),
+];
 
 /// An analysis prepared for one run (its section parsed and checked).
 pub trait Job: Send + Sync {

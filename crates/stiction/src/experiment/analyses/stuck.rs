@@ -1,0 +1,135 @@
+//! `[analysis.stuck]`: the intervals a contact with set-valued friction (Coulomb-type with
+//! true stick) spends stuck, from the located `stick` and `slip` events of the mode machine:
+//! each interval, their count, total, longest and mean duration, the fraction of the run
+//! stuck, and whether the run starts and ends stuck (a PD/PID drive with Coulomb friction
+//! coming to rest away from its target; hunting's dwell at the turning points). Event
+//! times are exact (located on the dense output), so the durations are too.
+
+use super::{velocity_index, Analysis, BaseRun};
+use crate::analysis::crossings::Probe;
+use crate::scenario::{Scenario, SpecError};
+use serde::{Deserialize, Serialize};
+
+/// The stuck-interval analysis.
+pub struct Stuck;
+
+/// `[analysis.stuck]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StuckConfig {
+    /// Intervals shorter than this are not counted [s] (default 0: every one).
+    #[serde(default)]
+    pub min_duration: f64,
+}
+
+/// The stuck intervals of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StuckResult {
+    /// `[t_stick, t_slip]` of each interval [s] (the last ends at the run's end if it ends stuck).
+    pub intervals: Vec<[f64; 2]>,
+    /// Number of intervals counted.
+    pub count: usize,
+    /// Total time stuck [s].
+    pub total_s: f64,
+    /// Longest interval [s].
+    pub longest_s: f64,
+    /// Mean interval [s] (0 without intervals).
+    pub mean_s: f64,
+    /// Fraction of the run's span spent stuck.
+    pub fraction: f64,
+    /// Stuck from the start (at rest with the applied force inside the break-away bound).
+    pub starts_stuck: bool,
+    /// Still stuck at the end.
+    pub ends_stuck: bool,
+    /// Position at the end [m or rad] (the rest position when `ends_stuck`).
+    pub final_x: f64,
+}
+
+impl Analysis for Stuck {
+    const NAME: &'static str = "stuck";
+    const DOC: &'static str =
+        "stuck intervals of set-valued friction: count, durations, total, longest, rest at the end";
+    type Config = StuckConfig;
+    type Output = StuckResult;
+
+    fn prepare(cfg: &StuckConfig, sc: &Scenario) -> Result<Vec<Probe>, SpecError> {
+        velocity_index(sc, "stuck intervals")?;
+        if !(cfg.min_duration.is_finite() && cfg.min_duration >= 0.0) {
+            return Err(SpecError::at(
+                "min_duration",
+                format!("value {} is out of range: allowed [0, inf) s", cfg.min_duration),
+            ));
+        }
+        // set-valued: the model as resolved has a break-away bound (the mode machine stops it)
+        let values: Vec<f64> = sc.friction_params.iter().map(|p| p.1).collect();
+        let set_valued = crate::model::friction::registry::find(&sc.friction_name)
+            .is_some_and(|e| (e.build)(0, &values).is_ok_and(|m| m.static_limit().is_some()));
+        if !set_valued {
+            return Err(SpecError::at(
+                "",
+                format!(
+                    "model `{}` has no true stick (no stick/slip events); use a set-valued map such as coulomb, coulomb_viscous or stribeck",
+                    sc.friction_name
+                ),
+            ));
+        }
+        Ok(Vec::new())
+    }
+
+    fn evaluate(cfg: &StuckConfig, run: &BaseRun<'_>) -> Result<StuckResult, String> {
+        if run.event_count > run.events.len() as u64 {
+            return Err(format!(
+                "{} events, more than the {} kept: the intervals would be incomplete",
+                run.event_count,
+                run.events.len()
+            ));
+        }
+        let sc = run.scenario;
+        let vi = velocity_index(sc, "stuck intervals").map_err(|e| e.message)?;
+        let marks: Vec<(f64, bool)> = run
+            .events
+            .iter()
+            .filter_map(|e| match e.kind {
+                "stick" => Some((e.t, true)),
+                "slip" => Some((e.t, false)),
+                _ => None,
+            })
+            .collect();
+        let t_end = run.report.t;
+        // started stuck: the first mark is a slip, or there is none and the contact never moved
+        let starts_stuck = match marks.first() {
+            Some(&(_, stick)) => !stick,
+            None => sc.x0[vi] == 0.0 && run.report.x[vi] == 0.0,
+        };
+        let mut intervals = Vec::new();
+        let mut open = starts_stuck.then_some(sc.t0);
+        for &(t, stick) in &marks {
+            match (stick, open) {
+                (true, None) => open = Some(t),
+                (false, Some(a)) => {
+                    intervals.push([a, t]);
+                    open = None;
+                }
+                _ => {}
+            }
+        }
+        let ends_stuck = open.is_some();
+        if let Some(a) = open {
+            intervals.push([a, t_end]);
+        }
+        intervals.retain(|[a, b]| b - a >= cfg.min_duration);
+        let d: Vec<f64> = intervals.iter().map(|[a, b]| b - a).collect();
+        let total_s: f64 = d.iter().sum();
+        Ok(StuckResult {
+            count: d.len(),
+            total_s,
+            longest_s: d.iter().copied().fold(0.0, f64::max),
+            mean_s: if d.is_empty() { 0.0 } else { total_s / d.len() as f64 },
+            fraction: total_s / (t_end - sc.t0).max(f64::MIN_POSITIVE),
+            starts_stuck,
+            ends_stuck,
+            final_x: run.report.x[sc.position_index],
+            intervals,
+        })
+    }
+}
