@@ -313,3 +313,25 @@ fn the_status_metric_is_the_status_name() {
     assert!(rows[0].contains(",max_steps,") && rows[0].ends_with(",max_steps"), "{csv}");
     assert!(rows[1].contains(",success,") && rows[1].ends_with(",success"), "{csv}");
 }
+
+#[test]
+fn the_pd_coulomb_rest_set_lies_in_the_closed_form_dead_zone() {
+    // every start comes to rest within |x - r| <= Fc/Kp = 0.15 m (r = 1); one shard of 12
+    let d = temp_dir("rest-set");
+    let f = format!("{}/../../studies/pd_coulomb_rest_set.toml", env!("CARGO_MANIFEST_DIR"));
+    stiction_ok(&["sweep", &f, "--out", d.to_str().unwrap(), "--quiet", "--shard", "5/12"]);
+    let text = std::fs::read_to_string(d.join("pd_coulomb_rest_set.shard-5-of-12.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| -> Vec<f64> {
+        let i = head.iter().position(|h| *h == name).unwrap();
+        text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
+    };
+    let (x, stuck) = (col("analysis.stuck.final_x"), col("analysis.stuck.ends_stuck"));
+    assert!(x.len() >= 80, "{} points", x.len());
+    for (x, s) in x.iter().zip(&stuck) {
+        assert!(*s == 1.0 && (x - 1.0).abs() <= 0.15 + 1e-9, "rest at {x} (stuck {s})");
+    }
+    // and the rest positions spread over the dead zone, not one point
+    let (lo, hi) = x.iter().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    assert!(hi - lo > 0.2, "spread {lo}..{hi}");
+}
