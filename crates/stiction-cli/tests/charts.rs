@@ -335,3 +335,34 @@ fn the_pd_coulomb_rest_set_lies_in_the_closed_form_dead_zone() {
     let (lo, hi) = x.iter().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
     assert!(hi - lo > 0.2, "spread {lo}..{hi}");
 }
+
+#[test]
+fn the_lugre_rig_map_shows_stick_slip_beside_linearly_stable_sliding() {
+    let d = temp_dir("k-vp");
+    let f = format!("{}/../../studies/lugre_rig_k_vp.toml", env!("CARGO_MANIFEST_DIR"));
+    stiction_ok(&["sweep", &f, "--out", d.to_str().unwrap(), "--quiet"]);
+    let text = std::fs::read_to_string(d.join("lugre_rig_k_vp.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| -> Vec<f64> {
+        let i = head.iter().position(|h| *h == name).unwrap();
+        text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
+    };
+    let (vp, period, stable) =
+        (col("plant.vp"), col("analysis.period.period_s"), col("analysis.sliding_stability.stable"));
+    assert_eq!(vp.len(), 120);
+    // the linear analysis destabilises sliding only on the Stribeck slope (vp near vs = 1 mm/s)
+    for (v, s) in vp.iter().zip(&stable) {
+        assert!(*s == 1.0 || *v < 3e-3, "unstable sliding at vp = {v}");
+    }
+    assert!(stable.iter().any(|s| *s == 0.0), "some unstable points near vs");
+    // at the fastest pull the rig slides: no cycle, stable
+    for ((v, p), s) in vp.iter().zip(&period).zip(&stable) {
+        if *v > 0.4 {
+            assert!(p.is_nan() && *s == 1.0, "vp {v}: period {p}, stable {s}");
+        }
+    }
+    // stick-slip from rest where sliding is linearly stable: the cycle coexists with it
+    let both = period.iter().zip(&stable).filter(|(p, s)| p.is_finite() && **s == 1.0).count();
+    assert!(both >= 30, "{both} points of coexistence");
+    assert_png(&d, "lugre_rig_k_vp-analysis-sliding_stability-stable.png");
+}

@@ -11,6 +11,7 @@ mod extrema;
 mod frf;
 mod period;
 mod sampled_map;
+mod sliding_stability;
 mod stuck;
 
 pub use breakaway::{Breakaway, BreakawayConfig, BreakawayResult};
@@ -18,6 +19,7 @@ pub use extrema::{Extrema, ExtremaConfig, TurningPoint};
 pub use frf::{Frf, FrfConfig, FrfResult};
 pub use period::{Period, PeriodConfig, PeriodResult};
 pub use sampled_map::{SampledMap, SampledMapConfig, SampledMapResult};
+pub use sliding_stability::{SlidingStability, SlidingStabilityConfig, SlidingStabilityResult};
 pub use stuck::{Stuck, StuckConfig, StuckResult};
 
 use crate::analysis::crossings::{Crossing, Probe};
@@ -93,6 +95,7 @@ pub static ANALYSES: &[Entry] = &[
     entry::<Frf>(),
     entry::<SampledMap>(),
     entry::<Stuck>(),
+    entry::<SlidingStability>(),
 ];
 
 /// An analysis prepared for one run (its section parsed and checked).
