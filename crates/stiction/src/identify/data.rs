@@ -128,6 +128,12 @@ impl DataSpec {
             v.iter_mut().for_each(|x| *x *= f);
             cols.insert(role.clone(), v);
         }
+        if rows == 0 {
+            return Err(SpecError::at(
+                "data.file",
+                format!("{} has a header but no data rows", path.display()),
+            ));
+        }
         let t = cols.remove("t").unwrap_or_default();
         if let Some((line, tk, prev)) = data_file::first_non_increasing(&t) {
             return Err(SpecError::at(
