@@ -44,3 +44,33 @@ fn a_static_fit_from_parquet_equals_the_fit_from_csv() {
     .unwrap_err();
     assert!(e.path == "data.columns.v" && e.message.contains("`t`, `v`, `F`"), "{e}");
 }
+
+#[test]
+fn a_study_writes_its_table_as_parquet_beside_the_csv() {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let d = std::env::temp_dir().join(format!("stiction-parquet-study-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let base = format!("{}/../../experiments/coulomb_oscillator.toml", env!("CARGO_MANIFEST_DIR"));
+    let study = format!(
+        "[study]\nname = \"pq\"\nbase = \"{base}\"\nmetrics = [\"final.x\", \"t_reached\"]\n\
+         [[axis]]\npath = \"plant.m\"\nvalues = [1.0, 2.0, 3.0]\n[output]\nformats = [\"parquet\"]\n"
+    );
+    std::fs::write(d.join("pq.toml"), study).unwrap();
+    let st = stiction::experiment::study::Study::load(&d.join("pq.toml")).unwrap();
+    let files = stiction::report::study::sweep(&st, &d.join("out"), None, false).unwrap();
+    let pq = files.iter().find(|f| f.extension().is_some_and(|e| e == "parquet")).expect("parquet written");
+    let csv = std::fs::read_to_string(d.join("out/pq.csv")).unwrap();
+    let rows: Vec<Vec<String>> =
+        csv.lines().skip(1).map(|l| l.split(',').map(String::from).collect()).collect();
+    let reader =
+        ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(pq).unwrap()).unwrap().build().unwrap();
+    let batch = reader.into_iter().next().unwrap().unwrap();
+    assert_eq!(batch.num_rows(), 3);
+    use arrow_array::cast::AsArray;
+    let fx = batch.column_by_name("final.x").unwrap().as_primitive::<arrow_array::types::Float64Type>();
+    let status = batch.column_by_name("status").unwrap().as_string::<i32>();
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(fx.value(i), r[2].parse::<f64>().unwrap());
+        assert_eq!(status.value(i), r.last().unwrap());
+    }
+}

@@ -116,6 +116,10 @@ pub struct StudyOutput {
     /// Plot formats: `png`, `svg`.
     #[serde(default)]
     pub plots: Vec<crate::scenario::spec::PlotFormat>,
+    /// Table formats besides the CSV: `parquet` (feature `parquet`; numbers as Float64,
+    /// labels and the status as UTF-8).
+    #[serde(default)]
+    pub formats: Vec<crate::scenario::spec::DataFormat>,
 }
 
 /// A metric value.
@@ -259,7 +263,8 @@ impl Study {
         crate::scenario::error::check_stem("study.name", &spec.study.name)?;
         let base_path = dir.join(&spec.study.base);
         let base_text = read_text(&base_path).map_err(|e| SpecError::at("study.base", e.message))?;
-        let mut base = Experiment::from_toml(&base_text)
+        // from the file, so that its data inputs resolve beside it
+        let mut base = Experiment::from_file(&base_path)
             .map_err(|e| SpecError::at(format!("study.base: {}", e.path), e.message))?
             .variant(spec.study.variant.as_deref())?;
         for (path, value) in &spec.set {
@@ -268,6 +273,7 @@ impl Study {
         if spec.axis.is_empty() {
             return Err(SpecError::at("axis", "a study needs at least one [[axis]]"));
         }
+        crate::scenario::spec::check_parquet("output.formats", &spec.output.formats)?;
         let axes: Vec<Vec<f64>> =
             spec.axis.iter().enumerate().map(|(k, a)| axis_values(k, a)).collect::<Result<_, _>>()?;
         let points = design(&spec, &axes)?;

@@ -89,10 +89,46 @@ fn write_all(
     let text = serde_json::to_string_pretty(&summary(study, rows, shard, wall_s)).unwrap_or_default();
     std::fs::write(&json, text).map_err(io(&json))?;
     let mut files = vec![csv, json];
+    if study.spec.output.formats.contains(&crate::scenario::spec::DataFormat::Parquet) {
+        files.push(write_parquet(study, rows, &out.join(format!("{stem}.parquet")))?);
+    }
     if shard.is_none() {
         files.extend(plots(study, rows, out)?);
     }
     Ok(files)
+}
+
+/// The table as Parquet: index, axes and numeric metrics as Float64; a metric with any label,
+/// and the status, as UTF-8 (the same cells as the CSV).
+#[cfg(feature = "parquet")]
+fn write_parquet(study: &Study, rows: &[Row], path: &Path) -> Result<PathBuf, ReportError> {
+    use super::parquet_out::{write_columns, Col};
+    let names = study.columns();
+    let mut cols = vec![Col::F64(rows.iter().map(|r| r.index as f64).collect())];
+    for k in 0..rows.first().map_or(0, |r| r.x.len()) {
+        cols.push(Col::F64(rows.iter().map(|r| r.x[k]).collect()));
+    }
+    for k in 0..rows.first().map_or(0, |r| r.metrics.len()) {
+        let nums: Option<Vec<f64>> = rows
+            .iter()
+            .map(|r| match &r.metrics[k] {
+                Metric::Num(v) => Some(*v),
+                Metric::Text(_) => None,
+            })
+            .collect();
+        cols.push(match nums {
+            Some(v) => Col::F64(v),
+            None => Col::Text(rows.iter().map(|r| cell(&r.metrics[k])).collect()),
+        });
+    }
+    cols.push(Col::Text(rows.iter().map(|r| r.status.clone()).collect()));
+    write_columns(path, &names, cols).map_err(io(path))?;
+    Ok(path.to_path_buf())
+}
+
+#[cfg(not(feature = "parquet"))]
+fn write_parquet(_: &Study, _: &[Row], path: &Path) -> Result<PathBuf, ReportError> {
+    Err(ReportError::Unsupported(format!("{}: this build has no Parquet support", path.display())))
 }
 
 /// Join the shards of `study` in `out` into exactly the unsharded table, and plot it.
