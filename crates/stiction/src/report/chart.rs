@@ -19,13 +19,17 @@ fn format_row(row: &[f64]) -> String {
         .join(",")
 }
 
-fn table_text(chart: &Chart, rows: &[Vec<f64>]) -> String {
-    let mut text = chart.columns().join(",") + "\n";
+/// Write the table row by row through a buffer (a 10^7-point chart's text was built whole in
+/// memory before: about as large as the file again).
+fn write_table(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), ReportError> {
+    use std::io::Write;
+    let file = std::fs::File::create(path).map_err(io(path))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+    writeln!(w, "{}", chart.columns().join(",")).map_err(io(path))?;
     for r in rows {
-        text += &format_row(r);
-        text.push('\n');
+        writeln!(w, "{}", format_row(r)).map_err(io(path))?;
     }
-    text
+    w.flush().map_err(io(path))
 }
 
 /// Evaluate the chart (or one shard) and write `<name>.csv` (or the shard file), the JSON
@@ -45,9 +49,8 @@ pub fn sweep(
     let wall = started.elapsed().as_secs_f64();
     let name = &chart.spec.chart.name;
     let stem = super::shards::stem(name, shard);
-    let text = table_text(chart, &rows);
     let csv = out.join(format!("{stem}.csv"));
-    std::fs::write(&csv, &text).map_err(io(&csv))?;
+    write_table(chart, &rows, &csv)?;
     let mut files = vec![csv];
     let json = out.join(format!("{stem}.json"));
     let summary = serde_json::json!({
@@ -126,7 +129,7 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
         .map(|(i, r)| r.ok_or_else(|| ReportError::Unsupported(format!("point {i} missing from the shards"))))
         .collect::<Result<_, _>>()?;
     let csv = out.join(format!("{name}.csv"));
-    std::fs::write(&csv, table_text(chart, &rows)).map_err(io(&csv))?;
+    write_table(chart, &rows, &csv)?;
     let mut files = vec![csv];
     files.extend(plots(chart, &rows, out)?);
     Ok(files)
