@@ -113,17 +113,7 @@ pub(super) fn start(
     let o = lm::minimise(&problem, &sub.coords, &sub.start, &opts, progress)
         .map_err(|e| SpecError::at(at, format!("the equation-error fit failed: {e}")))?;
     let st = stats::statistics(&o.jacobian, &o.r, &o.p);
-    let parameters = (0..sub.paths.len())
-        .map(|j| ParamFit {
-            path: sub.paths[j].clone(),
-            unit: sub.units[j],
-            start: sub.start[j],
-            value: o.p[j],
-            se: st.se[j],
-            ci95: st.ci95[j],
-            at_bound: o.at_bound[j],
-        })
-        .collect();
+    let parameters = ParamFit::list(&sub, &o, &st);
     for (j, &k) in idx.iter().enumerate() {
         let c = &free.coords[k];
         let lo = if c.log { c.lo.max(f64::MIN_POSITIVE) } else { c.lo };

@@ -129,6 +129,11 @@ pub struct Outcome {
     pub unevaluated: Vec<bool>,
 }
 
+/// Natural parameters from internal coordinates.
+fn natural(q: &[f64], coords: &[Coordinate]) -> Vec<f64> {
+    q.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect()
+}
+
 fn cost(r: &[f64]) -> f64 {
     0.5 * r.iter().map(|x| x * x).sum::<f64>()
 }
@@ -148,7 +153,7 @@ pub fn minimise(
             *qi = qi.clamp(*lo, *hi);
         }
     };
-    let to_p = |q: &[f64]| -> Vec<f64> { q.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect() };
+    let to_p = |q: &[f64]| natural(q, coords);
     let mut q: Vec<f64> = p0.iter().zip(coords).map(|(p, c)| c.to_q(*p)).collect();
     clip(&mut q);
     // the size of a linear coordinate, for its difference step and step bound: its start
@@ -257,14 +262,12 @@ pub fn minimise(
             }
             break;
         }
+        // an accepted step moved q: the Jacobian there (for the next step, or for the
+        // statistics at the end); a rejected or empty step leaves it current
+        (jac, unevaluated) = jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
         if stop != "max_iter" {
             break;
         }
-        (jac, unevaluated) = jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
-    }
-    if stop != "max_iter" || iterations < opts.max_iter {
-        // the Jacobian at the final point (the loop refreshes it only after a continuing step)
-        (jac, unevaluated) = jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
     }
     let p = to_p(&q);
     // natural-unit Jacobian: ∂r/∂p = ∂r/∂q · dq/dp
@@ -318,7 +321,7 @@ fn jacobian(
                     return None;
                 }
                 used += 1;
-                let p: Vec<f64> = qt.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect();
+                let p = natural(&qt, coords);
                 problem.residuals(&p).ok()
             };
             let plus = eval(1.0);

@@ -1,10 +1,11 @@
 //! One model's fit from set-up to verdict, and the results as values (`Serialize`: the
 //! JSON of `stiction fit`).
 
+use super::data::Dataset;
 use super::free::{friction_rows, latin_hypercube, resolve, Free};
 use super::lm::{self, Problem};
 use super::prescribed::{PrescribedProblem, REPORT_STEPS_PER_SAMPLE, STEPS_PER_SAMPLE};
-use super::simulated::SimulatedProblem;
+use super::simulated::{with_values, SimulatedProblem};
 use super::spec::{Mode, ModelSpec};
 use super::static_fit::{segments, StaticProblem};
 use super::stats::{self, Goodness, Statistics, Verdict};
@@ -72,6 +73,23 @@ pub struct ParamFit {
     pub ci95: [f64; 2],
     /// Ended on a bound.
     pub at_bound: bool,
+}
+
+impl ParamFit {
+    /// The fitted parameters of `free` from an optimum and its statistics.
+    pub(super) fn list(free: &Free, o: &lm::Outcome, st: &Statistics) -> Vec<ParamFit> {
+        (0..free.paths.len())
+            .map(|i| ParamFit {
+                path: free.paths[i].clone(),
+                unit: free.units[i],
+                start: free.start[i],
+                value: o.p[i],
+                se: st.se[i],
+                ci95: st.ci95[i],
+                at_bound: o.at_bound[i],
+            })
+            .collect()
+    }
 }
 
 /// The optimiser's account.
@@ -273,21 +291,7 @@ pub(super) fn finish(
     let r: Vec<f64> = series.model.iter().zip(&series.measured).map(|(a, b)| a - b).collect();
     let fit_g = Goodness::of(&r[series.fit.clone()], &series.measured[series.fit.clone()]);
     let validation = series.validation.clone().map(|w| Goodness::of(&r[w.clone()], &series.measured[w]));
-    let parameters = s
-        .free
-        .paths
-        .iter()
-        .enumerate()
-        .map(|(i, path)| ParamFit {
-            path: path.clone(),
-            unit: s.free.units[i],
-            start: s.free.start[i],
-            value: o.p[i],
-            se: st.se[i],
-            ci95: st.ci95[i],
-            at_bound: o.at_bound[i],
-        })
-        .collect();
+    let parameters = ParamFit::list(&s.free, &o, &st);
     Ok(ModelFit {
         label: m.label.clone(),
         model: s.model,
@@ -328,25 +332,42 @@ pub(super) fn friction_fitted(
     base: &dyn crate::FrictionModel,
     values: &[f64],
     index: &[usize],
-    elements: Option<&toml::Value>,
 ) -> impl Fn(&[f64]) -> Result<toml::Table, String> {
-    let (base, values, index, elements) =
-        (base.clone_box(), values.to_vec(), index.to_vec(), elements.cloned());
+    let (base, values, index) = (base.clone_box(), values.to_vec(), index.to_vec());
     move |p: &[f64]| {
         let m = super::free::with_free(base.as_ref(), &values, &index, p)?;
         let mut t = toml::Table::new();
         t.insert("model".into(), m.name().into());
         // the element count, always: scalars k1, w2, … alone would leave a default count
-        let has_elements = crate::model::friction::registry::find(m.name()).is_some_and(|e| e.has_elements);
-        if has_elements {
+        // (a model without elements refuses the key)
+        if crate::model::friction::registry::find(m.name()).is_some_and(|e| e.has_elements) {
             t.insert("elements".into(), (m.n_switches() as i64).into());
-        } else if let Some(e) = &elements {
-            t.insert("elements".into(), e.clone());
         }
         for (s, v) in m.params().iter().zip(m.values()) {
             t.insert(s.name.clone(), v.into());
         }
         Ok(t)
+    }
+}
+
+/// The samples reported for a time-series mode: from the fit window's start to the end of
+/// the later window.
+fn report_span(d: &Dataset) -> Range<usize> {
+    d.fit.start..d.validate.as_ref().map_or(d.fit.end, |w| w.end.max(d.fit.end))
+}
+
+/// Measured time, position and velocity over [`report_span`], with the windows inside it.
+fn time_series(d: &Dataset) -> Series {
+    let span = report_span(d);
+    let off = d.fit.start;
+    let cut = |role: &str| d.get(role).map(|c| c[span.clone()].to_vec()).unwrap_or_default();
+    Series {
+        t: d.t[span.clone()].to_vec(),
+        x: cut("x"),
+        v: cut("v"),
+        fit: 0..d.fit.len(),
+        validation: d.validate.as_ref().map(|w| w.start - off..w.end - off),
+        ..Series::default()
     }
 }
 
@@ -400,9 +421,8 @@ fn static_setup(fit: &Fit, m: &ModelSpec, at: &str) -> Result<Setup, SpecError> 
         validation: (!val_pairs.is_empty()).then(|| n_fit..all.len()),
         ..Series::default()
     };
-    let elements = table.get("elements");
     Ok(Setup {
-        fitted: Box::new(friction_fitted(model.as_ref(), &values, &free.index, elements)),
+        fitted: Box::new(friction_fitted(model.as_ref(), &values, &free.index)),
         model: model.name().to_string(),
         fit: Box::new(problem(&fit_pairs)),
         eval: Box::new(problem(&all)),
@@ -422,8 +442,8 @@ fn prescribed_setup(fit: &Fit, m: &ModelSpec, at: &str) -> Result<Setup, SpecErr
     let all_free: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
     let free = resolve(m, at, &rows, &all_free)?;
     let first = d.t.partition_point(|&t| t < d.t[d.fit.start] - fit.file.data.warmup);
-    let last = d.validate.as_ref().map_or(d.fit.end, |w| w.end.max(d.fit.end));
-    let velocity = Arc::new(Input::Pwl((first..last).map(|i| (d.t[i], v[i])).collect()));
+    let span = report_span(d);
+    let velocity = Arc::new(Input::Pwl((first..span.end).map(|i| (d.t[i], v[i])).collect()));
     let x0 = d.get("x").map_or(0.0, |x| x[first]);
     let values = model.values();
     let problem = |w: Range<usize>, steps_per_sample: u64| PrescribedProblem {
@@ -438,19 +458,9 @@ fn prescribed_setup(fit: &Fit, m: &ModelSpec, at: &str) -> Result<Setup, SpecErr
         rtol: fit.file.fit.rtol,
         steps_per_sample,
     };
-    let span = d.fit.start..last;
-    let off = d.fit.start;
-    let series = Series {
-        t: d.t[span.clone()].to_vec(),
-        x: d.get("x").map(|x| x[span.clone()].to_vec()).unwrap_or_default(),
-        v: v[span.clone()].to_vec(),
-        fit: 0..d.fit.len(),
-        validation: d.validate.as_ref().map(|w| w.start - off..w.end - off),
-        ..Series::default()
-    };
-    let elements = table.get("elements");
+    let series = time_series(d);
     Ok(Setup {
-        fitted: Box::new(friction_fitted(model.as_ref(), &values, &free.index, elements)),
+        fitted: Box::new(friction_fitted(model.as_ref(), &values, &free.index)),
         model: model.name().to_string(),
         fit: Box::new(problem(d.fit.clone(), STEPS_PER_SAMPLE)),
         eval: Box::new(problem(span, REPORT_STEPS_PER_SAMPLE)),
@@ -492,7 +502,6 @@ fn simulation_setup(
     }
     let y = d.need(fit.signal(), "simulation mode")?;
     let column = fit.file.fit.output.clone().unwrap_or_else(|| "x".into());
-    let last = d.validate.as_ref().map_or(d.fit.end, |w| w.end.max(d.fit.end));
     let problem = |w: Range<usize>, steps_per_sample: u64| SimulatedProblem {
         experiment: e.clone(),
         paths: free.paths.clone(),
@@ -501,22 +510,13 @@ fn simulation_setup(
         y: y[w].to_vec(),
         steps_per_sample,
     };
-    let span = d.fit.start..last;
-    let off = d.fit.start;
-    let series = Series {
-        t: d.t[span.clone()].to_vec(),
-        x: d.get("x").map(|x| x[span.clone()].to_vec()).unwrap_or_default(),
-        v: d.get("v").map(|v| v[span.clone()].to_vec()).unwrap_or_default(),
-        fit: 0..d.fit.len(),
-        validation: d.validate.as_ref().map(|w| w.start - off..w.end - off),
-        ..Series::default()
-    };
-    let fitted_problem = problem(d.fit.clone(), STEPS_PER_SAMPLE);
-    let check = problem(d.fit.clone(), STEPS_PER_SAMPLE);
+    let span = report_span(d);
+    let series = time_series(d);
+    let (base, paths) = (e.clone(), free.paths.clone());
     Ok(Setup {
-        fitted: Box::new(move |p: &[f64]| Ok(check.at(p)?.document().clone())),
+        fitted: Box::new(move |p: &[f64]| Ok(with_values(&base, &paths, p)?.document().clone())),
         model: file.clone(),
-        fit: Box::new(fitted_problem),
+        fit: Box::new(problem(d.fit.clone(), STEPS_PER_SAMPLE)),
         eval: Box::new(problem(span, REPORT_STEPS_PER_SAMPLE)),
         free,
         series,

@@ -23,14 +23,19 @@ pub struct SimulatedProblem {
     pub steps_per_sample: u64,
 }
 
+/// `e` with the values `p` set at `paths`.
+pub fn with_values(e: &Experiment, paths: &[String], p: &[f64]) -> Result<Experiment, String> {
+    let mut e = e.clone();
+    for (path, v) in paths.iter().zip(p) {
+        e.set(path, *v).map_err(|e| e.to_string())?;
+    }
+    Ok(e)
+}
+
 impl SimulatedProblem {
     /// The experiment with the free values set.
     pub fn at(&self, p: &[f64]) -> Result<Experiment, String> {
-        let mut e = self.experiment.clone();
-        for (path, v) in self.paths.iter().zip(p) {
-            e.set(path, *v).map_err(|e| e.to_string())?;
-        }
-        Ok(e)
+        with_values(&self.experiment, &self.paths, p)
     }
 }
 
