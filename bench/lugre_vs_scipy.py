@@ -16,21 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
-def ensure_scipy():
-    try:
-        import scipy  # noqa: F401
-        return
-    except ImportError:
-        pass
-    venv = os.path.join(HERE, ".venv")
-    py = os.path.join(venv, "bin", "python")
-    if os.path.abspath(sys.executable) == os.path.abspath(py):
-        sys.exit("scipy is still missing inside bench/.venv")
-    if not os.path.exists(py):
-        subprocess.check_call([sys.executable, "-m", "venv", venv])
-    subprocess.check_call([py, "-m", "pip", "install", "--quiet", "numpy", "scipy"])
-    os.execv(py, [py] + sys.argv)
-
+from peers import ensure_scipy  # noqa: E402
 
 ensure_scipy()
 import numpy as np  # noqa: E402
