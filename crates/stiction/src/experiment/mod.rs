@@ -55,7 +55,13 @@ impl Experiment {
     /// Read an experiment file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SpecError> {
         let path = path.as_ref();
-        let mut e = Self::from_toml(&scenario::read_text(path)?)
+        Self::from_file_text(&scenario::read_text(path)?, path)
+    }
+
+    /// An experiment from the text of the file at `path`, already read (its data inputs
+    /// resolve beside `path`).
+    pub fn from_file_text(src: &str, path: &Path) -> Result<Self, SpecError> {
+        let mut e = Self::from_toml(src)
             .map_err(|e| SpecError { message: format!("{}: {}", path.display(), e.message), ..e })?;
         if resolve_data_files(&mut e.doc, path.parent().unwrap_or(Path::new(""))) {
             e.src = None; // the document now differs from the text

@@ -263,8 +263,8 @@ impl Study {
         crate::scenario::error::check_stem("study.name", &spec.study.name)?;
         let base_path = dir.join(&spec.study.base);
         let base_text = read_text(&base_path).map_err(|e| SpecError::at("study.base", e.message))?;
-        // from the file, so that its data inputs resolve beside it
-        let mut base = Experiment::from_file(&base_path)
+        // as from its file (read once, for the hash too), so its data inputs resolve beside it
+        let mut base = Experiment::from_file_text(&base_text, &base_path)
             .map_err(|e| SpecError::at(format!("study.base: {}", e.path), e.message))?
             .variant(spec.study.variant.as_deref())?;
         for (path, value) in &spec.set {
