@@ -332,6 +332,12 @@ impl Study {
     /// Evaluate every point (or one shard's) in parallel, in point order; `tick` once a point.
     pub fn run(&self, shard: Option<Shard>, tick: impl Fn() + Sync) -> Vec<Row> {
         let idx: Vec<usize> = (0..self.points.len()).filter(|&i| shard.is_none_or(|s| s.owns(i))).collect();
+        self.run_points(idx, tick)
+    }
+
+    /// Evaluate the points `idx` in parallel, in the order given (a chunk of a distributed
+    /// sweep: each row depends on its point alone, so any split gives the same rows).
+    pub fn run_points(&self, idx: Vec<usize>, tick: impl Fn() + Sync) -> Vec<Row> {
         idx.into_par_iter()
             .map(|i| {
                 let r = self.evaluate(i);

@@ -74,13 +74,13 @@ fn toml_error(src: &str, e: toml::de::Error, context: &str) -> SpecError {
     };
     let mut err = SpecError::at(path, msg);
     if err.path.is_empty() {
+        // no field to name: the line leads the message (and is in `line` for callers)
         err.message = match line {
             Some(l) => format!("error at line {l}: {}", err.message),
             None => err.message,
         };
-    } else {
-        err.line = line;
     }
+    err.line = line;
     err
 }
 
