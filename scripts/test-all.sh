@@ -14,7 +14,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
     "maturin>=1.8,<2" "numpy>=1.21" "pandas>=1.5" "pytest>=7" "dask[distributed]>=2023.1" \
-    "matplotlib>=3.5"
+    "matplotlib>=3.5" "xarray>=2022.3"
 # the module, built from these sources (release, abi3) and installed into the venv
 (cd crates/stiction-py && VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" maturin develop --release --quiet)
 # the CLI the Python results are compared with (built by the Rust tests above)

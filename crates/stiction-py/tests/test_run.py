@@ -168,3 +168,17 @@ def test_catalog_lists_models_and_tables():
         stiction.params("plnt")
     ps = stiction.parameters(ROOT / "experiments" / "lugre_stick_slip.toml")
     assert any(p["path"] == "friction.sigma0" and p["unit"] == "N/m" for p in ps)
+
+
+def test_xarray_and_plot_views_carry_the_units():
+    xr = pytest.importorskip("xarray")
+    mpl = pytest.importorskip("matplotlib")
+    mpl.use("Agg")
+    r = stiction.run(ROOT / "experiments" / "lugre_stick_slip.toml")
+    ds = r.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    assert ds["v"].attrs["units"] == "m/s" and ds["t"].attrs["units"] == "s"
+    np.testing.assert_array_equal(ds["x"].values, r["x"])
+    ax = r.plot("x", "v")
+    assert ax.get_xlabel() == "t [s]"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["x [m]", "v [m/s]"]
