@@ -7,4 +7,5 @@ pub mod period;
 pub mod sampled_friction;
 pub mod sampled_map;
 pub mod sampled_stability;
+pub mod shooting;
 pub mod sweep;

@@ -9,6 +9,7 @@
 mod breakaway;
 mod extrema;
 mod frf;
+mod limit_cycle;
 mod period;
 mod sampled_map;
 mod sliding_stability;
@@ -17,6 +18,7 @@ mod stuck;
 pub use breakaway::{Breakaway, BreakawayConfig, BreakawayResult};
 pub use extrema::{Extrema, ExtremaConfig, TurningPoint};
 pub use frf::{Frf, FrfConfig, FrfResult};
+pub use limit_cycle::{LimitCycle, LimitCycleConfig, LimitCycleResult, Multiplier};
 pub use period::{Period, PeriodConfig, PeriodResult};
 pub use sampled_map::{SampledMap, SampledMapConfig, SampledMapResult};
 pub use sliding_stability::{SlidingStability, SlidingStabilityConfig, SlidingStabilityResult};
@@ -96,6 +98,7 @@ pub static ANALYSES: &[Entry] = &[
     entry::<SampledMap>(),
     entry::<Stuck>(),
     entry::<SlidingStability>(),
+    entry::<LimitCycle>(),
 ];
 
 /// An analysis prepared for one run (its section parsed and checked).
