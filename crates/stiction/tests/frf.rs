@@ -62,3 +62,67 @@ fn coulomb_friction_has_the_describing_function_4fc_over_pi_a() {
         assert!(p.distortion > 0.3, "a square wave is far from a sine: {}", p.distortion);
     }
 }
+
+mod describing_function {
+    use stiction::analyses::FrfResult;
+    use stiction::Experiment;
+
+    fn frf(e: Experiment) -> FrfResult {
+        let r = e.with("output.plots", toml::Value::Array(vec![])).unwrap().run().unwrap();
+        r.analysis.get::<FrfResult>().expect("an frf").clone()
+    }
+
+    fn drive() -> Experiment {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/first_order_drive_frf.toml");
+        Experiment::from_file(path).unwrap()
+    }
+
+    /// Relative gain error of the prediction at each frequency.
+    fn errors(r: &FrfResult) -> Vec<f64> {
+        let df = &r.describing_function.as_ref().expect("a prediction").points;
+        r.points.iter().zip(df).map(|(p, q)| q.gain / p.gain - 1.0).collect()
+    }
+
+    #[test]
+    fn without_friction_the_prediction_is_the_simulated_linear_response() {
+        let r = frf(drive().variant(Some("i_no_friction")).unwrap());
+        let df = &r.describing_function.as_ref().unwrap().points;
+        for (p, q) in r.points.iter().zip(df) {
+            assert!((q.gain / p.gain - 1.0).abs() < 1e-4, "ω {}: {} vs {}", p.omega, q.gain, p.gain);
+            assert!((q.phase - p.phase).abs() < 1e-4, "ω {}: {} vs {}", p.omega, q.phase, p.phase);
+        }
+        // the position of a free mass with viscous friction: the velocity's prediction / ω, −90°
+        let mass = Experiment::from_toml(
+            "[experiment]\nname = \"m\"\nt_end = 1.0\n[plant]\ntype = \"mass\"\nm = 2.0\n\
+             [friction]\nmodel = \"viscous\"\nsigma2 = 0.5\n[input]\ntype = \"sine\"\namplitude = 1.0\nomega = 1.0\n\
+             [analysis.frf]\nfrom = 0.2\nto = 5.0\nn = 4\namplitude = 1.0\noutput = \"x\"\nsettle = 40\nsettle_time = 40.0\n",
+        )
+        .unwrap();
+        let r = frf(mass);
+        let d = r.describing_function.as_ref().unwrap();
+        assert_eq!((d.j, d.d, d.fc), (2.0, 0.5, 0.0));
+        for (p, q) in r.points.iter().zip(&d.points) {
+            let gain = 1.0 / (p.omega * (0.25 + 4.0 * p.omega * p.omega).sqrt());
+            assert!((q.gain / gain - 1.0).abs() < 1e-12 && (p.gain / gain - 1.0).abs() < 1e-4, "{p:?} {q:?}");
+            assert!((q.phase - p.phase).abs() < 1e-4, "{p:?} {q:?}");
+        }
+    }
+
+    #[test]
+    fn the_prediction_is_right_when_friction_is_small_against_the_drive_and_wrong_when_it_sticks() {
+        // shipped case (ii): A = 1.5 against Fc = Fs = 1: the drive sticks in every period and the
+        // harmonic balance misses the gain by more than 20 % at both ends of the range
+        let shipped = frf(drive());
+        let e = errors(&shipped);
+        assert!(e[0] < -0.2 && e[e.len() - 1] > 0.2, "{e:?}");
+        // the error falls as A/Fc grows (brief stick phases): A = 5 within 3 %, A = 20 within 0.3 %
+        let e5 = errors(&frf(drive().with("analysis.frf.amplitude", 5.0).unwrap()));
+        let e20 = errors(&frf(drive().with("analysis.frf.amplitude", 20.0).unwrap()));
+        assert!(e5.iter().all(|x| x.abs() < 0.03), "{e5:?}");
+        assert!(e20.iter().all(|x| x.abs() < 0.003), "{e20:?}");
+        let max = |e: &[f64]| e.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(max(&e20) < 0.2 * max(&e5), "{} vs {}", max(&e20), max(&e5));
+        // LuGre is not a relay: no prediction
+        assert!(frf(drive().variant(Some("iii_lugre")).unwrap()).describing_function.is_none());
+    }
+}

@@ -2,6 +2,7 @@
 //! friction and its stability.
 
 pub mod crossings;
+pub mod describing;
 pub mod frf;
 pub mod period;
 pub mod sampled_friction;

@@ -16,10 +16,12 @@ pub fn write(
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
     let csv = dir.join(format!("{}-frf.csv", sc.label));
-    let mut text = String::from("omega,gain,gain_db,phase_deg,distortion,ok\n");
-    for p in &f.points {
+    let df = f.describing_function.as_ref().map(|d| d.points.as_slice());
+    let mut text = String::from("omega,gain,gain_db,phase_deg,distortion,ok");
+    text += if df.is_some() { ",df_gain,df_phase_deg\n" } else { "\n" };
+    for (i, p) in f.points.iter().enumerate() {
         text += &format!(
-            "{:e},{:e},{:e},{:e},{:e},{}\n",
+            "{:e},{:e},{:e},{:e},{:e},{}",
             p.omega,
             p.gain,
             20.0 * p.gain.log10(),
@@ -27,6 +29,10 @@ pub fn write(
             p.distortion,
             u8::from(p.ok)
         );
+        if let Some(q) = df.and_then(|d| d.get(i)) {
+            text += &format!(",{:e},{:e}", q.gain, q.phase.to_degrees());
+        }
+        text.push('\n');
     }
     std::fs::write(&csv, text).map_err(io(&csv))?;
     files.push(csv);
@@ -42,24 +48,34 @@ pub fn write(
 /// responses.
 pub fn bode(path: &Path, name: &str, runs: &[(&str, &FrfResult)]) -> Result<(), ReportError> {
     let (output, amplitude) = (&runs[0].1.output, runs[0].1.amplitude);
-    let cols: Vec<[Vec<f64>; 3]> = runs
-        .iter()
-        .map(|(_, f)| {
-            let pts = &f.points;
+    // each run's simulated response, and its describing-function prediction where it has one
+    let mut cols: Vec<(String, [Vec<f64>; 3])> = Vec::new();
+    for (label, f) in runs {
+        let pts = &f.points;
+        cols.push((
+            label.to_string(),
             [
                 pts.iter().map(|p| p.omega.log10()).collect(),
                 pts.iter().map(|p| 20.0 * p.gain.log10()).collect(),
                 pts.iter().map(|p| p.phase.to_degrees()).collect(),
-            ]
-        })
-        .collect();
+            ],
+        ));
+        // without friction the prediction is the linear response itself: not drawn twice
+        if let Some(df) = f.describing_function.as_ref().filter(|d| d.fc > 0.0) {
+            let moving: Vec<_> = df.points.iter().filter(|q| q.moving).collect();
+            cols.push((
+                format!("{label}: describing function"),
+                [
+                    moving.iter().map(|q| q.omega.log10()).collect(),
+                    moving.iter().map(|q| 20.0 * q.gain.log10()).collect(),
+                    moving.iter().map(|q| q.phase.to_degrees()).collect(),
+                ],
+            ));
+        }
+    }
     let panel = |ylabel: String, k: usize| plot::Panel {
         ylabel,
-        series: runs
-            .iter()
-            .zip(&cols)
-            .map(|((l, _), c)| plot::Series { label: l.to_string(), x: &c[0], y: &c[k] })
-            .collect(),
+        series: cols.iter().map(|(l, c)| plot::Series { label: l.clone(), x: &c[0], y: &c[k] }).collect(),
     };
     let panels = [panel(format!("|{output}|/A [dB]"), 1), panel("phase [deg]".into(), 2)];
     let title = format!("{name}: first-harmonic response of {output} to A sin(wt), A = {amplitude}");

@@ -5,10 +5,11 @@
 
 use super::{positive, Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
+use crate::analysis::describing::{coulomb_first_order_response, DescribingFunction};
 use crate::analysis::frf::{frequency_response, FrfPoint, FrfSettings};
 use crate::model::input::SineParams;
 use crate::scenario::error::did_you_mean;
-use crate::scenario::spec::InputSpec;
+use crate::scenario::spec::{InputSpec, PlantSpec};
 use crate::scenario::{build, Scenario, SpecError};
 use serde::{Deserialize, Serialize};
 
@@ -62,6 +63,27 @@ pub struct FrfResult {
     pub amplitude: f64,
     /// One point per frequency, ascending.
     pub points: Vec<FrfPoint>,
+    /// The describing-function prediction at the same frequencies, where it applies: an
+    /// open-loop first-order drive or free mass (`k = 0`) with Coulomb (+ viscous) friction,
+    /// measured at its velocity or position (`analysis::describing`); `null` otherwise.
+    pub describing_function: Option<DescribingFunction>,
+}
+
+/// `(J, D, Fc, velocity column, position column)` of a loop the describing function covers.
+fn describable(sc: &Scenario) -> Option<(f64, f64, f64, &'static str, &'static str)> {
+    if sc.spec.controller.is_some() || sc.spec.compensation.is_some() || sc.spec.sampling.is_some() {
+        return None;
+    }
+    let (j, d, v, x) = match &sc.spec.plant {
+        PlantSpec::FirstOrderDrive(p) => (p.j, p.d, "w", "theta"),
+        PlantSpec::Mass(p) if p.k == 0.0 => (p.m, 0.0, "v", "x"),
+        _ => return None,
+    };
+    if !matches!(sc.friction_name.as_str(), "coulomb" | "coulomb_viscous" | "viscous") {
+        return None;
+    }
+    let param = |n: &str| sc.friction_params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1);
+    Some((j, d + param("sigma2"), param("fc"), v, x))
 }
 
 impl FrfConfig {
@@ -137,7 +159,19 @@ impl Analysis for Frf {
             spec.variant.clear();
             build::build(&spec, label.clone()).ok().map(|s| (s.system, s.x0))
         });
-        Ok(FrfResult { output: f.output.clone(), amplitude: f.amplitude, points })
+        let omegas: Vec<f64> = points.iter().map(|p| p.omega).collect();
+        let describing_function = describable(sc).and_then(|(j, d, fc, v, x)| {
+            let mut df = coulomb_first_order_response(j, d, fc, f.amplitude, &omegas);
+            if f.output == x {
+                // the position is the velocity integrated: gain / ω, phase − 90°
+                for p in &mut df {
+                    p.gain /= p.omega;
+                    p.phase -= std::f64::consts::FRAC_PI_2;
+                }
+            }
+            (f.output == v || f.output == x).then_some(DescribingFunction { j, d, fc, points: df })
+        });
+        Ok(FrfResult { output: f.output.clone(), amplitude: f.amplitude, points, describing_function })
     }
 }
 
