@@ -65,3 +65,69 @@ atol = 1e-12
         .unwrap_err();
     assert!(e.to_string().contains("no true stick"), "{e}");
 }
+
+/// PID + Coulomb (Ruderman 2022): the rest errors shrink by a constant ratio, and each rest
+/// position equals the first velocity zero of the linear slip dynamics, solved here by the
+/// matrix exponential from the break-away state (an integration independent of the
+/// simulator's).
+#[test]
+fn pid_with_coulomb_friction_rests_with_a_constant_error_ratio() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/pid_coulomb_stick_slip.toml");
+    let r = Experiment::from_file(path)
+        .and_then(|e| e.with("analysis.stuck.min_duration", 0.0))
+        .and_then(|e| e.with("output.plots", toml::Value::Array(vec![])))
+        .unwrap()
+        .run()
+        .unwrap();
+    let s = r.analysis.get::<StuckResult>().unwrap();
+    let q = &s.rest_error_ratios;
+    assert!(s.count >= 8 && q.len() == s.count - 1, "{s:?}");
+    // from the second rest on (the first starts from rest without wind-up) the ratio is one
+    // number, to the accuracy the rest errors have (the run's atol 1e-13, over errors that
+    // shrink tenfold per rest: 1e-12 absolute on a rest position is generous)
+    for k in 2..5 {
+        let tol = 1e-12 / (1.0 - s.rest_x[k + 1]).abs();
+        assert!((q[k] / q[1] - 1.0).abs() < tol, "ratio {k}: {} vs {} (tol {tol:e})", q[k], q[1]);
+    }
+    assert!(q[1] > 0.0 && q[1] < 1.0, "{}", q[1]);
+
+    // the slip phase is linear in z = (e, v, I), e = r - x, with the friction force constant:
+    // e' = -v, m v' = kp e + ki I - kd v - Fc sgn v, I' = e
+    let (m, kp, ki, kd, fc, target) = (1.0, 4.0, 2.0, 1.0, 0.5, 1.0);
+    for k in 1..4 {
+        let e0 = target - s.rest_x[k];
+        let sgn = e0.signum();
+        // break-away: the integral has wound up until |kp e + ki I| reaches Fc
+        let i0 = (sgn * fc - kp * e0) / ki;
+        let mut a = nalgebra::Matrix4::<f64>::zeros();
+        a[(0, 1)] = -1.0;
+        a[(1, 0)] = kp / m;
+        a[(1, 1)] = -kd / m;
+        a[(1, 2)] = ki / m;
+        a[(1, 3)] = -sgn * fc / m; // the constant force, through the augmented state 1
+        a[(2, 0)] = 1.0;
+        let z = |t: f64| (a * t).exp() * nalgebra::Vector4::new(e0, 0.0, i0, 1.0);
+        // the first velocity zero after break-away: scan, then bisect
+        let (mut lo, mut hi) = (1e-9, 1e-9);
+        while z(hi)[1] * sgn > 0.0 || hi == 1e-9 {
+            lo = hi;
+            hi += 0.01;
+            assert!(hi < 50.0, "no velocity zero");
+        }
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if z(mid)[1] * sgn > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let x_next = target - z(0.5 * (lo + hi))[0];
+        assert!(
+            (x_next - s.rest_x[k + 1]).abs() < 1e-9,
+            "rest {}: matrix exponential {x_next} vs simulator {}",
+            k + 1,
+            s.rest_x[k + 1]
+        );
+    }
+}

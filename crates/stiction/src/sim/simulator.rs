@@ -331,7 +331,7 @@ impl Simulator {
                 t = te;
                 let (action, kind) = sys.on_event(t, &mut x, i);
                 n_events += 1;
-                let flow = rec.event(&Event { t, index: i, kind });
+                let flow = rec.event(&Event { t, index: i, kind, x: x.to_vec() });
                 if zeno.accumulates(t) {
                     status = Status::EventChatter { t, count: ZENO_EVENTS as u32 };
                     break;
@@ -409,7 +409,7 @@ fn settle_guards<S: OdeSystem + ?Sized, R: Recorder + ?Sized>(
         }
         let (action, kind) = sys.on_event(t, x, i);
         *n_events += 1;
-        let flow = rec.event(&Event { t, index: i, kind });
+        let flow = rec.event(&Event { t, index: i, kind, x: x.to_vec() });
         if action == EventAction::Stop {
             return Err(Status::StoppedByEvent { t });
         }

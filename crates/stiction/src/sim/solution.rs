@@ -82,6 +82,8 @@ pub struct Event {
     pub index: usize,
     /// Label from the system, e.g. `"stick"`, `"slip"`, `"reversal"`.
     pub kind: &'static str,
+    /// The state at the event, after the system's reset (e.g. the velocity snapped to zero).
+    pub x: Vec<f64>,
 }
 
 /// Recorded time series (column per variable), events, statistics and status.

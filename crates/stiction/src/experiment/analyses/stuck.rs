@@ -43,6 +43,13 @@ pub struct StuckResult {
     pub ends_stuck: bool,
     /// Position at the end [m or rad] (the rest position when `ends_stuck`).
     pub final_x: f64,
+    /// The position held in each counted interval [m or rad].
+    pub rest_x: Vec<f64>,
+    /// Under feedback control to a constant reference `r`: the ratio of successive rest
+    /// errors, `(rest_x[k+1] − r)/(rest_x[k] − r)` (PID + Coulomb: a constant, negative
+    /// ratio — the mass overshoots and each rest error is a fixed fraction of the last);
+    /// empty otherwise.
+    pub rest_error_ratios: Vec<f64>,
 }
 
 impl Analysis for Stuck {
@@ -86,38 +93,47 @@ impl Analysis for Stuck {
         }
         let sc = run.scenario;
         let vi = velocity_index(sc, "stuck intervals").map_err(|e| e.message)?;
-        let marks: Vec<(f64, bool)> = run
+        let xi = sc.position_index;
+        let marks: Vec<(f64, bool, f64)> = run
             .events
             .iter()
             .filter_map(|e| match e.kind {
-                "stick" => Some((e.t, true)),
-                "slip" => Some((e.t, false)),
+                "stick" => Some((e.t, true, e.x[xi])),
+                "slip" => Some((e.t, false, e.x[xi])),
                 _ => None,
             })
             .collect();
         let t_end = run.report.t;
         // started stuck: the first mark is a slip, or there is none and the contact never moved
         let starts_stuck = match marks.first() {
-            Some(&(_, stick)) => !stick,
+            Some(&(_, stick, _)) => !stick,
             None => sc.x0[vi] == 0.0 && run.report.x[vi] == 0.0,
         };
-        let mut intervals = Vec::new();
-        let mut open = starts_stuck.then_some(sc.t0);
-        for &(t, stick) in &marks {
+        // (interval, position held)
+        let mut stuck = Vec::new();
+        let mut open = starts_stuck.then_some((sc.t0, sc.x0[xi]));
+        for &(t, stick, x) in &marks {
             match (stick, open) {
-                (true, None) => open = Some(t),
-                (false, Some(a)) => {
-                    intervals.push([a, t]);
+                (true, None) => open = Some((t, x)),
+                (false, Some((a, xa))) => {
+                    stuck.push(([a, t], xa));
                     open = None;
                 }
                 _ => {}
             }
         }
         let ends_stuck = open.is_some();
-        if let Some(a) = open {
-            intervals.push([a, t_end]);
+        if let Some((a, xa)) = open {
+            stuck.push(([a, t_end], xa));
         }
-        intervals.retain(|[a, b]| b - a >= cfg.min_duration);
+        stuck.retain(|([a, b], _)| b - a >= cfg.min_duration);
+        let (intervals, rest_x): (Vec<[f64; 2]>, Vec<f64>) = stuck.into_iter().unzip();
+        let rest_error_ratios = match (&sc.spec.controller, &sc.spec.reference) {
+            (Some(_), crate::scenario::spec::InputSpec::Constant(r)) => {
+                rest_x.windows(2).map(|w| (w[1] - r.value) / (w[0] - r.value)).collect()
+            }
+            _ => Vec::new(),
+        };
         let d: Vec<f64> = intervals.iter().map(|[a, b]| b - a).collect();
         let total_s: f64 = d.iter().sum();
         Ok(StuckResult {
@@ -130,6 +146,8 @@ impl Analysis for Stuck {
             ends_stuck,
             final_x: run.report.x[sc.position_index],
             intervals,
+            rest_x,
+            rest_error_ratios,
         })
     }
 }
