@@ -131,3 +131,28 @@ fn pid_with_coulomb_friction_rests_with_a_constant_error_ratio() {
         );
     }
 }
+
+/// The shipped convergence-ratio study evaluates the same ratio at the shipped gains, and
+/// finds overshooting rests (q < 0) at high integral gain.
+#[test]
+fn the_convergence_ratio_study_maps_the_ratio() {
+    use stiction::experiment::study::{Metric, Study};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../studies/pid_coulomb_ratio.toml");
+    let study = Study::load(std::path::Path::new(path)).unwrap();
+    let at = |kp: f64, ki: f64| {
+        let i = study
+            .points
+            .iter()
+            .position(|p| (p[0] - kp).abs() < 1e-12 && (p[1] - ki).abs() < 1e-12)
+            .expect("a grid point");
+        match study.evaluate(i).metrics[0] {
+            Metric::Num(q) => q,
+            ref m => panic!("{m:?}"),
+        }
+    };
+    // Kp 4, Ki 2, Kd 1 are the shipped experiment's gains: 0.10483218785 (the test above)
+    let q = at(4.0, 2.0);
+    assert!((q - 0.104_832_187_85).abs() < 1e-9, "{q}");
+    let q = at(5.0, 4.0);
+    assert!(q < 0.0 && q > -1.0, "an overshooting loop alternates sides: {q}");
+}
