@@ -7,6 +7,7 @@
 //! come from here.
 
 mod breakaway;
+mod energy;
 mod extrema;
 mod frf;
 mod limit_cycle;
@@ -16,6 +17,7 @@ mod sliding_stability;
 mod stuck;
 
 pub use breakaway::{Breakaway, BreakawayConfig, BreakawayResult};
+pub use energy::{Energy, EnergyConfig, EnergyResult};
 pub use extrema::{Extrema, ExtremaConfig, TurningPoint};
 pub use frf::{Frf, FrfConfig, FrfResult};
 pub use limit_cycle::{LimitCycle, LimitCycleConfig, LimitCycleResult, Multiplier};
@@ -99,6 +101,7 @@ pub static ANALYSES: &[Entry] = &[
     entry::<Stuck>(),
     entry::<SlidingStability>(),
     entry::<LimitCycle>(),
+    entry::<Energy>(),
 ];
 
 /// An analysis prepared for one run (its section parsed and checked).
