@@ -24,6 +24,7 @@ fn every_shipped_experiment_has_a_test() {
         "pi_velocity_viscous",
         "pid_antiwindup",
         "pid_coulomb_stick_slip",
+        "prandtl_free_motion",
         "reset_integral_coulomb",
         "reset_integral_vs_pid",
         "sampled_p_coulomb",
@@ -38,6 +39,22 @@ fn every_shipped_experiment_has_a_test() {
         .collect();
     shipped.sort();
     assert_eq!(shipped, tested);
+}
+
+#[test]
+fn prandtl_free_motion_reverses_where_the_closed_form_says_and_oscillates() {
+    // closed form in the file's header (and tests/prandtl.rs of the library)
+    let d = run_experiment("prandtl_free_motion");
+    let s = summary(&d, "prandtl_free_motion");
+    assert_eq!(s["status"]["name"], "success");
+    let ex = s["analysis"]["extrema"].as_array().unwrap();
+    assert!((ex[0]["t"].as_f64().unwrap() - 1.005_004_179_2).abs() < 1e-9, "{}", ex[0]);
+    assert!((ex[0]["x"].as_f64().unwrap() - 0.505).abs() < 1e-10);
+    assert!((ex[1]["x"].as_f64().unwrap() - 0.485).abs() < 1e-10);
+    assert!(s["analysis"]["energy"]["relative_residual"].as_f64().unwrap() < 1e-10);
+    let m = summary(&d, "prandtl_free_motion-masing3");
+    assert_eq!(m["status"]["name"], "success");
+    assert_png(&d, "prandtl_free_motion-timeseries-compare.png");
 }
 
 #[test]
