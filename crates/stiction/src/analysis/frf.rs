@@ -8,7 +8,7 @@
 //! classical closed form it is tested against.
 
 use crate::core::OdeSystem;
-use crate::sim::{Options, Sampling, Simulator, Status};
+use crate::sim::{NullRecorder, Options, Sampling, Simulator, Status};
 use rayon::prelude::*;
 
 /// One frequency of a frequency response.
@@ -88,13 +88,21 @@ where
                 FrfPoint { omega: w, gain: f64::NAN, phase: f64::NAN, distortion: f64::NAN, ok: false };
             let Some((mut sys, x0)) = make(w) else { return failed };
             let settle = s.settle.max((s.settle_time / period).ceil() as usize);
+            let t_settle = settle as f64 * period;
             let t_end = (settle + s.measure) as f64 * period;
             let dt = period / s.samples_per_period as f64;
+            // the transient at the solver's own steps, unrecorded; then the measured periods
+            // with at most one step per sample (the samples then come from short steps'
+            // dense output): recording and bounding the steps of the whole run cost 10-100x
+            let o = Options { sampling: Sampling::None, ..opts.clone() };
+            let rep = Simulator::new(o).run_with(&mut sys, 0.0, &x0, t_settle, &mut NullRecorder);
+            if rep.status != Status::Success {
+                return failed;
+            }
             let o = Options { sampling: Sampling::Interval(dt), h_max: opts.h_max.min(dt), ..opts.clone() };
-            let sol = Simulator::new(o).run(&mut sys, 0.0, &x0, t_end);
+            let sol = Simulator::new(o).run(&mut sys, t_settle, &rep.x, t_end);
             let ok = sol.status == Status::Success;
-            let start = settle * s.samples_per_period;
-            let end = start + s.measure * s.samples_per_period; // whole periods, end excluded
+            let (start, end) = (0, s.measure * s.samples_per_period); // whole periods, end excluded
             let ns = sol.x.len();
             let col = if output < ns { &sol.x[output] } else { &sol.y[output - ns] };
             if !ok || col.len() < end {
