@@ -228,6 +228,7 @@ fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String>
             .map(|((name, pts), c)| (name.to_string(), pts, c))
             .collect(),
         legend: Vec::new(),
+        colorbar: None,
     };
     super::heatmap::draw(path, &heat)
 }

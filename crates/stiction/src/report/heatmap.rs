@@ -27,6 +27,55 @@ pub struct Heat {
     pub lines: Vec<Curve>,
     /// Legend entries for the cell colours.
     pub legend: Vec<(String, RGBColor)>,
+    /// A colour bar for a continuous value: `(lo, hi, label)`, drawn with [`scale`] beside
+    /// the map (`None` for classes, whose colours the legend names).
+    pub colorbar: Option<(f64, f64, String)>,
+}
+
+/// The colour bar: the scale from `lo` (bottom) to `hi` (top) with labelled ticks.
+fn colorbar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    (lo, hi, label): (f64, f64, &str),
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut ch = ChartBuilder::on(area)
+        .margin_top(40)
+        .margin_bottom(55)
+        .margin_right(10)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(e)?;
+    // four significant digits of the range's size, in plain notation where it reads
+    let span = (hi - lo).abs().max(lo.abs().max(hi.abs()) * 1e-12);
+    let fmt = move |v: &f64| {
+        if lo.abs().max(hi.abs()) >= 1e5 || lo.abs().max(hi.abs()) < 1e-3 {
+            format!("{v:.3e}")
+        } else {
+            let decimals = (3 - span.log10().floor() as i32).clamp(0, 8) as usize;
+            format!("{v:.decimals$}")
+        }
+    };
+    ch.configure_mesh()
+        .disable_x_axis()
+        .disable_mesh()
+        .y_labels(10)
+        .y_label_formatter(&fmt)
+        .y_desc(label)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    let n = 100;
+    let dv = (hi - lo) / n as f64;
+    ch.draw_series((0..n).map(|k| {
+        let v = lo + k as f64 * dv;
+        Rectangle::new([(0.0, v), (1.0, v + dv)], scale((k as f64 + 0.5) / n as f64).filled())
+    }))
+    .map_err(e)?;
+    Ok(())
 }
 
 /// Axis extent (in plotted coordinates) and half cell width.
@@ -93,6 +142,14 @@ where
     let (x0, x1, hx) = extent(&h.xs, lx);
     let (y0, y1, hy) = extent(&h.ys, ly);
     root.fill(&WHITE).map_err(e)?;
+    let root = match &h.colorbar {
+        Some((lo, hi, label)) if hi > lo => {
+            let (map, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 150);
+            colorbar(&bar, (*lo, *hi, label))?;
+            map
+        }
+        _ => root,
+    };
     let mut ch = ChartBuilder::on(&root)
         .caption(&h.title, ("sans-serif", 18))
         .margin(10)

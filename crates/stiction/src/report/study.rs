@@ -273,11 +273,12 @@ fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, Report
             let legend = if classes.is_empty() && lo > hi {
                 vec![("no value".into(), heatmap::scale(f64::NAN))]
             } else if classes.is_empty() {
-                vec![
-                    (format!("{lo:.4e}"), color(lo)),
-                    (format!("{hi:.4e}"), color(hi)),
-                    ("none".into(), heatmap::scale(f64::NAN)),
-                ]
+                // the values on the colour bar; the legend names only the cells without one
+                if v.iter().any(|x| !x.is_finite()) {
+                    vec![("no value".into(), heatmap::scale(f64::NAN))]
+                } else {
+                    Vec::new()
+                }
             } else {
                 classes.iter().enumerate().map(|(k, c)| (c.clone(), color(k as f64))).collect()
             };
@@ -291,6 +292,7 @@ fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, Report
                 cells: rows.iter().zip(&v).map(|(r, &x)| (r.x[0], r.x[1], color(x))).collect(),
                 lines: Vec::new(),
                 legend,
+                colorbar: (classes.is_empty() && hi > lo).then(|| (lo, hi, metric.clone())),
             };
             let safe: String =
                 metric.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '-' }).collect();
