@@ -359,3 +359,26 @@ fn a_variant_is_merged_into_the_base_without_the_other_variants() {
         );
     }
 }
+
+#[test]
+fn a_study_point_with_a_bad_value_is_a_row_naming_the_field_and_unchecked_set_equals_set() {
+    use stiction::experiment::study::Study;
+    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments"));
+    let text = "[study]\nname = \"m\"\nbase = \"coulomb_oscillator.toml\"\nmetrics = [\"final.x\"]\n\
+                [[axis]]\npath = \"plant.m\"\nvalues = [2.0, -1.0]\n";
+    let s = Study::parse(text, dir).unwrap();
+    let (ok, bad) = (s.evaluate(0), s.evaluate(1));
+    assert_eq!(ok.status, "success");
+    assert_eq!(bad.status, "spec_error");
+    assert!(bad.message.contains("plant.m") && bad.message.contains("out of range"), "{}", bad.message);
+    // the study's unchecked change is the checked one's document
+    let base = Experiment::from_file(dir.join("coulomb_oscillator.toml")).unwrap();
+    let (mut a, mut b) = (base.clone(), base);
+    a.set("plant.m", 3.0).unwrap();
+    b.set_unchecked("plant.m", 3.0).unwrap();
+    assert_eq!(a.document(), b.document());
+    let (mut a2, mut b2) = (a.clone(), b.clone());
+    a2.set("input.value", 0.5).unwrap(); // a section the file leaves out is written resolved
+    b2.set_unchecked("input.value", 0.5).unwrap();
+    assert_eq!(a2.document(), b2.document());
+}

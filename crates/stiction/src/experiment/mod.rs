@@ -102,8 +102,35 @@ impl Experiment {
 
     /// [`with`](Self::with) in place.
     pub fn set(&mut self, path: &str, value: impl Into<toml::Value>) -> Result<(), SpecError> {
+        let doc = self.changed(path, value.into())?;
+        let text = toml::to_string(&doc).map_err(|e| SpecError::at(path, e.to_string()))?;
+        scenario::run_specs(&text).map_err(|e| {
+            let at = if e.path.is_empty() { path.to_string() } else { e.path };
+            // lines of the rewritten document mean nothing to the caller
+            let message = match e.message.strip_prefix("error at line ") {
+                Some(rest) => rest.split_once(": ").map_or(e.message.clone(), |(_, m)| m.to_string()),
+                None => e.message,
+            };
+            SpecError { path: at, line: None, message }
+        })?;
+        self.doc = doc;
+        self.src = None;
+        Ok(())
+    }
+
+    /// [`set`](Self::set) without checking that the document still parses: the check is left
+    /// to the build (which names the field as well). For a study's points, whose paths were
+    /// checked once on the first point: each check re-serialises and re-parses the document.
+    pub fn set_unchecked(&mut self, path: &str, value: impl Into<toml::Value>) -> Result<(), SpecError> {
+        self.doc = self.changed(path, value.into())?;
+        self.src = None;
+        Ok(())
+    }
+
+    /// The document with `path` set to `value` (resolving what the file leaves to defaults).
+    fn changed(&self, path: &str, value: toml::Value) -> Result<toml::Table, SpecError> {
         let mut doc = self.doc.clone();
-        let mut value = value.into();
+        let mut value = value;
         let keys: Vec<&str> = path.trim().split('.').map(str::trim).collect();
         let in_doc = lookup(&doc, &keys);
         let whole = matches!(value, toml::Value::Float(f) if f.fract() == 0.0);
@@ -129,19 +156,7 @@ impl Experiment {
             }
             (_, value) => scenario::set_path(&mut doc, path, value)?,
         }
-        let text = toml::to_string(&doc).map_err(|e| SpecError::at(path, e.to_string()))?;
-        scenario::run_specs(&text).map_err(|e| {
-            let at = if e.path.is_empty() { path.to_string() } else { e.path };
-            // lines of the rewritten document mean nothing to the caller
-            let message = match e.message.strip_prefix("error at line ") {
-                Some(rest) => rest.split_once(": ").map_or(e.message.clone(), |(_, m)| m.to_string()),
-                None => e.message,
-            };
-            SpecError { path: at, line: None, message }
-        })?;
-        self.doc = doc;
-        self.src = None;
-        Ok(())
+        Ok(doc)
     }
 
     /// The document as changed so far (what `toml::to_string` writes as an experiment file).

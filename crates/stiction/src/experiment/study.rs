@@ -310,8 +310,9 @@ impl Study {
             message,
         };
         let mut e = self.base.clone();
+        // the paths were checked on the first point (`parse`); the build checks the values
         for (a, v) in self.spec.axis.iter().zip(&x) {
-            if let Err(err) = e.set(&a.path, *v) {
+            if let Err(err) = e.set_unchecked(&a.path, *v) {
                 return fail("spec_error", err.to_string());
             }
         }
