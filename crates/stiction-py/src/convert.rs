@@ -45,9 +45,10 @@ pub fn to_toml(v: &Bound<'_, PyAny>, at: &str) -> PyResult<toml::Value> {
     if let Ok(d) = v.cast::<PyDict>() {
         return to_table(d, at).map(toml::Value::Table);
     }
-    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() || v.hasattr("tolist")? {
+    let numpy_like = v.hasattr("tolist")?;
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() || numpy_like {
         // lists, tuples, numpy arrays and numpy scalars (through tolist)
-        let v = if v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
+        let v = if numpy_like { v.call_method0("tolist")? } else { v.clone() };
         if !(v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>()) {
             return to_toml(&v, at);
         }

@@ -1,18 +1,17 @@
 //! `[analysis.energy]`: the energy balance of a run, a verification figure.
 //!
-//! The run is repeated with three more states integrated beside it by the same solver: the
-//! input work `W_u = ∫ u v dt`, the friction work `W_F = ∫ F v dt` and the plant's own
-//! dissipation or supply `W_p` (the first-order drive's damping `∫ D w² dt`; the stick-slip
-//! rig's pulling work `∫ k s vp dt`, `s = y0 + vp t − x` the spring stretch, entering with the
-//! opposite sign). The mechanical energy is `E = ½ m v² + ½ k x²` (mass with spring), `½ m v²
+//! The run is repeated with five more states integrated beside it by the same solver: the
+//! input work `W_u = ∫ u v dt`, the friction work `W_F = ∫ F v dt`, the first-order drive's
+//! damping `W_D = ∫ D w² dt`, the stick-slip rig's pulling work `W_pull = ∫ k s vp dt`
+//! (`s = y0 + vp t − x` the spring stretch) and the throughput (below). The mechanical energy is `E = ½ m v² + ½ k x²` (mass with spring), `½ m v²
 //! + ½ k s²` (rig), `½ J w²` (first-order drive), and the balance
 //!
 //! `E(t_end) − E(t0) = W_u − W_F − W_D + W_pull`
 //!
 //! must close to the integration tolerance; `residual` is the difference, `relative_residual`
 //! it over the energy that flowed (`throughput`, the integral of the absolute powers: a drive
-//! that returns to rest has net input work near zero however much it moved). `W_F` is the friction work, dissipation and stored presliding
-//! energy together (LuGre's bristles hold `½ σ0 z²` of it at the end); for exact Coulomb
+//! that returns to rest has net input work near zero however much it moved). `W_F` is the
+//! friction work, dissipation and stored presliding energy together (LuGre's bristles hold `½ σ0 z²` of it at the end); for exact Coulomb
 //! friction it is `Fc` times the distance slid.
 
 use super::{Analysis, BaseRun};
@@ -104,6 +103,8 @@ struct Books<'a> {
     n: usize,
     iu: usize,
     if_: usize,
+    /// The inner system's outputs, sized once (the right-hand side is called per stage).
+    y: std::cell::RefCell<Vec<f64>>,
 }
 
 impl OdeSystem for Books<'_> {
@@ -113,7 +114,7 @@ impl OdeSystem for Books<'_> {
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         let n = self.n;
         self.inner.rhs(t, &x[..n], &mut dx[..n]);
-        let mut y = vec![0.0; self.inner.output_names().len()];
+        let mut y = self.y.borrow_mut();
         self.inner.outputs(t, &x[..n], &mut y);
         let v = x[1];
         let (pd, pp) = self.ledger.plant_power(t, x);
@@ -175,7 +176,8 @@ impl Analysis for Energy {
         let pos = |n: &str| names.iter().position(|c| c == n).ok_or(format!("no `{n}` output"));
         let (iu, if_) = (pos("u")?, pos("friction")?);
         let n = built.system.dim();
-        let mut books = Books { inner: built.system.as_mut(), ledger, n, iu, if_ };
+        let y = std::cell::RefCell::new(vec![0.0; names.len()]);
+        let mut books = Books { inner: built.system.as_mut(), ledger, n, iu, if_, y };
         let mut x0 = sc.x0.clone();
         x0.extend([0.0; 5]);
         let opts = Options { sampling: Sampling::None, ..sc.options.clone() };

@@ -46,9 +46,9 @@ pub struct StuckResult {
     /// The position held in each counted interval [m or rad].
     pub rest_x: Vec<f64>,
     /// Under feedback control to a constant reference `r`: the ratio of successive rest
-    /// errors, `(rest_x[k+1] − r)/(rest_x[k] − r)` (PID + Coulomb: a constant, negative
-    /// ratio — the mass overshoots and each rest error is a fixed fraction of the last);
-    /// empty otherwise.
+    /// errors, `(rest_x[k+1] − r)/(rest_x[k] − r)` (PID + Coulomb: a constant ratio, each
+    /// rest error a fixed fraction of the last — positive when the mass creeps up from one
+    /// side, negative when it overshoots); empty otherwise.
     pub rest_error_ratios: Vec<f64>,
 }
 
