@@ -233,11 +233,11 @@ fn time_plot(rep: &FitReport, m: &ModelFit, path: &Path) -> Result<PathBuf, Repo
         top.push(Series { label: format!("validation from t = {} s", split_t[0]), x: &split_t, y: &split_y });
     }
     let p = [
-        Panel { ylabel: format!("{} [{unit}]", label_of(sig)), series: top },
-        Panel {
-            ylabel: format!("residual [{unit}]"),
-            series: vec![Series { label: "model − measured".into(), x: &s.t, y: &res }],
-        },
+        Panel::new(format!("{} [{unit}]", label_of(sig)), top),
+        Panel::new(
+            format!("residual [{unit}]"),
+            vec![Series { label: "model − measured".into(), x: &s.t, y: &res }],
+        ),
     ];
     panels(path, &title, "t [s]", &p)
         .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
@@ -270,7 +270,7 @@ fn overlay(rep: &FitReport, path: &Path, by_x: bool) -> Result<PathBuf, ReportEr
     let (xlabel, what) = if by_x { ("x [mm]", "hysteresis") } else { ("v [mm/s]", "force-velocity") };
     let title =
         format!("{}: {what}, last {OVERLAY_S} s (t {:.0}-{:.0} s)", rep.name, t_end - OVERLAY_S, t_end);
-    let p = [Panel { ylabel: format!("{} [{unit}]", label_of(sig)), series }];
+    let p = [Panel::new(format!("{} [{unit}]", label_of(sig)), series)];
     panels_high(path, &title, xlabel, &p, 640)
         .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
     Ok(path.to_path_buf())

@@ -44,7 +44,7 @@ pub fn write(
     Ok(files)
 }
 
-/// Bode plot (first-harmonic gain in dB and phase in degrees over log10 ω) of one or more
+/// Bode plot (first-harmonic gain in dB and phase in degrees over ω, decade ticks) of one or more
 /// responses.
 pub fn bode(path: &Path, name: &str, runs: &[(&str, &FrfResult)]) -> Result<(), ReportError> {
     let (output, amplitude) = (&runs[0].1.output, runs[0].1.amplitude);
@@ -55,7 +55,7 @@ pub fn bode(path: &Path, name: &str, runs: &[(&str, &FrfResult)]) -> Result<(), 
         cols.push((
             label.to_string(),
             [
-                pts.iter().map(|p| p.omega.log10()).collect(),
+                pts.iter().map(|p| p.omega).collect(),
                 pts.iter().map(|p| 20.0 * p.gain.log10()).collect(),
                 pts.iter().map(|p| p.phase.to_degrees()).collect(),
             ],
@@ -66,19 +66,22 @@ pub fn bode(path: &Path, name: &str, runs: &[(&str, &FrfResult)]) -> Result<(), 
             cols.push((
                 format!("{label}: describing function"),
                 [
-                    moving.iter().map(|q| q.omega.log10()).collect(),
+                    moving.iter().map(|q| q.omega).collect(),
                     moving.iter().map(|q| 20.0 * q.gain.log10()).collect(),
                     moving.iter().map(|q| q.phase.to_degrees()).collect(),
                 ],
             ));
         }
     }
-    let panel = |ylabel: String, k: usize| plot::Panel {
-        ylabel,
-        series: cols.iter().map(|(l, c)| plot::Series { label: l.clone(), x: &c[0], y: &c[k] }).collect(),
+    let panel = |ylabel: String, k: usize| {
+        plot::Panel::new(
+            ylabel,
+            cols.iter().map(|(l, c)| plot::Series { label: l.clone(), x: &c[0], y: &c[k] }).collect(),
+        )
     };
     let panels = [panel(format!("|{output}|/A [dB]"), 1), panel("phase [deg]".into(), 2)];
-    let title = format!("{name}: first-harmonic response of {output} to A sin(wt), A = {amplitude}");
-    plot::panels(path, &title, "log10 w [rad/s]", &panels)
+    let title = format!("{name}: first-harmonic response of {output} to A sin(ωt), A = {amplitude}");
+    let layout = plot::Layout { logx: true, ..plot::Layout::default() };
+    plot::panels_with(path, &title, "ω [rad/s]", &panels, &layout)
         .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })
 }

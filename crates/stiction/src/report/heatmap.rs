@@ -1,6 +1,7 @@
 //! Heat maps over a two-parameter grid (charts and studies): cells coloured by a value or a
 //! class, optional curves drawn over them, a legend, PNG or SVG by extension.
 
+use super::ticks::Axis;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -19,7 +20,7 @@ pub struct Heat {
     pub xs: Vec<f64>,
     /// Vertical grid values.
     pub ys: Vec<f64>,
-    /// Logarithmic axes (plotted as log10).
+    /// Logarithmic axes (decade ticks).
     pub log: (bool, bool),
     /// Cells: `(x, y, colour)` in data units.
     pub cells: Vec<(f64, f64, RGBColor)>,
@@ -46,23 +47,11 @@ where
         .margin_bottom(55)
         .margin_right(10)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .build_cartesian_2d(0.0..1.0, Axis::new(lo, hi, 10, false))
         .map_err(e)?;
-    // four significant digits of the range's size, in plain notation where it reads
-    let span = (hi - lo).abs().max(lo.abs().max(hi.abs()) * 1e-12);
-    let fmt = move |v: &f64| {
-        if lo.abs().max(hi.abs()) >= 1e5 || lo.abs().max(hi.abs()) < 1e-3 {
-            format!("{v:.3e}")
-        } else {
-            let decimals = (3 - span.log10().floor() as i32).clamp(0, 8) as usize;
-            format!("{v:.decimals$}")
-        }
-    };
     ch.configure_mesh()
         .disable_x_axis()
         .disable_mesh()
-        .y_labels(10)
-        .y_label_formatter(&fmt)
         .y_desc(label)
         .label_style(("sans-serif", 12))
         .axis_desc_style(("sans-serif", 13))
@@ -131,6 +120,34 @@ pub const CLASS_COLORS: [RGBColor; 6] = [
     RGBColor(120, 120, 120),
 ];
 
+/// What a legend entry shows.
+enum Mark {
+    Cell(RGBColor),
+    Line(RGBColor),
+}
+
+/// A curve's points in plotted coordinates within the vertical range.
+fn line_in_view(pts: &[(f64, f64)], (lx, ly): (bool, bool), (y0, y1): (f64, f64)) -> Vec<(f64, f64)> {
+    pts.iter()
+        .filter(|p| p.1.is_finite() && (!ly || p.1 > 0.0) && (!lx || p.0 > 0.0))
+        .map(|&(x, y)| (if lx { x.log10() } else { x }, if ly { y.log10() } else { y }))
+        .filter(|p| p.1 >= y0 && p.1 <= y1)
+        .collect()
+}
+
+/// The legend: the cell colours it names, then the curves with a point in view (a curve
+/// outside the map gets no entry).
+fn legend_entries(h: &Heat) -> Vec<(String, Mark)> {
+    let (y0, y1, _) = extent(&h.ys, h.log.1);
+    let cells = h.legend.iter().map(|(l, c)| (l.clone(), Mark::Cell(*c)));
+    let lines = h
+        .lines
+        .iter()
+        .filter(|(_, pts, _)| !line_in_view(pts, h.log, (y0, y1)).is_empty())
+        .map(|(l, _, c)| (l.clone(), Mark::Line(*c)));
+    cells.chain(lines).collect()
+}
+
 fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, h: &Heat) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -142,25 +159,52 @@ where
     let (x0, x1, hx) = extent(&h.xs, lx);
     let (y0, y1, hy) = extent(&h.ys, ly);
     root.fill(&WHITE).map_err(e)?;
-    let root = match &h.colorbar {
-        Some((lo, hi, label)) if hi > lo => {
-            let (map, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 150);
-            colorbar(&bar, (*lo, *hi, label))?;
-            map
+    // a strip on the right for the colour bar and the legend: nothing drawn over the cells
+    let entries = legend_entries(h);
+    let bar = h.colorbar.as_ref().filter(|(lo, hi, _)| hi > lo);
+    let root = if bar.is_some() || !entries.is_empty() {
+        let widest = entries
+            .iter()
+            .map(|(l, _)| {
+                root.estimate_text_size(l, &("sans-serif", 13).into_text_style(&root)).map_or(0, |d| d.0)
+            })
+            .max()
+            .unwrap_or(0);
+        let strip = (widest + 40).clamp(150, 320);
+        let (map, side) = root.split_horizontally(root.dim_in_pixel().0 - strip);
+        let side = match bar {
+            Some((lo, hi, label)) => {
+                let (top, bottom) =
+                    side.split_vertically(side.dim_in_pixel().1 - 20 * entries.len() as u32 - 20);
+                colorbar(&top, (*lo, *hi, label))?;
+                bottom
+            }
+            None => side.margin(50, 0, 0, 0),
+        };
+        for (k, (label, mark)) in entries.iter().enumerate() {
+            let y = 10 + 20 * k as i32;
+            match mark {
+                Mark::Cell(c) => side.draw(&Rectangle::new([(6, y - 5), (20, y + 5)], c.filled())),
+                Mark::Line(c) => side.draw(&PathElement::new(vec![(4, y), (22, y)], c.stroke_width(2))),
+            }
+            .map_err(e)?;
+            side.draw(&Text::new(label.clone(), (28, y - 7), ("sans-serif", 13).into_font().color(&BLACK)))
+                .map_err(e)?;
         }
-        _ => root,
+        map
+    } else {
+        root
     };
     let mut ch = ChartBuilder::on(&root)
         .caption(&h.title, ("sans-serif", 18))
         .margin(10)
         .x_label_area_size(45)
         .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(Axis::new(x0, x1, 8, lx), Axis::new(y0, y1, 8, ly))
         .map_err(e)?;
-    let lab = |s: &str, log: bool| if log { format!("log10 {s}") } else { s.to_string() };
     ch.configure_mesh()
-        .x_desc(lab(&h.xlabel, lx))
-        .y_desc(lab(&h.ylabel, ly))
+        .x_desc(h.xlabel.as_str())
+        .y_desc(h.ylabel.as_str())
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 15))
         .disable_mesh()
@@ -169,37 +213,18 @@ where
     ch.draw_series(
         cell_runs(&h.cells, tx, ty)
             .into_iter()
-            .map(|(xa, xb, y, color)| Rectangle::new([(xa - hx, y - hy), (xb + hx, y + hy)], color.filled())),
+            // a hair wider than the cell: neighbours' shared edges can round to different
+            // pixels and leave a white seam
+            .map(|(xa, xb, y, color)| {
+                Rectangle::new([(xa - hx, y - hy), (xb + hx * 1.002, y + hy * 1.002)], color.filled())
+            }),
     )
     .map_err(e)?;
-    for (name, color) in &h.legend {
-        let c = *color;
-        // an empty series carries the legend entry of a cell colour
-        ch.draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
-            .map_err(e)?
-            .label(name.as_str())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
-    }
-    for (name, pts, color) in &h.lines {
-        let style = color.stroke_width(2);
-        let pts: Vec<(f64, f64)> = pts
-            .iter()
-            .filter(|p| p.1.is_finite() && (!ly || p.1 > 0.0) && (!lx || p.0 > 0.0))
-            .map(|&(x, y)| (tx(x), ty(y)))
-            .filter(|p| p.1 >= y0 && p.1 <= y1)
-            .collect();
-        ch.draw_series(LineSeries::new(pts, style))
-            .map_err(e)?
-            .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-    }
-    if !h.lines.is_empty() || !h.legend.is_empty() {
-        ch.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(e)?;
+    for (_, pts, color) in &h.lines {
+        let pts = line_in_view(pts, h.log, (y0, y1));
+        if !pts.is_empty() {
+            ch.draw_series(LineSeries::new(pts, color.stroke_width(2))).map_err(e)?;
+        }
     }
     root.present().map_err(e)
 }

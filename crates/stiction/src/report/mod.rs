@@ -5,12 +5,15 @@ pub mod chart;
 pub mod fit;
 mod frf_out;
 pub(crate) mod heatmap;
+pub(crate) mod legend;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
 pub(crate) mod plot;
 pub mod recorders;
 mod shards;
 pub mod study;
+mod summary_plot;
+pub(crate) mod ticks;
 pub use crate::core::units;
 
 use crate::experiment::analyses::FrfResult;
@@ -93,7 +96,8 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
                 "this build has no Parquet support: rebuild with `--features parquet`".into(),
             ));
         }
-        let mut buf = PlotBuffer::new(20_000);
+        // 4000 time slots: four per pixel column of a 1000-px figure
+        let mut buf = PlotBuffer::new(sc.output.t_start.unwrap_or(sc.t0).max(sc.t0), sc.t_end, 4000);
         let mut progress = Progress::new(&sc.label, sc.t0, sc.t_end, o.progress);
         let mut result = {
             let mut sinks: Vec<&mut dyn crate::sim::Recorder> = vec![&mut buf, &mut progress];
@@ -107,6 +111,7 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
             run.execute(&mut Tee(sinks))
         };
         progress.finish();
+        buf.finish();
         let sc = &run.scenario;
         if let Some(c) = csv {
             c.finish().map_err(io(&csv_path))?;
@@ -132,26 +137,32 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         out.push(result);
         buffers.push((sc.label.clone(), buf, plots));
     }
-    // Overlay of all runs of a file with variants.
-    let with_frf: Vec<(&str, &FrfResult)> =
-        out.iter().filter_map(|r| Some((r.run.as_str(), r.analysis.get::<FrfResult>()?))).collect();
+    // Overlay of all runs of a file with variants, labelled by what differs between them.
+    let scs: Vec<&Scenario> = runs.iter().map(|r| &r.scenario).collect();
+    let labels = legend::labels(&scs);
+    let with_frf: Vec<(&str, &FrfResult)> = out
+        .iter()
+        .zip(&labels)
+        .filter_map(|(r, l)| Some((l.as_str(), r.analysis.get::<FrfResult>()?)))
+        .collect();
     let name = runs[0].scenario.name.clone();
+    let mut written: Vec<PathBuf> = Vec::new();
     if with_frf.len() > 1 {
-        let mut written = Vec::new();
         for f in &buffers[0].2 {
             let p = o.out_dir.join(format!("{name}-bode-compare.{}", f.ext()));
             frf_out::bode(&p, &name, &with_frf)?;
-            written.push(p.display().to_string());
+            written.push(p);
         }
-        out[0].files.extend(written);
     }
     if runs.len() > 1 {
-        let all: Vec<(&str, &PlotBuffer)> = buffers.iter().map(|(l, b, _)| (l.as_str(), b)).collect();
+        let all: Vec<(&str, &PlotBuffer)> = buffers.iter().zip(&labels).map(|((_, b, _), l)| (l.as_str(), b)).collect();
         for f in &buffers[0].2 {
-            let files = draw_plots(&runs[0].scenario, &all, &o.out_dir, f.ext(), "-compare")?;
-            out[0].files.extend(files.iter().map(|p| p.display().to_string()));
+            written.extend(draw_plots(&runs[0].scenario, &all, &o.out_dir, f.ext(), "-compare")?);
         }
+        let exts: Vec<&str> = buffers[0].2.iter().map(|f| f.ext()).collect();
+        written.extend(summary_plot::write(&scs, &out, &o.out_dir, &exts)?);
     }
+    out[0].files.extend(written.iter().map(|p| p.display().to_string()));
     Ok(out)
 }
 
@@ -189,6 +200,8 @@ fn draw_plots(
             .iter()
             .map(|y| plot::Panel {
                 ylabel: units::label(y, sc.units),
+                logy: false,
+                ylim: None,
                 series: bufs
                     .iter()
                     .filter_map(|(label, b)| {

@@ -2,6 +2,7 @@
 //! SVG by file extension. Pure Rust: the embedded DejaVu Sans font (assets/, Bitstream Vera
 //! licence) is registered with plotters' `ab_glyph` backend, so no system fonts are needed.
 
+use super::ticks::Axis;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -19,7 +20,7 @@ pub(crate) fn register_font() {
 pub struct Series<'a> {
     /// Legend label.
     pub label: String,
-    /// Horizontal values.
+    /// Horizontal values (data units, also on a logarithmic axis).
     pub x: &'a [f64],
     /// Vertical values.
     pub y: &'a [f64],
@@ -31,6 +32,26 @@ pub struct Panel<'a> {
     pub ylabel: String,
     /// Lines drawn in the panel.
     pub series: Vec<Series<'a>>,
+    /// Logarithmic vertical axis (points ≤ 0 are left out).
+    pub logy: bool,
+    /// Vertical range in data units (the lines are clipped to it); `None`: the data's.
+    pub ylim: Option<(f64, f64)>,
+}
+
+impl<'a> Panel<'a> {
+    /// A linear panel over the data's range.
+    pub fn new(ylabel: impl Into<String>, series: Vec<Series<'a>>) -> Self {
+        Panel { ylabel: ylabel.into(), series, logy: false, ylim: None }
+    }
+}
+
+/// Figure-wide settings.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Layout {
+    /// Logarithmic horizontal axis (decade ticks).
+    pub logx: bool,
+    /// Height [px]; `None`: 260 per panel.
+    pub height: Option<u32>,
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -46,11 +67,49 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A series' points in plotted coordinates (log10 on a log axis, non-positive values left
+/// out there), non-finite points dropped.
+fn plotted(s: &Series, logx: bool, logy: bool) -> Vec<(f64, f64)> {
+    let t = |v: f64, log: bool| {
+        if log {
+            if v > 0.0 {
+                v.log10()
+            } else {
+                f64::NAN
+            }
+        } else {
+            v
+        }
+    };
+    s.x.iter()
+        .zip(s.y)
+        .map(|(&a, &b)| (t(a, logx), t(b, logy)))
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect()
+}
+
+/// The legend labels: a curve identical to an earlier one says so (it is drawn over it).
+fn legend_labels(panel: &Panel) -> Vec<String> {
+    panel
+        .series
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let same = panel.series[..k].iter().find(|o| o.x == s.x && o.y == s.y);
+            match same {
+                Some(o) => format!("{} (identical to {}, drawn over it)", s.label, o.label),
+                None => s.label.clone(),
+            }
+        })
+        .collect()
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
     xlabel: &str,
     panels: &[Panel],
+    layout: &Layout,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -59,24 +118,37 @@ where
     root.fill(&WHITE).map_err(e)?;
     // the title shrinks (down to 11 px) until it fits the width
     let width = root.dim_in_pixel().0;
+    let text_w = |t: &str, size: f64| {
+        root.estimate_text_size(t, &("sans-serif", size).into_text_style(&root)).map_or(0, |d| d.0)
+    };
     let mut size = 20.0;
-    while size > 11.0
-        && root.estimate_text_size(title, &("sans-serif", size).into_text_style(&root)).map_or(0, |d| d.0)
-            + 20
-            > width
-    {
+    while size > 11.0 && text_w(title, size) + 20 > width {
         size -= 1.0;
     }
     let root = root.titled(title, ("sans-serif", size)).map_err(e)?;
     let areas = root.split_evenly((panels.len().max(1), 1));
-    for (area, panel) in areas.iter().zip(panels) {
-        let (x0, x1) = range(panel.series.iter().flat_map(|s| s.x.iter().copied()));
-        let (y0, y1) = range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
-        let mut chart = ChartBuilder::on(area)
+    let pts: Vec<Vec<Vec<(f64, f64)>>> =
+        panels.iter().map(|p| p.series.iter().map(|s| plotted(s, layout.logx, p.logy)).collect()).collect();
+    // one horizontal range for all panels, so that they line up
+    let (x0, x1) = range(pts.iter().flatten().flatten().map(|p| p.0));
+    for ((area, panel), pts) in areas.iter().zip(panels).zip(&pts) {
+        let lim = panel.ylim.map(|(a, b)| if panel.logy { (a.log10(), b.log10()) } else { (a, b) });
+        let (y0, y1) = lim.unwrap_or_else(|| range(pts.iter().flatten().map(|p| p.1)));
+        // the curves with a point in view, and their legend (outside the data, on the right)
+        let labels = legend_labels(panel);
+        let shown: Vec<usize> = (0..pts.len()).filter(|&k| !pts[k].is_empty()).collect();
+        let legend_w = if shown.len() > 1 {
+            let widest = shown.iter().map(|&k| text_w(&labels[k], 13.0)).max().unwrap_or(0);
+            (widest + 44).clamp(100, width * 2 / 5)
+        } else {
+            0
+        };
+        let (plot_area, legend_area) = area.split_horizontally(width - legend_w);
+        let mut chart = ChartBuilder::on(&plot_area)
             .margin(8)
             .x_label_area_size(40)
             .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
+            .build_cartesian_2d(Axis::new(x0, x1, 10, layout.logx), Axis::new(y0, y1, 6, panel.logy))
             .map_err(e)?;
         chart
             .configure_mesh()
@@ -87,28 +159,29 @@ where
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(e)?;
-        for (k, s) in panel.series.iter().enumerate() {
+        for (n, &k) in shown.iter().enumerate() {
             let color = Palette99::pick(k).to_rgba();
             // segment by segment: a 2-px polyline gets mitred joins, and at a narrow zig-zag
             // (a relay switching ever faster) the mitre spikes far beyond the data and the
             // panel (plotters-rs/plotters#347); separate segments have no joins
-            let pts: Vec<(f64, f64)> = s.x.iter().zip(s.y).map(|(a, b)| (*a, *b)).collect();
             chart
                 .draw_series(
-                    pts.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
+                    pts[k].windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
                 )
-                .map_err(e)?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
-        }
-        if panel.series.len() > 1 {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 13))
-                .draw()
                 .map_err(e)?;
+            if legend_w > 0 {
+                let y = 20 + 20 * n as i32;
+                legend_area
+                    .draw(&PathElement::new(vec![(6, y), (30, y)], color.stroke_width(3)))
+                    .map_err(e)?;
+                legend_area
+                    .draw(&Text::new(
+                        labels[k].clone(),
+                        (36, y - 7),
+                        ("sans-serif", 13).into_font().color(&BLACK),
+                    ))
+                    .map_err(e)?;
+            }
         }
     }
     root.present().map_err(e)
@@ -116,15 +189,31 @@ where
 
 /// Draw `panels` stacked vertically into `path` (`.png` or `.svg`).
 pub fn panels(path: &Path, title: &str, xlabel: &str, panels: &[Panel]) -> Result<(), String> {
-    panels_high(path, title, xlabel, panels, (260 * panels.len().max(1)) as u32 + 40)
+    panels_with(path, title, xlabel, panels, &Layout::default())
 }
 
 /// [`panels`] with a given height [px] (x–y loops read better nearly square).
 pub fn panels_high(path: &Path, title: &str, xlabel: &str, panels: &[Panel], h: u32) -> Result<(), String> {
+    panels_with(path, title, xlabel, panels, &Layout { height: Some(h), ..Layout::default() })
+}
+
+/// [`panels`] with a [`Layout`] (logarithmic horizontal axis, height).
+pub fn panels_with(
+    path: &Path,
+    title: &str,
+    xlabel: &str,
+    panels: &[Panel],
+    layout: &Layout,
+) -> Result<(), String> {
     register_font();
+    let h = layout.height.unwrap_or((260 * panels.len().max(1)) as u32 + 40);
     match path.extension().and_then(|e| e.to_str()) {
-        Some("svg") => draw(SVGBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels),
-        Some("png") => draw(BitMapBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels),
+        Some("svg") => {
+            draw(SVGBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels, layout)
+        }
+        Some("png") => {
+            draw(BitMapBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels, layout)
+        }
         other => Err(format!("unknown plot format {other:?}: use .png or .svg")),
     }
 }

@@ -52,26 +52,68 @@ impl<W: Write> Recorder for CsvRecorder<W> {
     }
 }
 
-/// Keeps at most `capacity` samples for plotting: when full, every other sample is dropped
-/// and the stride doubles, so a 10^8-step run still plots from bounded memory.
+/// Keeps the samples a plot needs from bounded memory: the span `[t0, t1]` is cut into
+/// `buckets` equal time slots (several per pixel column of a 1000-px figure), and of the samples
+/// in a slot it keeps the first, the last, and for every column the one where it is smallest
+/// and the one where it is largest (in time order). A long run's extremes stay in the picture
+/// — keeping every n-th sample showed the LuGre rig's friction minimum of 0.72 N as ~0.8 N —
+/// and the last sample (t_end) is always kept. Call [`PlotBuffer::finish`] after the run.
 pub struct PlotBuffer {
     /// Column names: `t`, states, outputs.
     pub names: Vec<String>,
     /// Columns.
     pub columns: Vec<Vec<f64>>,
-    capacity: usize,
-    stride: u64,
-    seen: u64,
+    t0: f64,
+    t1: f64,
+    buckets: usize,
+    slot: Option<Slot>,
+}
+
+/// The kept rows of the current time slot: first, last, and per column the minimum and
+/// maximum, each with its sequence number.
+struct Slot {
+    index: usize,
+    first: (u64, Vec<f64>),
+    last: (u64, Vec<f64>),
+    min: Vec<(u64, Vec<f64>)>,
+    max: Vec<(u64, Vec<f64>)>,
+    seq: u64,
 }
 
 impl PlotBuffer {
-    /// A buffer of at most `capacity` samples.
-    pub fn new(capacity: usize) -> Self {
-        PlotBuffer { names: Vec::new(), columns: Vec::new(), capacity: capacity.max(16), stride: 1, seen: 0 }
+    /// A buffer over `[t0, t1]` with `buckets` time slots (at most `2 + 2·columns` samples
+    /// each).
+    pub fn new(t0: f64, t1: f64, buckets: usize) -> Self {
+        PlotBuffer { names: Vec::new(), columns: Vec::new(), t0, t1, buckets: buckets.max(1), slot: None }
     }
     /// Column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
+    }
+    fn index(&self, t: f64) -> usize {
+        let span = self.t1 - self.t0;
+        if !(span > 0.0) || !t.is_finite() {
+            return 0;
+        }
+        let f = ((t - self.t0) / span).clamp(0.0, 1.0);
+        ((f * self.buckets as f64) as usize).min(self.buckets - 1)
+    }
+    fn flush(&mut self) {
+        let Some(s) = self.slot.take() else { return };
+        let mut rows: Vec<(u64, Vec<f64>)> = vec![s.first, s.last];
+        rows.extend(s.min);
+        rows.extend(s.max);
+        rows.sort_by_key(|r| r.0);
+        rows.dedup_by_key(|r| r.0);
+        for (_, row) in rows {
+            for (c, v) in self.columns.iter_mut().zip(row) {
+                c.push(v);
+            }
+        }
+    }
+    /// Keep the last slot's samples (call once the run has ended).
+    pub fn finish(&mut self) {
+        self.flush();
     }
 }
 
@@ -80,23 +122,41 @@ impl Recorder for PlotBuffer {
         self.names =
             std::iter::once("t".to_string()).chain(s.iter().cloned()).chain(o.iter().cloned()).collect();
         self.columns = vec![Vec::new(); self.names.len()];
+        self.slot = None;
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
-        self.seen += 1;
-        if (self.seen - 1) % self.stride != 0 {
-            return Flow::Continue;
+        let index = self.index(t);
+        if self.slot.as_ref().is_some_and(|s| s.index != index) {
+            self.flush();
         }
-        for (c, v) in
-            self.columns.iter_mut().zip(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()))
-        {
-            c.push(v);
-        }
-        if self.columns[0].len() >= self.capacity {
-            for c in &mut self.columns {
-                let kept: Vec<f64> = c.iter().copied().step_by(2).collect();
-                *c = kept;
+        let row: Vec<f64> = std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).collect();
+        match &mut self.slot {
+            None => {
+                let n = row.len();
+                let first = (0, row);
+                self.slot = Some(Slot {
+                    index,
+                    last: first.clone(),
+                    min: vec![first.clone(); n],
+                    max: vec![first.clone(); n],
+                    first,
+                    seq: 0,
+                });
             }
-            self.stride *= 2;
+            Some(s) => {
+                s.seq += 1;
+                let seq = s.seq;
+                for j in 0..row.len() {
+                    // NaN never replaces a kept value (comparisons with NaN are false)
+                    if row[j] < s.min[j].1[j] || s.min[j].1[j].is_nan() {
+                        s.min[j] = (seq, row.clone());
+                    }
+                    if row[j] > s.max[j].1[j] || s.max[j].1[j].is_nan() {
+                        s.max[j] = (seq, row.clone());
+                    }
+                }
+                s.last = (seq, row);
+            }
         }
         Flow::Continue
     }
@@ -232,4 +292,64 @@ fn count_bar(label: &str, total: u64, enabled: bool) -> Option<indicatif::Progre
         b.set_message(label.to_string());
         b
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn feed(buf: &mut PlotBuffer, n: usize, f: impl Fn(f64) -> f64) {
+        buf.begin(&["x".to_string()], &[]);
+        for k in 0..=n {
+            let t = k as f64 / n as f64 * 10.0;
+            buf.sample(t, &[f(t)], &[]);
+        }
+        buf.finish();
+    }
+
+    #[test]
+    fn a_narrow_spike_in_a_long_run_survives_decimation() {
+        // 10^6 samples, one of them a spike; every-n-th decimation would lose it
+        let mut buf = PlotBuffer::new(0.0, 10.0, 400);
+        feed(&mut buf, 1_000_000, |t| if (t - 3.3333).abs() < 5e-6 { -7.0 } else { t.sin() });
+        let x = buf.column("x").unwrap();
+        assert!(x.contains(&-7.0));
+        // the sine's extremes to the resolution of the samples
+        let max = x.iter().copied().fold(f64::MIN, f64::max);
+        assert!((max - 1.0).abs() < 1e-9, "{max}");
+        // bounded: at most first, last, min and max of each of the 2 columns per slot
+        assert!(x.len() <= 400 * 6, "{}", x.len());
+    }
+
+    #[test]
+    fn the_last_sample_is_kept_and_times_stay_ordered() {
+        for n in [7, 1000, 12_345] {
+            let mut buf = PlotBuffer::new(0.0, 10.0, 100);
+            feed(&mut buf, n, |t| t * t);
+            let t = buf.column("t").unwrap();
+            assert_eq!(*t.last().unwrap(), 10.0, "n = {n}");
+            assert_eq!(t[0], 0.0);
+            assert!(t.windows(2).all(|w| w[1] > w[0]), "n = {n}");
+            // fewer samples than slots: every one kept
+            if n < 100 {
+                assert_eq!(t.len(), n + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn the_coulomb_oscillators_plot_data_ends_at_t_end() {
+        // the shipped figure's line stopped at 9.72 s of 10 s: the last row was dropped
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../experiments/coulomb_oscillator.toml"
+        ))
+        .unwrap();
+        let exp = crate::experiment::Experiment::from_toml(&text).unwrap();
+        let mut run = exp.runs().unwrap().remove(0);
+        let mut buf = PlotBuffer::new(run.scenario.t0, run.scenario.t_end, 4000);
+        run.execute(&mut buf);
+        buf.finish();
+        assert_eq!(*buf.column("t").unwrap().last().unwrap(), run.scenario.t_end);
+    }
 }

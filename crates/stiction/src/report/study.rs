@@ -203,6 +203,20 @@ fn values(rows: &[Row], m: usize) -> (Vec<f64>, Vec<String>) {
     (v, classes)
 }
 
+/// `path [unit]` for an axis whose parameter has a unit in the base's tables.
+fn axis_label(study: &Study, path: &str) -> String {
+    let unit = study
+        .base
+        .parameters()
+        .ok()
+        .and_then(|ps| ps.into_iter().find(|p| p.path == path))
+        .map(|p| p.spec.unit);
+    match unit {
+        Some(u) if !u.is_empty() && u != "-" => format!("{path} [{u}]"),
+        _ => path.to_string(),
+    }
+}
+
 fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
     let spec = &study.spec;
@@ -218,29 +232,25 @@ fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, Report
             let cols: Vec<(String, Vec<f64>, Vec<f64>)> = (0..spec.study.metrics.len())
                 .filter_map(|m| {
                     let (v, classes) = values(rows, m);
-                    let (xs, ys): (Vec<f64>, Vec<f64>) = rows
-                        .iter()
-                        .zip(&v)
-                        .filter(|(_, y)| y.is_finite())
-                        .map(|(r, &y)| (if log { r.x[0].log10() } else { r.x[0] }, y))
-                        .unzip();
+                    let (xs, ys): (Vec<f64>, Vec<f64>) =
+                        rows.iter().zip(&v).filter(|(_, y)| y.is_finite()).map(|(r, &y)| (r.x[0], y)).unzip();
                     classes.is_empty().then(|| (spec.study.metrics[m].clone(), xs, ys))
                 })
                 .collect();
             let panels: Vec<plot::Panel> = cols
                 .iter()
-                .map(|(label, xs, ys)| plot::Panel {
-                    ylabel: label.clone(),
-                    series: vec![plot::Series { label: label.clone(), x: xs, y: ys }],
+                .map(|(label, xs, ys)| {
+                    plot::Panel::new(label.clone(), vec![plot::Series { label: label.clone(), x: xs, y: ys }])
                 })
                 .collect();
-            let xlabel = if log { format!("log10 {}", spec.axis[0].path) } else { spec.axis[0].path.clone() };
+            let xlabel = axis_label(study, &spec.axis[0].path);
             let p = out.join(format!("{name}-metrics.{}", f.ext()));
-            plot::panels(
+            plot::panels_with(
                 &p,
                 &format!("{name}: metrics over {} (points without a value left out)", spec.axis[0].path),
                 &xlabel,
                 &panels,
+                &plot::Layout { logx: log, ..plot::Layout::default() },
             )
             .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
             files.push(p);
@@ -248,12 +258,18 @@ fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, Report
         }
         for (m, metric) in spec.study.metrics.iter().enumerate() {
             let (v, classes) = values(rows, m);
+            // a flag (every value 0 or 1) reads as two classes, not as a colour scale
+            let flag = classes.is_empty() && v.iter().all(|x| !x.is_finite() || *x == 0.0 || *x == 1.0);
+            let short = metric.rsplit('.').next().unwrap_or(metric);
+            let classes = if flag { vec![format!("{short} = 0"), format!("{short} = 1")] } else { classes };
             let (lo, hi) = v
                 .iter()
                 .filter(|x| x.is_finite())
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
             let color = |x: f64| {
-                if !classes.is_empty() {
+                if !x.is_finite() {
+                    heatmap::scale(f64::NAN)
+                } else if !classes.is_empty() {
                     // the classes the analyses name keep one colour everywhere (as in charts)
                     let fixed =
                         ["settled", "bounded", "diverged"].iter().position(|c| *c == classes[x as usize]);
@@ -280,12 +296,22 @@ fn plots(study: &Study, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>, Report
                     Vec::new()
                 }
             } else {
-                classes.iter().enumerate().map(|(k, c)| (c.clone(), color(k as f64))).collect()
+                // the classes that occur, and the cells without one
+                let mut l: Vec<(String, plotters::style::RGBColor)> = classes
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| v.contains(&(*k as f64)))
+                    .map(|(k, c)| (c.clone(), color(k as f64)))
+                    .collect();
+                if v.iter().any(|x| !x.is_finite()) {
+                    l.push(("no value".into(), heatmap::scale(f64::NAN)));
+                }
+                l
             };
             let heat = Heat {
                 title: format!("{name}: {metric}"),
-                xlabel: spec.axis[0].path.clone(),
-                ylabel: spec.axis[1].path.clone(),
+                xlabel: axis_label(study, &spec.axis[0].path),
+                ylabel: axis_label(study, &spec.axis[1].path),
                 xs: study.axes[0].clone(),
                 ys: study.axes[1].clone(),
                 log: (spec.axis[0].log, spec.axis[1].log),
