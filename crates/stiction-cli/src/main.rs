@@ -139,6 +139,17 @@ fn bad_input(msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// An error about `file`, led by the file's name once (errors of reading and parsing
+/// already name it; those of building a run do not).
+fn in_file(file: &std::path::Path, e: impl std::fmt::Display) -> String {
+    let (name, e) = (file.display().to_string(), e.to_string());
+    if e.starts_with(&name) || e.contains(&format!("`{name}`")) {
+        e
+    } else {
+        format!("{name}: {e}")
+    }
+}
+
 /// An experiment file with `--set` assignments applied (errors without line numbers once
 /// the document was changed).
 fn load(file: &std::path::Path, set: &[String]) -> Result<Experiment, stiction::SpecError> {
@@ -146,8 +157,10 @@ fn load(file: &std::path::Path, set: &[String]) -> Result<Experiment, stiction::
     e.with_assignments(set).map_err(|e| stiction::SpecError { line: None, ..e })
 }
 
-/// The run's summary lines: status, events, analyses, warnings, files.
-fn print_summary(s: &stiction::RunResult) {
+/// The run's summary lines: status, events, analyses, warnings, files. A warning already
+/// printed for an earlier run of the same invocation (`said`) is not repeated: variants of
+/// one experiment share most of their parameters (the JSON of each run keeps all of them).
+fn print_summary(s: &stiction::RunResult, said: &mut std::collections::HashSet<String>) {
     println!(
         "{}: {} at t = {} ({} steps, {} events, {:.3} s)",
         s.run,
@@ -184,7 +197,9 @@ fn print_summary(s: &stiction::RunResult) {
         }
     }
     for w in &s.warnings {
-        println!("  warning: {w}");
+        if said.insert(w.clone()) {
+            println!("  warning: {w}");
+        }
     }
     for f in &s.files {
         println!("  wrote {f}");
@@ -240,7 +255,7 @@ fn main() -> ExitCode {
                     }
                     ExitCode::SUCCESS
                 }
-                Err(e) => bad_input(format!("{}: {e}", file.display())),
+                Err(e) => bad_input(in_file(&file, e)),
             }
         }
         Command::New { name, force } => {
@@ -276,7 +291,7 @@ fn main() -> ExitCode {
                     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
                     stiction::report::chart::sweep(&chart, &out, shard, progress)
                 }
-                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+                Err(e) => return bad_input(in_file(&file, e)),
             };
             match written {
                 Ok(files) => {
@@ -300,7 +315,7 @@ fn main() -> ExitCode {
                     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&chart.spec.chart.name));
                     stiction::report::chart::merge(&chart, &out)
                 }
-                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+                Err(e) => return bad_input(in_file(&file, e)),
             };
             match merged {
                 Ok(files) => {
@@ -348,12 +363,12 @@ fn main() -> ExitCode {
                 }
                 ExitCode::SUCCESS
             }
-            Err(e) => bad_input(format!("{}: {e}", file.display())),
+            Err(e) => bad_input(in_file(&file, e)),
         },
         Command::Run { file, out, format, plot, quiet, set } => {
             let mut runs = match load(&file, &set).and_then(|e| e.runs()) {
                 Ok(r) => r,
-                Err(e) => return bad_input(format!("{}: {e}", file.display())),
+                Err(e) => return bad_input(in_file(&file, e)),
             };
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&runs[0].scenario.name));
             use stiction::scenario::spec::{DataFormat, PlotFormat as Plot};
@@ -400,10 +415,11 @@ fn main() -> ExitCode {
                 Err(e) => return write_failed(e),
             };
             let mut failed = false;
+            let mut said = std::collections::HashSet::new();
             for s in &summaries {
                 failed |= !s.status.is_success();
                 if !quiet {
-                    print_summary(s);
+                    print_summary(s, &mut said);
                 }
             }
             if failed {

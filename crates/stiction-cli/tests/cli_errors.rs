@@ -382,3 +382,61 @@ fn non_numbers_and_bad_assignments_are_named_as_such() {
         }
     }
 }
+
+#[test]
+fn a_duplicated_table_or_key_is_named_and_a_nan_bristle_state_is_bad_input() {
+    let dup_table = format!("{GOOD}\n[plant]\nm = 2.0\n");
+    refused("dup-table", dup_table.as_bytes(), &["duplicate table `[plant]`", "first at line 6"]);
+    let dup_key = GOOD.replace("m = 1.0", "m = 1.0\nm = 2.0");
+    refused("dup-key", dup_key.as_bytes(), &["duplicate key `m`", "line 9"]);
+    let nan_z = format!("{GOOD}\n[initial]\nz = [nan]\n");
+    refused("nan-z", nan_z.as_bytes(), &["initial.z[0]", "NaN is not a finite number"]);
+}
+
+/// `validate`'s stdout on GOOD with `extra` appended and `--set` assignments.
+fn validate_out(tag: &str, extra: &str, set: &[&str]) -> String {
+    let dir = temp_dir(tag);
+    let f = dir.join("w.toml");
+    std::fs::write(&f, format!("{GOOD}\n{extra}")).unwrap();
+    let mut args = vec!["validate", f.to_str().unwrap()];
+    for s in set {
+        args.extend(["--set", s]);
+    }
+    let o = stiction(&args);
+    assert!(o.status.success(), "{tag}: {}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn runs_that_are_valid_but_probably_meant_otherwise_are_warned_about() {
+    let sampled = "[controller]\ntype = \"pid\"\nkp = 1.0\n[reference]\ntype = \"step\"\nafter = 1.0\n[sampling]\nts = 2.0\n";
+    let out = validate_out("ts-long", sampled, &[]);
+    assert!(out.contains("sampling.ts = 2 s is not shorter than the run"), "{out}");
+    let out = validate_out("delay-long", sampled, &["sampling.ts=0.1", "sampling.delay=10"]);
+    assert!(out.contains("sampling.delay = 10 samples"), "{out}");
+    let out = validate_out("delay-short", sampled, &["sampling.ts=0.1", "sampling.delay=2"]);
+    assert!(!out.contains("not shorter than the run"), "{out}");
+    let out = validate_out("huge-sigma0", "", &["friction.sigma0=1e300"]);
+    assert!(out.contains("friction.sigma0 = 1e300 [N/m] is outside"), "{out}");
+    let out = validate_out("normal-sigma0", "", &[]);
+    assert!(!out.contains("is outside"), "{out}");
+}
+
+#[test]
+fn the_passivity_note_is_said_once_per_run_command_and_kept_in_every_json() {
+    let dir = temp_dir("passivity-once");
+    let f = dir.join("p.toml");
+    let variants =
+        "[output]\nformats = [\"json\"]\nplots = []\n[[variant]]\nname = \"b\"\nsolver = { rtol = 1e-7 }\n";
+    std::fs::write(&f, format!("{GOOD}\n{}", variants.replace("[solver]", ""))).unwrap();
+    let out_dir = dir.join("out");
+    let o = stiction(&["run", f.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(out.matches("not passive").count(), 1, "{out}");
+    assert!(out.contains("paper's own Table I") && !out.contains("fails for"), "{out}");
+    for name in ["t.json", "t-b.json"] {
+        let j = std::fs::read_to_string(out_dir.join(name)).unwrap();
+        assert!(j.contains("not passive"), "{name}: {j}");
+    }
+}

@@ -24,7 +24,7 @@
 
 use super::Experiment;
 use crate::analysis::sweep::Shard;
-use crate::scenario::{error::with_suggestion, read_text, SpecError};
+use crate::scenario::{error::toml_message, read_text, SpecError};
 use crate::sim::NullRecorder;
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -258,8 +258,8 @@ impl Study {
 
     /// Parse a study's text, with `dir` the folder its base path is relative to.
     pub fn parse(text: &str, dir: &Path) -> Result<Study, SpecError> {
-        let spec: StudySpec = toml::from_str(text)
-            .map_err(|e| SpecError::at("", with_suggestion(e.message())).locate(Some(text)))?;
+        let spec: StudySpec =
+            toml::from_str(text).map_err(|e| SpecError::at("", toml_message(text, &e)).locate(Some(text)))?;
         crate::scenario::error::check_stem("study.name", &spec.study.name)?;
         let base_path = dir.join(&spec.study.base);
         let base_text = read_text(&base_path).map_err(|e| SpecError::at("study.base", e.message))?;

@@ -67,7 +67,7 @@ impl Fit {
         let file: FitFile = toml::from_str(src).map_err(|e| {
             let line = e.span().map(|s| src[..s.start.min(src.len())].matches('\n').count() + 1);
             let path = line.and_then(|l| crate::scenario::error::path_at_line(src, l)).unwrap_or_default();
-            SpecError { path, line, message: e.message().to_string() }
+            SpecError { path, line, message: crate::scenario::error::toml_message(src, &e) }
         })?;
         let locate = |e: SpecError| e.locate(Some(src));
         crate::scenario::error::check_stem("fit.name", &file.fit.name).map_err(locate)?;

@@ -84,10 +84,30 @@ fn unit_of(sc: &Scenario, path: &str) -> String {
             return u.to_string();
         }
     }
-    crate::scenario::tables::parameters(&sc.spec)
+    let unit = crate::scenario::tables::parameters(&sc.spec)
         .into_iter()
         .find(|p| p.path == path)
-        .map_or_else(String::new, |p| p.spec.unit.to_string())
+        .map_or_else(String::new, |p| p.spec.unit.to_string());
+    // signal tables write `u` for the signal's own unit: the input's (a force or torque, a
+    // voltage, the velocity of a kinematic drive) or the reference's (a position)
+    use crate::core::units::unit_of as column_unit;
+    let signal = if path.starts_with("reference.") {
+        column_unit("r", sc.units)
+    } else if matches!(sc.spec.plant, crate::scenario::spec::PlantSpec::Kinematic {}) {
+        column_unit("v", sc.units)
+    } else {
+        column_unit("u", sc.units)
+    };
+    unit.split_inclusive(['/', '*', '^'])
+        .map(|part| {
+            let (name, sep) = part.split_at(part.trim_end_matches(['/', '*', '^']).len());
+            if name == "u" && (path.starts_with("input.") || path.starts_with("reference.")) {
+                format!("{signal}{sep}")
+            } else {
+                part.to_string()
+            }
+        })
+        .collect()
 }
 
 /// The parameters that differ between the runs, in path order; a changed `type`, `model`
@@ -118,8 +138,14 @@ pub fn varying(runs: &[&Scenario]) -> Vec<Varying> {
         .map(|k| Varying {
             path: k.clone(),
             unit: unit_of(runs[0], k),
-            values: all.iter().map(|m| if let Some(Leaf::Num(v)) = m.get(k) { Some(*v) } else { None }).collect(),
-            texts: all.iter().map(|m| if let Some(Leaf::Text(t)) = m.get(k) { Some(t.clone()) } else { None }).collect(),
+            values: all
+                .iter()
+                .map(|m| if let Some(Leaf::Num(v)) = m.get(k) { Some(*v) } else { None })
+                .collect(),
+            texts: all
+                .iter()
+                .map(|m| if let Some(Leaf::Text(t)) = m.get(k) { Some(t.clone()) } else { None })
+                .collect(),
         })
         .collect()
 }
@@ -158,7 +184,8 @@ fn item(v: &Varying, run: usize) -> Option<String> {
     let name = symbol(key);
     match (v.values[run], &v.texts[run]) {
         (Some(x), _) => {
-            let unit = if v.unit.is_empty() || v.unit == "-" { String::new() } else { format!(" {}", v.unit) };
+            let unit =
+                if v.unit.is_empty() || v.unit == "-" { String::new() } else { format!(" {}", v.unit) };
             Some(format!("{name} = {x}{unit}"))
         }
         (None, Some(t)) => Some(format!("{name} = {t}")),
@@ -240,5 +267,15 @@ omega = 10.0
         assert_eq!(symbol("fs"), "Fs");
         assert_eq!(symbol("fsx"), "fsx");
         assert_eq!(symbol("rate"), "rate");
+    }
+
+    #[test]
+    fn signal_units_are_the_signals_own() {
+        let text = format!("{BASE}\n[[variant]]\nname = \"a3\"\ninput = {{ amplitude = 3.0 }}\n");
+        let s = scenarios(&text);
+        assert_eq!(unit_of(&s[0], "input.amplitude"), "N");
+        let ramp =
+            BASE.replace("type = \"sine\"\namplitude = 2.0\nomega = 10.0", "type = \"ramp\"\nrate = 2.0");
+        assert_eq!(unit_of(&scenarios(&ramp)[0], "input.rate"), "N/s");
     }
 }

@@ -155,7 +155,8 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         }
     }
     if runs.len() > 1 {
-        let all: Vec<(&str, &PlotBuffer)> = buffers.iter().zip(&labels).map(|((_, b, _), l)| (l.as_str(), b)).collect();
+        let all: Vec<(&str, &PlotBuffer)> =
+            buffers.iter().zip(&labels).map(|((_, b, _), l)| (l.as_str(), b)).collect();
         for f in &buffers[0].2 {
             written.extend(draw_plots(&runs[0].scenario, &all, &o.out_dir, f.ext(), "-compare")?);
         }
@@ -215,7 +216,10 @@ fn draw_plots(
         } else {
             format!("{}: {}", sc.name, first_sentence(&sc.description))
         };
-        plot::panels(&path, &title, &units::label(&x, sc.units), &panels)
+        // an x-y plot of one panel (a loop, a portrait) reads better nearly square
+        let layout =
+            plot::Layout { height: (x != "t" && panels.len() == 1).then_some(640), ..Default::default() };
+        plot::panels_with(&path, &title, &units::label(&x, sc.units), &panels, &layout)
             .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
         files.push(path);
     }

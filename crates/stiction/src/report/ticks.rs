@@ -102,18 +102,26 @@ pub fn linear(lo: f64, hi: f64, n: usize) -> Ticks {
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     let at: Vec<f64> = (first..=last).map(|k| k as f64 * step).collect();
-    let labels = at.iter().map(|&v| format_value(v, step)).collect();
+    // one notation for the whole axis, by its largest label
+    let mag = at.iter().fold(0f64, |m, v| m.max(v.abs()));
+    let labels = at.iter().map(|&v| format_tick(v, step, mag)).collect();
     Ticks { at, labels }
 }
 
 /// A value written to the precision `step` resolves: plain for magnitudes in [1e-3, 1e5),
 /// scientific beyond; zero (within a millionth of the step) as `0`.
 pub fn format_value(v: f64, step: f64) -> String {
+    format_tick(v, step, v.abs())
+}
+
+/// [`format_value`] with the notation chosen by `mag`, the largest magnitude on the axis
+/// (so that `5e-4` and `0.0010` do not share an axis).
+pub fn format_tick(v: f64, step: f64, mag: f64) -> String {
     if v.abs() < step.abs() * 1e-6 {
         return "0".into();
     }
     let d = step.abs().log10().floor() as i32;
-    let e = v.abs().log10().floor() as i32;
+    let e = mag.abs().log10().floor() as i32;
     // a step of 2.5 or 0.25 needs one digit more than its decade
     let m = step.abs() / 10f64.powi(d);
     let extra = i32::from((m.round() - m).abs() > 1e-9);
@@ -121,7 +129,8 @@ pub fn format_value(v: f64, step: f64) -> String {
         let decimals = (-d + extra).clamp(0, 12) as usize;
         format!("{v:.decimals$}")
     } else {
-        let digits = (e - d + extra).clamp(0, 12) as usize;
+        let own = v.abs().log10().floor() as i32;
+        let digits = (own - d + extra).clamp(0, 12) as usize;
         format!("{v:.digits$e}")
     }
 }
@@ -232,6 +241,14 @@ mod tests {
         let short = decades(0.1, 0.9, 8);
         assert_eq!(short.labels, vec!["2", "5"]);
         assert!(distinct(&short));
+    }
+
+    #[test]
+    fn one_axis_one_notation() {
+        let t = linear(5e-4, 2.5e-3, 5);
+        assert!(t.labels.iter().all(|l| !l.contains('e')), "{:?}", t.labels);
+        let s = linear(0.0, 4e-5, 4);
+        assert!(s.labels.iter().all(|l| l == "0" || l.contains('e')), "{:?}", s.labels);
     }
 
     #[test]

@@ -315,34 +315,6 @@ fn options(s: &SolverSpec, o: &OutputSpec, t0: f64, span: f64) -> Result<Options
     })
 }
 
-/// Steps (or samples) above which `validate` and `run` warn that a run will take long.
-pub const WORK_WARN_STEPS: f64 = 1e7;
-
-/// A warning when the least work the run needs — fixed steps `span/h`, samples `span/ts`,
-/// sixteen steps per period of the fastest sine, `span/h_max` — exceeds [`WORK_WARN_STEPS`]
-/// (about a second per 10^6 steps: minutes), with what bounds it.
-fn work_warning(spec: &ScenarioSpec, o: &Options, u: &Input, span: f64) -> Option<String> {
-    let mut least: Vec<(f64, String)> = Vec::new();
-    if let (Some(h), true) = (o.h, !o.method.is_adaptive() || o.fixed_step) {
-        least.push((span / h, format!("fixed steps of h = {h:e} s")));
-    }
-    if let Some(s) = &spec.sampling {
-        least.push((span / s.ts, format!("samples of ts = {:e} s", s.ts)));
-    }
-    let hs = u.max_step().min(o.h_max);
-    if hs.is_finite() {
-        least.push((span / hs, format!("steps of at most {hs:.3e} s (input frequency or h_max)")));
-    }
-    let (n, why) = least.into_iter().max_by(|a, b| a.0.total_cmp(&b.0))?;
-    (n > WORK_WARN_STEPS).then(|| {
-        format!(
-            "this run needs at least {n:.2e} {why} over {span} s: expect minutes or more (about 1 s per 1e6 steps); \
-             bound it with solver.max_wall_s or solver.max_steps (now {})",
-            o.max_steps
-        )
-    })
-}
-
 /// `output.times`: finite, strictly ascending, inside `[t0, t_end]`, at most 10^7.
 fn output_times(times: &[f64], t0: f64, t_end: f64) -> Result<Vec<f64>, SpecError> {
     const MAX_TIMES: usize = 10_000_000;
@@ -418,7 +390,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     let u = signal("input", &spec.input)?;
     let options = options(&spec.solver, &spec.output, t0, t_end - t0)?;
     check_output(&spec.output)?;
-    let work = work_warning(spec, &options, &u, t_end - t0);
+    let work = super::sanity::warnings(spec, &options, &u, t_end - t0);
     let init = &spec.initial;
     let z = match &init.z {
         Some(z) if z.len() != f.n_states() => {
@@ -437,7 +409,11 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     };
     finite("initial.x", init.x)?;
     finite("initial.v", init.v)?;
-    let mut warnings: Vec<String> = work.into_iter().collect();
+    for (i, &zi) in z.iter().enumerate() {
+        finite(&format!("initial.z[{i}]"), zi)?;
+    }
+    let mut warnings: Vec<String> = work;
+    warnings.extend(super::sanity::magnitude_warnings("friction", &f.params(), &f.values()));
     let friction_params = f.params().into_iter().zip(f.values()).map(|(s, v)| (s.name, v, s.unit)).collect();
     let friction_name = f.name().to_string();
     let (system, x0, velocity_index): (Box<dyn OdeSystem + Send>, Vec<f64>, Option<usize>) =

@@ -242,7 +242,7 @@ impl Chart {
     pub fn parse(src: &str) -> Result<Chart, SpecError> {
         let spec: ChartSpec = toml::from_str(src).map_err(|e| {
             let line = e.span().map(|s| src[..s.start.min(src.len())].matches('\n').count() + 1);
-            let msg = super::error::with_suggestion(e.message());
+            let msg = super::error::toml_message(src, &e);
             SpecError::at(
                 "",
                 match line {

@@ -118,6 +118,31 @@ pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str
     suggest(word, candidates).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default()
 }
 
+/// The message of a TOML parse error of `src`: with a suggestion for a misspelt field
+/// ([`with_suggestion`]) and, for a key or table defined twice, the key's name and the line
+/// of its first definition (the parser says only "duplicate key").
+pub fn toml_message(src: &str, e: &toml::de::Error) -> String {
+    let message = with_suggestion(e.message());
+    let Some(span) = e.span() else { return message };
+    if !message.starts_with("duplicate key") || message.contains('`') {
+        return message;
+    }
+    let Some(key) = src.get(span.clone()).map(str::trim).filter(|k| !k.is_empty()) else {
+        return message;
+    };
+    let line_start = src[..span.start].rfind('\n').map_or(0, |p| p + 1);
+    let line = src[line_start..].lines().next().unwrap_or("").trim();
+    if line.starts_with('[') {
+        let header = line.split('#').next().unwrap_or(line).trim();
+        let first =
+            src[..line_start].lines().position(|l| l.split('#').next().unwrap_or("").trim() == header);
+        let at = first.map(|i| format!(" (first at line {})", i + 1)).unwrap_or_default();
+        format!("duplicate table `{header}`{at}: each table may appear once; put all its keys in one")
+    } else {
+        format!("duplicate key `{key}`: it is set twice in the same table; keep one")
+    }
+}
+
 /// Add a suggestion to serde's "unknown field/variant `x`, expected one of `a`, `b`" messages.
 pub fn with_suggestion(message: &str) -> String {
     // serde's words for a friction parameter that is neither a number nor an array
@@ -143,6 +168,17 @@ pub fn with_suggestion(message: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[test]
+    fn duplicates_name_the_key_and_the_first_table() {
+        let src = "[plant]\nm = 1\n[friction]\n[plant]\nm = 2\n";
+        let e = src.parse::<toml::Table>().unwrap_err();
+        let m = toml_message(src, &e);
+        assert!(m.contains("`[plant]`") && m.contains("first at line 1"), "{m}");
+        let src = "[plant]\nm = 1\nm = 2\n";
+        let e = src.parse::<toml::Table>().unwrap_err();
+        assert!(toml_message(src, &e).starts_with("duplicate key `m`"), "{}", toml_message(src, &e));
+    }
+
     #[test]
     fn suggestions_and_lines() {
         assert_eq!(suggest("sigm0", ["sigma0", "sigma1", "fc"]), Some("sigma0"));

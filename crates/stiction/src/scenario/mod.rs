@@ -11,6 +11,7 @@ pub mod control_spec;
 pub mod data_file;
 pub mod error;
 pub(crate) mod merge;
+mod sanity;
 pub mod spec;
 pub mod tables;
 
@@ -64,7 +65,7 @@ fn byte_to_line(src: &str, byte: usize) -> usize {
 
 fn toml_error(src: &str, e: toml::de::Error, context: &str) -> SpecError {
     let line = e.span().map(|s| byte_to_line(src, s.start));
-    let msg = error::with_suggestion(e.message());
+    let msg = error::toml_message(src, &e);
     // Name the field when the error points at a `key = value` line (type errors).
     let field = line.and_then(|l| error::path_at_line(src, l));
     let path = match (context.is_empty(), field) {

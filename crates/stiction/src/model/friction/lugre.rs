@@ -163,16 +163,32 @@ impl FrictionModel for LuGre {
                 self.fs, self.fc
             ))
         });
-        rising.into_iter().chain(self.passivity_violations()
+        rising
             .into_iter()
-            .map(|(lo, hi)| {
+            .chain(self.passivity_violations().into_iter().map(|(lo, hi)| {
+                let range = if hi.is_finite() {
+                    format!("{} <= |v| < {} m/s", fmt_g(lo), fmt_g(hi))
+                } else {
+                    format!("|v| >= {} m/s", fmt_g(lo))
+                };
                 ParamWarning(format!(
-                    "lugre: passivity condition sigma1(v) <= 4 g(v)/|v| fails for {lo:.6e} <= |v| < {hi:.6e} m/s \
-                     (sigma1 = {}; set vd > 0 for velocity-dependent damping)",
-                    self.sigma1
+                    "lugre: with sigma1 = {} N*s/m the map v -> F is not passive for {range} (passivity \
+                     needs sigma1(v) |v| <= 4 g(v), paper Sec. II). This is so for the paper's own Table I \
+                     set-up and does not make a run wrong; vd > 0 (sigma1(v) = sigma1 exp(-(v/vd)^2)) \
+                     makes the model passive",
+                    fmt_g(self.sigma1)
                 ))
             }))
             .collect()
     }
     super::plumbing!();
+}
+
+/// A number for a message: four decimals, or four digits in scientific notation when small or large.
+fn fmt_g(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
+        format!("{x:.3e}")
+    } else {
+        format!("{}", (x * 1e4).round() / 1e4)
+    }
 }
