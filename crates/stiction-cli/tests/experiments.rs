@@ -96,12 +96,16 @@ fn lugre_hysteresis_is_lower_for_decreasing_velocity_and_widens_with_frequency()
     {
         let t = csv(&d, label);
         let (time, f) = (t.col("t"), t.col("friction"));
-        // v = 1e-3 (cos wt + 1.5) = 1.5e-3 at wt = 3pi/2 (increasing) and 5pi/2 (decreasing)
+        // the start-up period is not written: the rows (and the loops drawn) are the steady ones
+        // (the first output instant at or after one period: one output interval, wt = 1e-3, at most)
+        let first = time[0] * w - 2.0 * PI;
+        assert!((-1e-9..1.001e-3).contains(&first), "{label}: first row at wt = 2 pi + {first}");
+        // v = 1e-3 (cos wt + 1.5) = 1.5e-3 at wt = 7pi/2 (increasing) and 9pi/2 (decreasing)
         let at = |wt: f64| {
             let k = time.iter().position(|&s| s * w >= wt).unwrap();
             f[k]
         };
-        let (inc, dec) = (at(1.5 * PI), at(2.5 * PI));
+        let (inc, dec) = (at(3.5 * PI), at(4.5 * PI));
         assert!(inc > dec, "{label}: F increasing {inc} should exceed decreasing {dec}");
         widths.push(inc - dec);
     }
@@ -230,6 +234,7 @@ fn lugre_pid_hunting_cycles_and_fs_eq_fc_does_not() {
     let x2 = csv(&d, "lugre_pid_hunting-fs_eq_fc").col("x");
     let late_err2 = x2[x2.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
     assert!(late_err2 < 0.02, "Fs = Fc converges slowly without hunting: {late_err2}");
+    assert_png(&d, "lugre_pid_hunting-timeseries-compare.png");
 }
 
 #[test]
@@ -239,6 +244,7 @@ fn lugre_observer_compensation_drives_the_error_to_zero() {
     assert!(x[x.len() / 4..].iter().all(|v| (v - 1.0).abs() < 1e-6), "compensated: e -> 0");
     let xn = csv(&d, "lugre_observer_compensation-no_compensation").col("x");
     assert!(xn[xn.len() / 2..].iter().any(|v| (v - 1.0).abs() > 0.03), "uncompensated: hunting");
+    assert_png(&d, "lugre_observer_compensation-timeseries.png");
 }
 
 #[test]
@@ -258,6 +264,18 @@ fn pid_coulomb_rest_errors_shrink_by_a_constant_ratio() {
     let rest: Vec<f64> = sticks.iter().map(|ts| 1.0 - x[t.iter().position(|v| v == ts).unwrap()]).collect();
     let q: Vec<f64> = rest.windows(2).map(|r| r[1] / r[0]).collect();
     assert!(q[..4].iter().all(|v| (v / q[0] - 1.0).abs() < 1e-6), "{q:?}");
+    // the analysis' rest errors are the same rests (x - r: the opposite sign), and the figure
+    // of them on a log axis is written
+    let e: Vec<f64> = s["analysis"]["stuck"]["rest_errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    for r in &rest {
+        assert!(e.iter().any(|ek| (ek + r).abs() < 1e-12), "rest error {r} not among {e:?}");
+    }
+    assert_png(&d, "pid_coulomb_stick_slip-rest-errors.png");
 }
 
 #[test]

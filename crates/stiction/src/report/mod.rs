@@ -10,15 +10,16 @@ pub(crate) mod legend;
 pub mod parquet_out;
 pub(crate) mod plot;
 pub mod recorders;
+mod rest_errors;
 mod shards;
 pub mod study;
 mod summary_plot;
 pub(crate) mod ticks;
 pub use crate::core::units;
 
-use crate::experiment::analyses::FrfResult;
+use crate::experiment::analyses::{FrfResult, StuckResult};
 use crate::experiment::{Run, RunResult};
-use crate::scenario::spec::{DataFormat, PlotFormat};
+use crate::scenario::spec::{DataFormat, PanelColumns, PlotFormat, PlotSpec};
 use crate::scenario::Scenario;
 use recorders::{CsvRecorder, PlotBuffer, Progress, Tee};
 use std::path::{Path, PathBuf};
@@ -128,6 +129,9 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         if let Some(frf) = result.analysis.get::<FrfResult>() {
             files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
         }
+        if let Some(st) = result.analysis.get::<StuckResult>() {
+            files.extend(rest_errors::write(sc, st, &o.out_dir, &plots)?);
+        }
         let json = formats.contains(&DataFormat::Json).then(|| o.out_dir.join(format!("{}.json", sc.label)));
         files.extend(json.clone());
         result.files = files.iter().map(|p| p.display().to_string()).collect();
@@ -176,7 +180,7 @@ fn draw_plots(
     suffix: &str,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let b0 = bufs[0].1;
-    let specs: Vec<(String, String, Vec<String>)> = if sc.output.plot.is_empty() {
+    let specs: Vec<PlotSpec> = if sc.output.plot.is_empty() {
         let states: Vec<String> =
             b0.names.iter().skip(1).take_while(|n| n.as_str() != "u").cloned().collect();
         let mut y: Vec<String> = states.iter().filter(|n| !n.contains("mode")).take(3).cloned().collect();
@@ -189,26 +193,65 @@ fn draw_plots(
             Some(v) if v == "v" || v == "w" => (states[0].clone(), v.clone()),
             _ => ("v".to_string(), "friction".to_string()),
         };
-        vec![("timeseries".into(), "t".into(), y), ("phase".into(), phase_x, vec![phase_y])]
+        let plot = |name: &str, x: String, y: Vec<String>| PlotSpec {
+            name: name.into(),
+            x,
+            y: y.into_iter().map(PanelColumns::One).collect(),
+            ylim: Default::default(),
+            logy: Vec::new(),
+            logx: false,
+        };
+        vec![plot("timeseries", "t".into(), y), plot("phase", phase_x, vec![phase_y])]
     } else {
-        sc.output.plot.iter().map(|p| (p.name.clone(), p.x.clone(), p.y.clone())).collect()
+        sc.output.plot.clone()
     };
     let mut files = Vec::new();
-    for (name, x, ys) in specs {
+    for spec in specs {
+        let (name, x) = (&spec.name, &spec.x);
         let base = if suffix.is_empty() { sc.label.clone() } else { sc.name.clone() };
         let path = dir.join(format!("{base}-{name}{suffix}.{ext}"));
-        let panels: Vec<plot::Panel> = ys
+        let panels: Vec<plot::Panel> = spec
+            .y
             .iter()
-            .map(|y| plot::Panel {
-                ylabel: units::label(y, sc.units),
-                logy: false,
-                ylim: None,
-                series: bufs
-                    .iter()
-                    .filter_map(|(label, b)| {
-                        Some(plot::Series { label: label.to_string(), x: b.column(&x)?, y: b.column(y)? })
-                    })
-                    .collect(),
+            .map(|cols| {
+                let cols = cols.columns();
+                let first = &cols[0];
+                let mut series: Vec<plot::Series> = Vec::new();
+                for c in cols {
+                    let of_runs: Vec<plot::Series> = bufs
+                        .iter()
+                        .filter_map(|(label, b)| {
+                            let label = match (bufs.len(), cols.len()) {
+                                (_, 1) => label.to_string(),
+                                (1, _) => c.clone(),
+                                _ => format!("{label}: {c}"),
+                            };
+                            Some(plot::Series { label, x: b.column(x)?, y: b.column(c)? })
+                        })
+                        .collect();
+                    // a column of an overlay that every run shares (the reference) is drawn once
+                    if cols.len() > 1
+                        && of_runs.len() > 1
+                        && of_runs.iter().all(|s| plot::same_curve(s, &of_runs[0]))
+                    {
+                        series.push(plot::Series { label: c.clone(), ..of_runs.into_iter().next().unwrap() });
+                    } else {
+                        series.extend(of_runs);
+                    }
+                }
+                // overlaid columns of one unit share it: `x, r [m]`
+                let unit = units::unit_of(first, sc.units);
+                let ylabel = if cols.iter().all(|c| units::unit_of(c, sc.units) == unit) {
+                    format!("{} [{unit}]", cols.join(", "))
+                } else {
+                    cols.iter().map(|c| units::label(c, sc.units)).collect::<Vec<_>>().join(", ")
+                };
+                plot::Panel {
+                    ylabel,
+                    logy: spec.logy.contains(first),
+                    ylim: spec.ylim.get(first).map(|[lo, hi]| (*lo, *hi)),
+                    series,
+                }
             })
             .collect();
         let title = if sc.description.is_empty() {
@@ -217,9 +260,8 @@ fn draw_plots(
             format!("{}: {}", sc.name, first_sentence(&sc.description))
         };
         // an x-y plot of one panel (a loop, a portrait) reads better nearly square
-        let layout =
-            plot::Layout { height: (x != "t" && panels.len() == 1).then_some(640), ..Default::default() };
-        plot::panels_with(&path, &title, &units::label(&x, sc.units), &panels, &layout)
+        let layout = plot::Layout { height: (x != "t" && panels.len() == 1).then_some(640), logx: spec.logx };
+        plot::panels_with(&path, &title, &units::label(x, sc.units), &panels, &layout)
             .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
         files.push(path);
     }

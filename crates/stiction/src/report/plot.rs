@@ -88,6 +88,19 @@ fn plotted(s: &Series, logx: bool, logy: bool) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Do two series draw the same curve: the same points, or both one constant value over the
+/// same horizontal range (a reference sampled at other instants)?
+pub fn same_curve(a: &Series, b: &Series) -> bool {
+    if a.x == b.x && a.y == b.y {
+        return true;
+    }
+    let constant = |s: &Series| s.y.first().filter(|&&y0| s.y.iter().all(|&y| y == y0)).copied();
+    match (constant(a), constant(b)) {
+        (Some(ya), Some(yb)) => ya == yb && a.x.first() == b.x.first() && a.x.last() == b.x.last(),
+        _ => false,
+    }
+}
+
 /// The legend labels: a curve identical to an earlier one says so (it is drawn over it).
 fn legend_labels(panel: &Panel) -> Vec<String> {
     panel
@@ -95,7 +108,7 @@ fn legend_labels(panel: &Panel) -> Vec<String> {
         .iter()
         .enumerate()
         .map(|(k, s)| {
-            let same = panel.series[..k].iter().find(|o| o.x == s.x && o.y == s.y);
+            let same = panel.series[..k].iter().find(|o| same_curve(o, s));
             match same {
                 Some(o) => format!("{} (identical to {}, drawn over it)", s.label, o.label),
                 None => s.label.clone(),
@@ -131,18 +144,23 @@ where
         panels.iter().map(|p| p.series.iter().map(|s| plotted(s, layout.logx, p.logy)).collect()).collect();
     // one horizontal range for all panels, so that they line up
     let (x0, x1) = range(pts.iter().flatten().flatten().map(|p| p.0));
-    for ((area, panel), pts) in areas.iter().zip(panels).zip(&pts) {
+    // the curves with a point in view, and their legends (outside the data, on the right, one
+    // strip width for all panels so that their horizontal axes line up)
+    let labels: Vec<Vec<String>> = panels.iter().map(legend_labels).collect();
+    let shown: Vec<Vec<usize>> =
+        pts.iter().map(|p| (0..p.len()).filter(|&k| !p[k].is_empty()).collect()).collect();
+    let widest = shown
+        .iter()
+        .zip(&labels)
+        .filter(|(sh, _)| sh.len() > 1)
+        .flat_map(|(sh, l)| sh.iter().map(|&k| text_w(&l[k], 13.0)))
+        .max();
+    let legend_w = widest.map_or(0, |w| (w + 44).clamp(100, width * 2 / 5));
+    for (k_panel, ((area, panel), pts)) in areas.iter().zip(panels).zip(&pts).enumerate() {
         let lim = panel.ylim.map(|(a, b)| if panel.logy { (a.log10(), b.log10()) } else { (a, b) });
         let (y0, y1) = lim.unwrap_or_else(|| range(pts.iter().flatten().map(|p| p.1)));
-        // the curves with a point in view, and their legend (outside the data, on the right)
-        let labels = legend_labels(panel);
-        let shown: Vec<usize> = (0..pts.len()).filter(|&k| !pts[k].is_empty()).collect();
-        let legend_w = if shown.len() > 1 {
-            let widest = shown.iter().map(|&k| text_w(&labels[k], 13.0)).max().unwrap_or(0);
-            (widest + 44).clamp(100, width * 2 / 5)
-        } else {
-            0
-        };
+        let (labels, shown) = (&labels[k_panel], &shown[k_panel]);
+        let has_legend = shown.len() > 1;
         let (plot_area, legend_area) = area.split_horizontally(width - legend_w);
         let mut chart = ChartBuilder::on(&plot_area)
             .margin(8)
@@ -169,7 +187,7 @@ where
                     pts[k].windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
                 )
                 .map_err(e)?;
-            if legend_w > 0 {
+            if has_legend {
                 let y = 20 + 20 * n as i32;
                 legend_area
                     .draw(&PathElement::new(vec![(6, y), (30, y)], color.stroke_width(3)))

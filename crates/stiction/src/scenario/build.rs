@@ -373,6 +373,43 @@ fn initial_states(
     Ok(())
 }
 
+/// A plot's panels and settings: no empty panel, `ylim`/`logy` naming a panel's first
+/// column, limits finite and ascending (positive on a log axis).
+fn check_plot(k: usize, p: &PlotSpec) -> Result<(), SpecError> {
+    let at = |key: &str| format!("output.plot[{k}].{key}");
+    if p.y.is_empty() || p.y.iter().any(|c| c.columns().is_empty()) {
+        return Err(SpecError::at(at("y"), "every panel needs a column: y = [\"x\", [\"v\", \"r\"]]"));
+    }
+    let firsts: Vec<&str> = p.y.iter().map(|c| c.columns()[0].as_str()).collect();
+    let panel = |key: &str, c: &str| {
+        if firsts.contains(&c) {
+            Ok(())
+        } else {
+            Err(SpecError::at(
+                at(key),
+                format!("`{c}` is not the first column of a panel; panels: {}", firsts.join(", ")),
+            ))
+        }
+    };
+    for c in &p.logy {
+        panel("logy", c)?;
+    }
+    for (c, [lo, hi]) in &p.ylim {
+        panel("ylim", c)?;
+        let log = p.logy.contains(c);
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && (!log || *lo > 0.0)) {
+            return Err(SpecError::at(
+                at(&format!("ylim.{c}")),
+                format!(
+                    "[{lo}, {hi}] is not a range: allowed two finite numbers, the first smaller{}",
+                    if log { ", both positive (log axis)" } else { "" }
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn check_output(o: &OutputSpec) -> Result<(), SpecError> {
     check_parquet("output.formats", &o.formats)
 }
@@ -459,7 +496,8 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     let columns: Vec<String> =
         std::iter::once("t".to_string()).chain(system.state_names()).chain(system.output_names()).collect();
     for (k, p) in spec.output.plot.iter().enumerate() {
-        for c in std::iter::once(&p.x).chain(&p.y) {
+        check_plot(k, p)?;
+        for c in std::iter::once(&p.x).chain(p.y.iter().flat_map(PanelColumns::columns)) {
             if !columns.contains(c) {
                 return Err(SpecError::at(
                     format!("output.plot[{k}]"),

@@ -379,7 +379,9 @@ impl Default for OutputSpec {
     }
 }
 
-/// One `[[output.plot]]`: `y` columns against column `x`, one panel per `y` unless `overlay`.
+/// One `[[output.plot]]`: `y` columns against column `x`, one panel per entry of `y`; an
+/// entry that is a list overlays its columns in one panel (`y = [["x", "r"], "u"]`: position
+/// with its reference, then the control).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlotSpec {
@@ -388,8 +390,38 @@ pub struct PlotSpec {
     /// Column on the horizontal axis (`t`, a state or an output).
     #[serde(default = "default_x")]
     pub x: String,
-    /// Columns on the vertical axis.
-    pub y: Vec<String>,
+    /// Panels: a column, or a list of columns drawn in one panel.
+    pub y: Vec<PanelColumns>,
+    /// Vertical range of a panel, by the panel's first column: `ylim = { u = [-2, 2] }`
+    /// (lines are clipped to it, e.g. a control spike at t = 0).
+    #[serde(default)]
+    pub ylim: BTreeMap<String, [f64; 2]>,
+    /// Panels (by their first column) drawn on a logarithmic axis (values <= 0 left out).
+    #[serde(default)]
+    pub logy: Vec<String>,
+    /// A logarithmic horizontal axis (values <= 0 left out).
+    #[serde(default)]
+    pub logx: bool,
+}
+
+/// One panel of a [`PlotSpec`]: a column, or several overlaid.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum PanelColumns {
+    /// One column.
+    One(String),
+    /// Columns overlaid in one panel.
+    Many(Vec<String>),
+}
+
+impl PanelColumns {
+    /// The panel's columns, first one first.
+    pub fn columns(&self) -> &[String] {
+        match self {
+            PanelColumns::One(c) => std::slice::from_ref(c),
+            PanelColumns::Many(c) => c,
+        }
+    }
 }
 
 fn default_x() -> String {

@@ -50,6 +50,9 @@ pub struct StuckResult {
     /// rest error a fixed fraction of the last — positive when the mass creeps up from one
     /// side, negative when it overshoots); empty otherwise.
     pub rest_error_ratios: Vec<f64>,
+    /// Under feedback control to a constant reference `r`: the rest error `rest_x[k] − r` of
+    /// each counted interval [m or rad]; empty otherwise.
+    pub rest_errors: Vec<f64>,
 }
 
 impl Analysis for Stuck {
@@ -128,12 +131,13 @@ impl Analysis for Stuck {
         }
         stuck.retain(|([a, b], _)| b - a >= cfg.min_duration);
         let (intervals, rest_x): (Vec<[f64; 2]>, Vec<f64>) = stuck.into_iter().unzip();
-        let rest_error_ratios = match (&sc.spec.controller, &sc.spec.reference) {
+        let rest_errors: Vec<f64> = match (&sc.spec.controller, &sc.spec.reference) {
             (Some(_), crate::scenario::spec::InputSpec::Constant(r)) => {
-                rest_x.windows(2).map(|w| (w[1] - r.value) / (w[0] - r.value)).collect()
+                rest_x.iter().map(|x| x - r.value).collect()
             }
             _ => Vec::new(),
         };
+        let rest_error_ratios = rest_errors.windows(2).map(|w| w[1] / w[0]).collect();
         let d: Vec<f64> = intervals.iter().map(|[a, b]| b - a).collect();
         let total_s: f64 = d.iter().sum();
         Ok(StuckResult {
@@ -148,6 +152,7 @@ impl Analysis for Stuck {
             intervals,
             rest_x,
             rest_error_ratios,
+            rest_errors,
         })
     }
 }
