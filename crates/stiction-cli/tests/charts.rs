@@ -64,6 +64,25 @@ fn shards_merge_bit_identically_and_threads_do_not_change_results() {
     let b = std::fs::read(sharded.join(format!("{name}.csv"))).unwrap();
     assert!(a == b, "merged shards differ from the unsharded run");
     assert_png(&sharded, &format!("{name}-chart.png"));
+    // the merge writes the JSON summary too, with the class counts of the whole grid
+    let merged: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sharded.join(format!("{name}.json"))).unwrap())
+            .unwrap();
+    let whole_json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join(format!("{name}.json"))).unwrap()).unwrap();
+    assert_eq!(merged["merged_shards"], 3);
+    assert_eq!(merged["classes"], whole_json["classes"]);
+    assert_eq!(merged["class_codes"]["2"], "diverged");
+    // class codes and sample counts are integers in the CSV
+    let text = String::from_utf8(a).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let class = head.iter().position(|c| *c == "class").unwrap();
+    let samples = head.iter().position(|c| *c == "samples").unwrap();
+    for l in text.lines().skip(1).take(50) {
+        let f: Vec<&str> = l.split(',').collect();
+        assert!(["0", "1", "2"].contains(&f[class]), "class {}", f[class]);
+        assert!(f[samples].parse::<u64>().is_ok(), "samples {}", f[samples]);
+    }
     // a missing shard is refused
     std::fs::remove_file(sharded.join(format!("{name}.shard-2-of-3.csv"))).unwrap();
     let o = stiction(&["merge", &chart(name), "--out", sharded.to_str().unwrap()]);

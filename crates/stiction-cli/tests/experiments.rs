@@ -68,7 +68,14 @@ fn lugre_stick_slip_has_the_period_of_the_library_and_plots() {
     assert_eq!(s["friction"]["parameters"]["sigma0"]["value"], 1e5);
     assert!(s["warnings"][0].as_str().unwrap().contains("passivity"));
     let t = csv(&d, "lugre_stick_slip");
-    assert_eq!(t.header, ["t", "x", "v", "z", "u", "friction", "f_applied", "mode"]);
+    // the header carries the units; the mode code is an integer
+    assert_eq!(
+        t.header,
+        ["t [s]", "x [m]", "v [m/s]", "z [m]", "u [N]", "friction [N]", "f_applied [N]", "mode [-]"]
+    );
+    let text = std::fs::read_to_string(d.join("lugre_stick_slip.csv")).unwrap();
+    let modes: Vec<&str> = text.lines().skip(1).map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert!(modes.iter().all(|m| ["-1", "0", "1"].contains(m)), "{:?}", &modes[..5]);
     assert_eq!(t.rows.len(), 6001);
     assert_png(&d, "lugre_stick_slip-timeseries.png");
     assert_png(&d, "lugre_stick_slip-phase.png");
@@ -466,11 +473,21 @@ fn first_order_drive_frf_is_first_order_without_friction_and_lower_with_it() {
     for (l, s) in lin.iter().zip(&sgn) {
         let w = l[0];
         assert!((l[1] - 1.0 / (w * w + 1.0).sqrt()).abs() < 1e-3, "linear gain at {w}: {}", l[1]);
-        assert!((l[3] + w.atan().to_degrees()).abs() < 0.1, "linear phase at {w}: {}", l[3]);
-        assert!(l[4] < 1e-3 && s[4] > 0.1, "distortion: linear {}, sign {}", l[4], s[4]);
+        assert!((l[3] + w.atan()).abs() < 2e-3, "linear phase at {w}: {} rad", l[3]);
+        assert!((l[4] - l[3].to_degrees()).abs() < 1e-9, "phase_deg is phase_rad in degrees");
+        assert!(l[5] < 1e-3 && s[5] > 0.1, "distortion: linear {}, sign {}", l[5], s[5]);
         assert!(s[1] < l[1], "friction lowers the gain at {w}");
-        assert_eq!((l[5], s[5]), (1.0, 1.0));
+        assert_eq!((l[6], s[6]), (1.0, 1.0));
     }
+    // the CSV's phase is the JSON's (`phase_rad`, same unit)
+    let head = std::fs::read_to_string(d.join("first_order_drive_frf-frf.csv")).unwrap();
+    assert!(
+        head.starts_with("omega [rad/s],gain [-],gain_db [dB],phase_rad [rad],phase_deg [deg]"),
+        "{head}"
+    );
+    let json = summary(&d, "first_order_drive_frf");
+    let p0 = json["analysis"]["frf"]["points"][0]["phase_rad"].as_f64().unwrap();
+    assert!((p0 - sgn[0][3]).abs() <= 1e-12 * p0.abs().max(1.0), "{p0} vs {}", sgn[0][3]);
     assert_png(&d, "first_order_drive_frf-bode-compare.png");
 }
 

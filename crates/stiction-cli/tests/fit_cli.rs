@@ -166,7 +166,10 @@ free = ["friction.k1", "friction.k2", "friction.w1", "friction.w2"]
     };
     let series = read(&out.join("ms_two.csv"));
     let run = read(&rerun.join("ms_two_fitted.csv"));
-    let col = |rows: &[Vec<String>], name: &str| rows[0].iter().position(|c| c == name).unwrap();
+    // a run's CSV header carries units (`friction [N]`)
+    let col = |rows: &[Vec<String>], name: &str| {
+        rows[0].iter().position(|c| c == name || c.starts_with(&format!("{name} ["))).unwrap()
+    };
     let (rt, rf) = (col(&run, "t"), col(&run, "friction"));
     let (st, sm) = (col(&series, "t"), col(&series, "model"));
     let mut compared = 0;

@@ -45,7 +45,12 @@ pub struct Table {
 
 impl Table {
     pub fn col(&self, name: &str) -> Vec<f64> {
-        let i = self.header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+        // the header carries units, `x [m]`
+        let i = self
+            .header
+            .iter()
+            .position(|h| h == name || h.split_once(" [").is_some_and(|(n, _)| n == name))
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
         self.rows.iter().map(|r| r[i]).collect()
     }
 }

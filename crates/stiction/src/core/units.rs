@@ -41,3 +41,56 @@ pub fn unit_of(name: &str, units: UnitSystem) -> &'static str {
 pub fn label(name: &str, units: UnitSystem) -> String {
     format!("{name} [{}]", unit_of(name, units))
 }
+
+/// Is the column a small-integer code (a mode or side flag: −1, 0, 1, 2)? Such columns are
+/// written as integers (CSV `1`, Parquet `Int8`).
+pub fn is_code(name: &str) -> bool {
+    name.contains("mode") || name == "error_side"
+}
+
+/// One line saying what a column holds (Parquet field metadata, docs).
+pub fn describe(name: &str) -> &'static str {
+    match name {
+        "t" => "time",
+        "x" => "position",
+        "v" => "velocity",
+        "theta" | "phi" => "angle",
+        "w" => "angular velocity",
+        "i" => "armature current",
+        "z" => "internal friction state (bristle deflection)",
+        "u" => "actuator command (force, torque or voltage) after limits",
+        "friction" => "friction force (or torque) on the contact",
+        "f_applied" => "applied force on the contact, friction excluded",
+        "mode" => {
+            "contact mode: 1 slipping forward, 0 stuck, -1 slipping backward (true stick: set-valued \
+             models with the exact treatment); for smooth and dynamic models the direction of motion sgn v"
+        }
+        "r" => "reference",
+        "integral_e" => "integral of the position error",
+        "integral_ev" => "integral of the velocity error",
+        "deriv_filter" => "state of the filtered derivative",
+        "clamp_mode" => "anti-windup clamp: 1 clamped, 0 free",
+        "error_side" => "sign of the error at the last crossing (reset integral)",
+        "relay_mode" => "sliding-mode relay: 1 above the surface, -1 below, 0 sliding, 2 at the target",
+        "z_hat" => "observer estimate of the internal friction state",
+        "v_hat" => "observer estimate of the velocity",
+        "fv_hat" | "fc_hat" => "adaptive estimate of a friction coefficient",
+        "dob_xi" => "disturbance observer state",
+        n if n.contains("mode") => "mode flag of an element or law",
+        n if n.starts_with('z') => "internal friction state",
+        _ => "",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn codes_are_flags_and_every_plant_column_is_described() {
+        assert!(is_code("mode") && is_code("relay_mode") && is_code("error_side") && !is_code("x"));
+        for c in ["t", "x", "v", "z", "u", "friction", "f_applied", "mode", "r", "integral_e"] {
+            assert!(!describe(c).is_empty(), "{c}");
+        }
+        assert_eq!(label("x", UnitSystem::Rotary), "x [rad]");
+    }
+}

@@ -37,6 +37,8 @@ pub struct RunResult {
     pub t_reached: f64,
     /// State at `t_reached`.
     pub final_state: Vec<f64>,
+    /// The name of each entry of `final_state` (the state columns: `x`, `v`, `z`, …).
+    pub final_state_names: Vec<String>,
     /// Method and tolerances.
     pub solver: SolverInfo,
     /// Work done.

@@ -95,6 +95,7 @@ impl Run {
             t_end: sc.t_end,
             t_reached: report.t,
             final_state: report.x.clone(),
+            final_state_names: sc.system.state_names(),
             solver: SolverInfo {
                 method: o.method.name(),
                 rtol: o.tol.rtol,

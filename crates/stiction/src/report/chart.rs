@@ -10,11 +10,20 @@ use crate::scenario::chart::Chart;
 use plotters::style::{RGBColor, BLACK};
 use std::path::{Path, PathBuf};
 
-/// One CSV row: the index as an integer, the values in `{:e}` (shortest round-trip form, so
-/// a row read back and written again is byte-identical).
-fn format_row(row: &[f64]) -> String {
+/// Columns holding counts or class codes, written as integers (`class` 0/1/2, `samples`).
+const INTEGER_COLUMNS: [&str; 2] = ["class", "samples"];
+
+/// One CSV row: the index and the integer columns (`integer[k]`) as integers, the values in
+/// `{:e}` (shortest round-trip form, so a row read back and written again is byte-identical).
+fn format_row(row: &[f64], integer: &[bool]) -> String {
     std::iter::once(format!("{}", row[0] as u64))
-        .chain(row[1..].iter().map(|v| format!("{v:e}")))
+        .chain(row[1..].iter().zip(&integer[1..]).map(|(v, &int)| {
+            if int && v.fract() == 0.0 && v.abs() < 1e15 {
+                format!("{}", *v as i64)
+            } else {
+                format!("{v:e}")
+            }
+        }))
         .collect::<Vec<_>>()
         .join(",")
 }
@@ -25,9 +34,11 @@ fn write_table(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), Repo
     use std::io::Write;
     let file = std::fs::File::create(path).map_err(io(path))?;
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-    writeln!(w, "{}", chart.columns().join(",")).map_err(io(path))?;
+    let columns = chart.columns();
+    writeln!(w, "{}", columns.join(",")).map_err(io(path))?;
+    let integer: Vec<bool> = columns.iter().map(|c| INTEGER_COLUMNS.contains(&c.as_str())).collect();
     for r in rows {
-        writeln!(w, "{}", format_row(r)).map_err(io(path))?;
+        writeln!(w, "{}", format_row(r, &integer)).map_err(io(path))?;
     }
     w.flush().map_err(io(path))
 }
@@ -52,7 +63,26 @@ pub fn sweep(
     let csv = out.join(format!("{stem}.csv"));
     write_table(chart, &rows, &csv)?;
     let mut files = vec![csv];
-    let json = out.join(format!("{stem}.json"));
+    files.push(write_summary(chart, &rows, out, shard, wall, None)?);
+    if shard.is_none() {
+        files.extend(plots(chart, &rows, out)?);
+    }
+    Ok(files)
+}
+
+/// Write `<stem>.json`: the chart, grid, shard, class counts; for a merge, how many shards
+/// it joined (`merged_shards`; `wall_s` is then their sum).
+fn write_summary(
+    chart: &Chart,
+    rows: &[Vec<f64>],
+    out: &Path,
+    shard: Option<Shard>,
+    wall: f64,
+    merged_shards: Option<usize>,
+) -> Result<PathBuf, ReportError> {
+    let name = &chart.spec.chart.name;
+    let total = chart.x.values.len() * chart.y.values.len();
+    let json = out.join(format!("{}.json", super::shards::stem(name, shard)));
     let summary = serde_json::json!({
         "stiction_version": env!("CARGO_PKG_VERSION"),
         "hash": chart.hash,
@@ -65,8 +95,10 @@ pub fn sweep(
         "shard": shard.map(|s| format!("{}/{}", s.k + 1, s.n)),
         "threads": rayon::current_num_threads(),
         "wall_s": wall,
+        "merged_shards": merged_shards,
         "x": { "param": chart.x.name, "from": chart.x.values.first(), "to": chart.x.values.last(), "n": chart.x.values.len() },
         "y": { "param": chart.y.name, "from": chart.y.values.first(), "to": chart.y.values.last(), "n": chart.y.values.len() },
+        "class_codes": chart.friction.then(|| serde_json::json!({ "0": "settled", "1": "bounded", "2": "diverged" })),
         "classes": chart.friction.then(|| {
             let col = chart.columns().iter().position(|c| c == "class").unwrap_or(0);
             let count = |k: f64| rows.iter().filter(|v| v[col] == k).count();
@@ -74,11 +106,7 @@ pub fn sweep(
         }),
     });
     std::fs::write(&json, serde_json::to_string_pretty(&summary).unwrap_or_default()).map_err(io(&json))?;
-    files.push(json);
-    if shard.is_none() {
-        files.extend(plots(chart, &rows, out)?);
-    }
-    Ok(files)
+    Ok(json)
 }
 
 /// Join the shard files of `chart` in `out` into `<name>.csv` — byte for byte the file an
@@ -90,8 +118,9 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let header = chart.columns().join(",");
     let total = chart.x.values.len() * chart.y.values.len();
     let mut rows: Vec<Option<Vec<f64>>> = vec![None; total];
+    let mut wall = 0.0;
     for (k, _, p) in &shards {
-        super::shards::summary(p, *k, n, &chart.hash, "chart")?;
+        wall += super::shards::summary(p, *k, n, &chart.hash, "chart")?["wall_s"].as_f64().unwrap_or(0.0);
         let text = std::fs::read_to_string(p).map_err(io(p))?;
         let mut lines = text.lines();
         if lines.next() != Some(header.as_str()) {
@@ -131,6 +160,7 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let csv = out.join(format!("{name}.csv"));
     write_table(chart, &rows, &csv)?;
     let mut files = vec![csv];
+    files.push(write_summary(chart, &rows, out, None, wall, Some(n))?);
     files.extend(plots(chart, &rows, out)?);
     Ok(files)
 }

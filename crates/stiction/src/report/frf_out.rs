@@ -17,20 +17,24 @@ pub fn write(
     let mut files = Vec::new();
     let csv = dir.join(format!("{}-frf.csv", sc.label));
     let df = f.describing_function.as_ref().map(|d| d.points.as_slice());
-    let mut text = String::from("omega,gain,gain_db,phase_deg,distortion,ok");
-    text += if df.is_some() { ",df_gain,df_phase_deg\n" } else { "\n" };
+    // the phase in radians under the JSON's name (`phase_rad`), and in degrees beside it
+    let mut text = String::from(
+        "omega [rad/s],gain [-],gain_db [dB],phase_rad [rad],phase_deg [deg],distortion [-],ok [-]",
+    );
+    text += if df.is_some() { ",df_gain [-],df_phase_rad [rad],df_phase_deg [deg]\n" } else { "\n" };
     for (i, p) in f.points.iter().enumerate() {
         text += &format!(
-            "{:e},{:e},{:e},{:e},{:e},{}",
+            "{:e},{:e},{:e},{:e},{:e},{:e},{}",
             p.omega,
             p.gain,
             20.0 * p.gain.log10(),
+            p.phase,
             p.phase.to_degrees(),
             p.distortion,
             u8::from(p.ok)
         );
         if let Some(q) = df.and_then(|d| d.get(i)) {
-            text += &format!(",{:e},{:e}", q.gain, q.phase.to_degrees());
+            text += &format!(",{:e},{:e},{:e}", q.gain, q.phase, q.phase.to_degrees());
         }
         text.push('\n');
     }

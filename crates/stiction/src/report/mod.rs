@@ -79,7 +79,7 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         let csv_path = o.out_dir.join(format!("{}.csv", sc.label));
         let mut csv = if formats.contains(&DataFormat::Csv) {
             let f = std::fs::File::create(&csv_path).map_err(io(&csv_path))?;
-            Some(CsvRecorder::new(std::io::BufWriter::new(f)))
+            Some(CsvRecorder::new(std::io::BufWriter::new(f), sc.units))
         } else {
             None
         };
@@ -87,7 +87,7 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         let pq_path = o.out_dir.join(format!("{}.parquet", sc.label));
         #[cfg(feature = "parquet")]
         let mut pq = if formats.contains(&DataFormat::Parquet) {
-            Some(parquet_out::ParquetRecorder::create(&pq_path).map_err(io(&pq_path))?)
+            Some(parquet_out::ParquetRecorder::create(&pq_path, sc.units).map_err(io(&pq_path))?)
         } else {
             None
         };
@@ -167,7 +167,14 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         let exts: Vec<&str> = buffers[0].2.iter().map(|f| f.ext()).collect();
         written.extend(summary_plot::write(&scs, &out, &o.out_dir, &exts)?);
     }
-    out[0].files.extend(written.iter().map(|p| p.display().to_string()));
+    if !written.is_empty() {
+        // the first run's summary lists the files of the whole set too: written again
+        out[0].files.extend(written.iter().map(|p| p.display().to_string()));
+        let json = o.out_dir.join(format!("{}.json", runs[0].scenario.label));
+        if out[0].files.iter().any(|f| Path::new(f) == json) {
+            std::fs::write(&json, out[0].to_json()).map_err(io(&json))?;
+        }
+    }
     Ok(out)
 }
 

@@ -1,9 +1,12 @@
 //! Parquet output (feature `parquet`): samples are buffered in row groups of 8192 rows and
 //! written through arrow's `ArrowWriter`, so memory stays bounded on long runs. Columns are
-//! `Float64`, named as in the CSV; pandas and polars read the file directly.
+//! `Float64` (mode codes `Int8`), named by the bare column name (`x`) with the unit and a
+//! description in each field's metadata (`unit`, `description`); pandas and polars read the
+//! file directly.
 
+use crate::core::units::{describe, is_code, unit_of, UnitSystem};
 use crate::sim::{Flow, Recorder};
-use arrow_array::{ArrayRef, Float64Array, RecordBatch};
+use arrow_array::{ArrayRef, Float64Array, Int8Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 use std::fs::File;
@@ -18,6 +21,9 @@ pub struct ParquetRecorder {
     writer: Option<ArrowWriter<File>>,
     schema: Option<Arc<Schema>>,
     columns: Vec<Vec<f64>>,
+    units: UnitSystem,
+    /// Per column: a small-integer code (written as `Int8`).
+    code: Vec<bool>,
     error: Option<std::io::Error>,
 }
 
@@ -27,12 +33,14 @@ fn io_err(e: impl std::fmt::Display) -> std::io::Error {
 
 impl ParquetRecorder {
     /// Create the file at `path`.
-    pub fn create(path: &Path) -> std::io::Result<Self> {
+    pub fn create(path: &Path, units: UnitSystem) -> std::io::Result<Self> {
         Ok(ParquetRecorder {
             file: Some(File::create(path)?),
             writer: None,
             schema: None,
             columns: Vec::new(),
+            units,
+            code: Vec::new(),
             error: None,
         })
     }
@@ -45,7 +53,19 @@ impl ParquetRecorder {
         let arrays: Vec<ArrayRef> = self
             .columns
             .iter_mut()
-            .map(|c| Arc::new(Float64Array::from(std::mem::take(c))) as ArrayRef)
+            .zip(&self.code)
+            .map(|(c, &code)| {
+                let c = std::mem::take(c);
+                if code {
+                    // codes are -1..2; a value that is not one (NaN after a numerical failure)
+                    // is written as null, not cast to a code
+                    let ok = |v: f64| v.fract() == 0.0 && (-128.0..=127.0).contains(&v);
+                    Arc::new(Int8Array::from(c.iter().map(|&v| ok(v).then_some(v as i8)).collect::<Vec<_>>()))
+                        as ArrayRef
+                } else {
+                    Arc::new(Float64Array::from(c)) as ArrayRef
+                }
+            })
             .collect();
         let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(io_err)?;
         w.write(&batch).map_err(io_err)
@@ -70,8 +90,18 @@ impl Recorder for ParquetRecorder {
             .chain(s.iter().map(String::as_str))
             .chain(o.iter().map(String::as_str))
             .collect();
+        self.code = names.iter().map(|n| is_code(n)).collect();
         let schema = Arc::new(Schema::new(
-            names.iter().map(|n| Field::new(*n, DataType::Float64, false)).collect::<Vec<_>>(),
+            names
+                .iter()
+                .zip(&self.code)
+                .map(|(n, &code)| {
+                    let meta = [("unit", unit_of(n, self.units)), ("description", describe(n))]
+                        .map(|(k, v)| (k.to_string(), v.to_string()));
+                    Field::new(*n, if code { DataType::Int8 } else { DataType::Float64 }, code)
+                        .with_metadata(meta.into_iter().collect::<std::collections::HashMap<_, _>>())
+                })
+                .collect::<Vec<_>>(),
         ));
         self.columns = vec![Vec::with_capacity(BATCH); names.len()];
         match self.file.take().map(|f| ArrowWriter::try_new(f, schema.clone(), None)) {

@@ -1,6 +1,7 @@
 //! Recorders used by experiment runs: CSV streamed to disk (bounded memory), a decimating
 //! buffer for plots, an event log, a progress bar, and a tee over several of them.
 
+use crate::core::units::{is_code, label, UnitSystem};
 pub use crate::sim::Tee;
 use crate::sim::{Event, Flow, Recorder};
 use std::io::Write;
@@ -9,14 +10,18 @@ use std::io::Write;
 pub struct CsvRecorder<W: Write> {
     w: csv::Writer<W>,
     row: Vec<String>,
+    units: UnitSystem,
+    /// Per column: a small-integer code, written as an integer.
+    code: Vec<bool>,
     /// First I/O error, if any (the run is stopped on it).
     pub error: Option<std::io::Error>,
 }
 
 impl<W: Write> CsvRecorder<W> {
-    /// Write to `w`.
-    pub fn new(w: W) -> Self {
-        CsvRecorder { w: csv::Writer::from_writer(w), row: Vec::new(), error: None }
+    /// Write to `w`; the header names each column with its unit, `x [m]` (pandas reads it as
+    /// the column name; our data readers match `x` to `x [m]`).
+    pub fn new(w: W, units: UnitSystem) -> Self {
+        CsvRecorder { w: csv::Writer::from_writer(w), row: Vec::new(), units, code: Vec::new(), error: None }
     }
     /// Flush and report the first error.
     pub fn finish(mut self) -> std::io::Result<()> {
@@ -29,18 +34,27 @@ impl<W: Write> CsvRecorder<W> {
 
 impl<W: Write> Recorder for CsvRecorder<W> {
     fn begin(&mut self, s: &[String], o: &[String]) {
-        let head: Vec<&str> = std::iter::once("t")
+        let names: Vec<&str> = std::iter::once("t")
             .chain(s.iter().map(String::as_str))
             .chain(o.iter().map(String::as_str))
             .collect();
+        self.code = names.iter().map(|n| is_code(n)).collect();
+        let head: Vec<String> = names.iter().map(|n| label(n, self.units)).collect();
         if let Err(e) = self.w.write_record(&head) {
             self.error = Some(e.into());
         }
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
         self.row.clear();
+        let code = &self.code;
         self.row.extend(
-            std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).map(|v| format!("{v:e}")),
+            std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).enumerate().map(|(k, v)| {
+                if code.get(k).copied().unwrap_or(false) && v.fract() == 0.0 && v.abs() < 1e15 {
+                    format!("{}", v as i64)
+                } else {
+                    format!("{v:e}")
+                }
+            }),
         );
         match self.w.write_record(&self.row) {
             Ok(()) => Flow::Continue,

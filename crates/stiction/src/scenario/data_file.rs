@@ -64,7 +64,7 @@ pub fn read_columns(
         .clone();
     let mut index = Vec::with_capacity(wanted.len());
     for (at, name) in wanted {
-        let i = headers.iter().position(|h| h == name).ok_or_else(|| {
+        let i = headers.iter().position(|h| header_is(h, name)).ok_or_else(|| {
             SpecError::at(
                 at.clone(),
                 format!(
@@ -117,7 +117,7 @@ fn read_parquet(
     file_at: &str,
 ) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
     use arrow_array::cast::AsArray;
-    use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type};
+    use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, Int8Type};
     use arrow_array::Array;
     use arrow_schema::DataType;
     let fail = |e: &dyn std::fmt::Display| SpecError::at(file_at, format!("{}: {e}", path.display()));
@@ -158,6 +158,9 @@ fn read_parquet(
                 DataType::Int32 => {
                     a.as_primitive::<Int32Type>().iter().map(|v| v.map_or(f64::NAN, f64::from)).collect()
                 }
+                DataType::Int8 => {
+                    a.as_primitive::<Int8Type>().iter().map(|v| v.map_or(f64::NAN, f64::from)).collect()
+                }
                 other => {
                     return Err(SpecError::at(
                         at.clone(),
@@ -186,4 +189,20 @@ fn read_parquet(
 /// The line (1-based, header = 1) of the first time that does not increase, with the two times.
 pub fn first_non_increasing(t: &[f64]) -> Option<(usize, f64, f64)> {
     (1..t.len()).find(|&k| t[k] <= t[k - 1]).map(|k| (k + 2, t[k], t[k - 1]))
+}
+
+/// Does the CSV header `h` name the column `name`: `name` itself, or `name [unit]` as
+/// stiction writes its own files (so that a run's output reads back as a data input)?
+pub fn header_is(h: &str, name: &str) -> bool {
+    h == name || h.strip_prefix(name).is_some_and(|rest| rest.starts_with(" [") && rest.ends_with(']'))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_header_with_a_unit_names_its_column() {
+        use super::header_is;
+        assert!(header_is("x", "x") && header_is("x [m]", "x") && header_is("f_applied [N]", "f_applied"));
+        assert!(!header_is("x2 [m]", "x") && !header_is("xx", "x") && !header_is("x [m", "x"));
+    }
 }
