@@ -95,6 +95,44 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Re-plot columns of a saved CSV/TSV or Parquet file (a run's output, a study's table, a
+    /// measurement) into a PNG or SVG.
+    Plot {
+        /// The data file.
+        data: PathBuf,
+        /// Horizontal column [default: the first].
+        #[arg(long)]
+        x: Option<String>,
+        /// A panel: a column, or columns separated by commas overlaid in one panel (repeat
+        /// for more panels) [default: every numeric column, one panel each, at most 8].
+        #[arg(long)]
+        y: Vec<String>,
+        /// Logarithmic horizontal axis.
+        #[arg(long)]
+        logx: bool,
+        /// Logarithmic vertical axes.
+        #[arg(long)]
+        logy: bool,
+        /// The figure (.png or .svg) [default: DATA's stem + "-plot.png" beside it].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run every shipped experiment, study, chart and fit and write an index of every figure
+    /// with its source and the numbers it shows (OUT/index.md).
+    Reproduce {
+        /// Output folder [default: out/reproduce].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The folder holding experiments/, studies/, charts/ and fits/ [default: .].
+        #[arg(long)]
+        from: Option<PathBuf>,
+        /// Only these files (stems, comma separated), e.g. lugre_breakaway,ts_kp_friction.
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
+        /// No progress lines.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Check an experiment file without running it.
     Validate {
         /// The experiment file (TOML).
@@ -323,6 +361,42 @@ fn main() -> ExitCode {
                         println!("wrote {}", f.display());
                     }
                     ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
+            }
+        }
+        Command::Plot { data, x, y, logx, logy, out } => {
+            let r = stiction::report::replot::Replot { x, y, logx, logy, out };
+            match stiction::report::replot::write(&data, &r) {
+                Ok(p) => {
+                    println!("wrote {}", p.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e @ stiction::report::ReportError::Unsupported(_)) => bad_input(e),
+                Err(e) => write_failed(e),
+            }
+        }
+        Command::Reproduce { out, from, only, quiet } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join("reproduce"));
+            match stiction::report::reproduce::run(
+                &from.unwrap_or_else(|| PathBuf::from(".")),
+                &out,
+                &only,
+                quiet,
+            ) {
+                Ok(o) => {
+                    for s in &o.statuses {
+                        println!("note: {s} (as shipped: see the index)");
+                    }
+                    for f in &o.failed {
+                        eprintln!("error: {f}");
+                    }
+                    println!("wrote {}", o.index.display());
+                    if o.failed.is_empty() {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::from(1)
+                    }
                 }
                 Err(e) => bad_input(e),
             }

@@ -68,13 +68,51 @@ pub fn run<T: Send>(
     f: impl Fn(f64, f64) -> T + Sync,
     tick: impl Fn() + Sync,
 ) -> Vec<(usize, T)> {
+    let mut all = Vec::new();
+    let done: Result<(), std::convert::Infallible> = run_chunked(x, y, shard, f, tick, CHUNK, |c| {
+        all.extend(c);
+        Ok(())
+    });
+    let Ok(()) = done;
+    all
+}
+
+/// Points evaluated in parallel per chunk of [`run_chunked`]: enough to keep every core busy,
+/// few enough that a chunk's results are small (a 10^7-point chart streams in ~160 chunks).
+pub const CHUNK: usize = 1 << 16;
+
+/// [`run`] in chunks of `chunk` points, in index order: `sink` gets each chunk's results
+/// (sorted by index) before the next chunk is evaluated, so memory stays bounded by a chunk
+/// however large the grid; the first error of `sink` stops the sweep.
+pub fn run_chunked<T: Send, E>(
+    x: &Axis,
+    y: &Axis,
+    shard: Option<Shard>,
+    f: impl Fn(f64, f64) -> T + Sync,
+    tick: impl Fn() + Sync,
+    chunk: usize,
+    mut sink: impl FnMut(Vec<(usize, T)>) -> Result<(), E>,
+) -> Result<(), E> {
     let nx = x.values.len();
-    let idx: Vec<usize> = (0..nx * y.values.len()).filter(|&i| shard.is_none_or(|s| s.owns(i))).collect();
-    idx.into_par_iter()
-        .map(|i| {
-            let r = f(x.values[i % nx], y.values[i / nx]);
-            tick();
-            (i, r)
-        })
-        .collect()
+    let eval = |idx: &[usize]| -> Vec<(usize, T)> {
+        idx.par_iter()
+            .map(|&i| {
+                let r = f(x.values[i % nx], y.values[i / nx]);
+                tick();
+                (i, r)
+            })
+            .collect()
+    };
+    let mut idx = Vec::with_capacity(chunk.min(1 << 20));
+    for i in (0..nx * y.values.len()).filter(|&i| shard.is_none_or(|s| s.owns(i))) {
+        idx.push(i);
+        if idx.len() >= chunk.max(1) {
+            sink(eval(&idx))?;
+            idx.clear();
+        }
+    }
+    if !idx.is_empty() {
+        sink(eval(&idx))?;
+    }
+    Ok(())
 }

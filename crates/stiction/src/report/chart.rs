@@ -2,6 +2,7 @@
 //! into exactly the unsharded file, a JSON summary, and heat maps with the closed-form
 //! stability boundaries drawn over them.
 
+use super::chart_table::{Kept, TableOut};
 use super::heatmap::Heat;
 use super::{io, ReportError};
 use crate::analysis::sampled_stability::{p_flip, p_neimark_sacker};
@@ -10,41 +11,23 @@ use crate::scenario::chart::Chart;
 use plotters::style::{RGBColor, BLACK};
 use std::path::{Path, PathBuf};
 
-/// Columns holding counts or class codes, written as integers (`class` 0/1/2, `samples`).
-const INTEGER_COLUMNS: [&str; 2] = ["class", "samples"];
-
-/// One CSV row: the index and the integer columns (`integer[k]`) as integers, the values in
-/// `{:e}` (shortest round-trip form, so a row read back and written again is byte-identical).
-fn format_row(row: &[f64], integer: &[bool]) -> String {
-    std::iter::once(format!("{}", row[0] as u64))
-        .chain(row[1..].iter().zip(&integer[1..]).map(|(v, &int)| {
-            if int && v.fract() == 0.0 && v.abs() < 1e15 {
-                format!("{}", *v as i64)
-            } else {
-                format!("{v:e}")
-            }
-        }))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-/// Write the table row by row through a buffer (a 10^7-point chart's text was built whole in
-/// memory before: about as large as the file again).
-fn write_table(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), ReportError> {
-    use std::io::Write;
-    let file = std::fs::File::create(path).map_err(io(path))?;
-    let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-    let columns = chart.columns();
-    writeln!(w, "{}", columns.join(",")).map_err(io(path))?;
-    let integer: Vec<bool> = columns.iter().map(|c| INTEGER_COLUMNS.contains(&c.as_str())).collect();
-    for r in rows {
-        writeln!(w, "{}", format_row(r, &integer)).map_err(io(path))?;
-    }
-    w.flush().map_err(io(path))
+/// The table's writer for `stem`: CSV, Parquet when the chart asks for it and this is the
+/// whole grid (not a shard), the heat-map values when plots will be drawn.
+fn table(chart: &Chart, out: &Path, stem: &str, whole: bool) -> Result<TableOut, ReportError> {
+    let wants_parquet = chart.spec.output.formats.contains(&crate::scenario::spec::DataFormat::Parquet);
+    let pq = out.join(format!("{stem}.parquet"));
+    let heat = whole && !chart.spec.output.plots.is_empty();
+    TableOut::create(
+        chart,
+        &out.join(format!("{stem}.csv")),
+        (whole && wants_parquet).then_some(pq.as_path()),
+        heat,
+    )
 }
 
 /// Evaluate the chart (or one shard) and write `<name>.csv` (or the shard file), the JSON
-/// summary and, when unsharded, the plots. Returns the files written.
+/// summary and, when unsharded, the Parquet table and the plots. Rows stream to the files
+/// chunk by chunk (bounded memory). Returns the files written.
 pub fn sweep(
     chart: &Chart,
     out: &Path,
@@ -54,18 +37,16 @@ pub fn sweep(
     std::fs::create_dir_all(out).map_err(io(out))?;
     let total = (chart.x.values.len() * chart.y.values.len()) as u64;
     let started = std::time::Instant::now();
-    let rows = super::recorders::with_count_bar(&chart.spec.chart.name, total, progress, |tick| {
-        chart.sweep(shard, tick)
-    });
+    let stem = super::shards::stem(&chart.spec.chart.name, shard);
+    let mut t = table(chart, out, &stem, shard.is_none())?;
+    super::recorders::with_count_bar(&chart.spec.chart.name, total, progress, |tick| {
+        chart.sweep_chunked(shard, tick, |rows| rows.iter().try_for_each(|r| t.push(r)))
+    })?;
+    let (mut files, kept) = t.finish()?;
     let wall = started.elapsed().as_secs_f64();
-    let name = &chart.spec.chart.name;
-    let stem = super::shards::stem(name, shard);
-    let csv = out.join(format!("{stem}.csv"));
-    write_table(chart, &rows, &csv)?;
-    let mut files = vec![csv];
-    files.push(write_summary(chart, &rows, out, shard, wall, None)?);
+    files.push(write_summary(chart, &kept, out, shard, wall, None)?);
     if shard.is_none() {
-        files.extend(plots(chart, &rows, out)?);
+        files.extend(plots(chart, &kept, out)?);
     }
     Ok(files)
 }
@@ -74,7 +55,7 @@ pub fn sweep(
 /// it joined (`merged_shards`; `wall_s` is then their sum).
 fn write_summary(
     chart: &Chart,
-    rows: &[Vec<f64>],
+    kept: &Kept,
     out: &Path,
     shard: Option<Shard>,
     wall: f64,
@@ -83,6 +64,7 @@ fn write_summary(
     let name = &chart.spec.chart.name;
     let total = chart.x.values.len() * chart.y.values.len();
     let json = out.join(format!("{}.json", super::shards::stem(name, shard)));
+    let [settled, bounded, diverged] = kept.classes;
     let summary = serde_json::json!({
         "stiction_version": env!("CARGO_PKG_VERSION"),
         "hash": chart.hash,
@@ -90,7 +72,7 @@ fn write_summary(
         "kind": chart.spec.chart.kind,
         "description": chart.spec.chart.description,
         "source": chart.spec.chart.source,
-        "points": rows.len(),
+        "points": kept.rows,
         "grid_points": total,
         "shard": shard.map(|s| format!("{}/{}", s.k + 1, s.n)),
         "threads": rayon::current_num_threads(),
@@ -99,88 +81,98 @@ fn write_summary(
         "x": { "param": chart.x.name, "from": chart.x.values.first(), "to": chart.x.values.last(), "n": chart.x.values.len() },
         "y": { "param": chart.y.name, "from": chart.y.values.first(), "to": chart.y.values.last(), "n": chart.y.values.len() },
         "class_codes": chart.friction.then(|| serde_json::json!({ "0": "settled", "1": "bounded", "2": "diverged" })),
-        "classes": chart.friction.then(|| {
-            let col = chart.columns().iter().position(|c| c == "class").unwrap_or(0);
-            let count = |k: f64| rows.iter().filter(|v| v[col] == k).count();
-            serde_json::json!({ "settled": count(0.0), "bounded": count(1.0), "diverged": count(2.0) })
-        }),
+        "classes": chart.friction.then(|| serde_json::json!({ "settled": settled, "bounded": bounded, "diverged": diverged })),
     });
     std::fs::write(&json, serde_json::to_string_pretty(&summary).unwrap_or_default()).map_err(io(&json))?;
     Ok(json)
 }
 
 /// Join the shard files of `chart` in `out` into `<name>.csv` — byte for byte the file an
-/// unsharded run writes — and draw the plots.
+/// unsharded run writes — with its summary and plots. The shards are read side by side, line
+/// by line (point `i` is the next line of shard `i mod n`), so memory stays bounded.
 pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    use std::io::BufRead;
     let name = &chart.spec.chart.name;
-    let shards = super::shards::find(out, name)?;
+    let mut shards = super::shards::find(out, name)?;
+    // shard k (1-based) holds the points i with i mod n = k - 1
+    shards.sort_by_key(|s| s.0);
     let n = shards.len();
+    if let Some((k, _, p)) = shards.iter().enumerate().find(|(j, s)| s.0 != j + 1).map(|(_, s)| s) {
+        return Err(ReportError::Unsupported(format!("{}: shard {k} of {n} does not exist", p.display())));
+    }
     let header = chart.columns().join(",");
-    let total = chart.x.values.len() * chart.y.values.len();
-    let mut rows: Vec<Option<Vec<f64>>> = vec![None; total];
+    let (nx, total, width) =
+        (chart.x.values.len(), chart.x.values.len() * chart.y.values.len(), chart.columns().len());
     let mut wall = 0.0;
+    let mut readers = Vec::with_capacity(n);
     for (k, _, p) in &shards {
         wall += super::shards::summary(p, *k, n, &chart.hash, "chart")?["wall_s"].as_f64().unwrap_or(0.0);
-        let text = std::fs::read_to_string(p).map_err(io(p))?;
-        let mut lines = text.lines();
-        if lines.next() != Some(header.as_str()) {
+        let mut lines = std::io::BufReader::new(std::fs::File::open(p).map_err(io(p))?).lines();
+        if lines.next().transpose().map_err(io(p))?.as_deref() != Some(header.as_str()) {
             return Err(ReportError::Unsupported(format!(
                 "{}: header does not match the chart",
                 p.display()
             )));
         }
-        let width = chart.columns().len();
-        for l in lines {
-            let bad = || ReportError::Unsupported(format!("{}: bad row `{l}`", p.display()));
-            let row: Vec<f64> =
-                l.split(',').map(|v| v.parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
-            let i = row[0] as usize;
-            if row.len() != width || row[0] != i as f64 || i >= total {
-                return Err(bad());
-            }
-            let nx = chart.x.values.len();
-            if row[1] != chart.x.values[i % nx] || row[2] != chart.y.values[i / nx] {
-                return Err(ReportError::Unsupported(format!(
-                    "{}: row {i} is not a point of this chart's grid ({}, {})",
-                    p.display(),
-                    row[1],
-                    row[2]
-                )));
-            }
-            if rows[i].replace(row).is_some() {
-                return Err(ReportError::Unsupported(format!("point {i} appears twice")));
-            }
+        readers.push((p.clone(), lines));
+    }
+    let mut t = table(chart, out, name, true)?;
+    for i in 0..total {
+        let (p, lines) = &mut readers[i % n];
+        let Some(l) = lines.next().transpose().map_err(io(p))? else {
+            return Err(ReportError::Unsupported(format!(
+                "point {i} missing from the shards ({} ends)",
+                p.display()
+            )));
+        };
+        let bad = || ReportError::Unsupported(format!("{}: bad row `{l}`", p.display()));
+        let row: Vec<f64> =
+            l.split(',').map(|v| v.parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+        if row.len() != width || row[0] != row[0].trunc() || row[0] < 0.0 {
+            return Err(bad());
+        }
+        if row[0] as usize != i {
+            return Err(ReportError::Unsupported(format!(
+                "{}: row {} where point {i} belongs (a point missing, repeated or out of order)",
+                p.display(),
+                row[0]
+            )));
+        }
+        if row[1] != chart.x.values[i % nx] || row[2] != chart.y.values[i / nx] {
+            return Err(ReportError::Unsupported(format!(
+                "{}: row {i} is not a point of this chart's grid ({}, {})",
+                p.display(),
+                row[1],
+                row[2]
+            )));
+        }
+        t.push(&row)?;
+    }
+    for (p, lines) in &mut readers {
+        if let Some(l) = lines.next().transpose().map_err(io(p))?.filter(|l| !l.is_empty()) {
+            return Err(ReportError::Unsupported(format!(
+                "{}: a row beyond the grid's {total} points (`{l}`): a point appears twice",
+                p.display()
+            )));
         }
     }
-    let rows: Vec<Vec<f64>> = rows
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| r.ok_or_else(|| ReportError::Unsupported(format!("point {i} missing from the shards"))))
-        .collect::<Result<_, _>>()?;
-    let csv = out.join(format!("{name}.csv"));
-    write_table(chart, &rows, &csv)?;
-    let mut files = vec![csv];
-    files.push(write_summary(chart, &rows, out, None, wall, Some(n))?);
-    files.extend(plots(chart, &rows, out)?);
+    let (mut files, kept) = t.finish()?;
+    files.push(write_summary(chart, &kept, out, None, wall, Some(n))?);
+    files.extend(plots(chart, &kept, out)?);
     Ok(files)
 }
 
-fn plots(chart: &Chart, rows: &[Vec<f64>], out: &Path) -> Result<Vec<PathBuf>, ReportError> {
+fn plots(chart: &Chart, kept: &Kept, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
-    if chart.spec.output.formats.contains(&crate::scenario::spec::DataFormat::Parquet) {
-        files.push(parquet(chart, rows, out)?);
-    }
     for f in &chart.spec.output.plots {
         let p = out.join(format!("{}-chart.{}", chart.spec.chart.name, f.ext()));
-        heat_map(chart, rows, &p)
+        heat_map(chart, &kept.heat, &p)
             .map_err(|message| ReportError::Plot { path: p.display().to_string(), message })?;
         files.push(p);
     }
     Ok(files)
 }
 
-/// Closed-form boundaries in axis coordinates, where the axes allow it (P control, no delay,
-/// axes (ts, kp) or (theta, P), c > 0).
 fn boundaries(chart: &Chart) -> Vec<(&'static str, Vec<(f64, f64)>)> {
     let d = &chart.spec.drive;
     let (xn, yn) = (chart.x.name.as_str(), chart.y.name.as_str());
@@ -234,10 +226,9 @@ fn axis_label(name: &str) -> String {
     format!("{name}{unit}")
 }
 
-fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String> {
-    let cols = chart.columns();
-    let iv =
-        cols.iter().position(|c| c == if chart.friction { "class" } else { "spectral_radius" }).unwrap_or(0);
+/// The heat map of the value per grid point (`class` or `spectral_radius`, index order).
+fn heat_map(chart: &Chart, values: &[f64], path: &Path) -> Result<(), String> {
+    let nx = chart.x.values.len();
     let title = if chart.friction {
         format!("{}: settled (blue) / bounded (orange) / diverged (red)", chart.spec.chart.name)
     } else {
@@ -251,7 +242,11 @@ fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String>
         xs: chart.x.values.clone(),
         ys: chart.y.values.clone(),
         log: (chart.spec.grid.x.log, chart.spec.grid.y.log),
-        cells: rows.iter().map(|r| (r[1], r[2], cell_color(chart.friction, r[iv]))).collect(),
+        cells: values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (chart.x.values[i % nx], chart.y.values[i / nx], cell_color(chart.friction, v)))
+            .collect(),
         lines: boundaries(chart)
             .into_iter()
             .zip(boundary_colors)
@@ -261,26 +256,4 @@ fn heat_map(chart: &Chart, rows: &[Vec<f64>], path: &Path) -> Result<(), String>
         colorbar: None,
     };
     super::heatmap::draw(path, &heat)
-}
-
-/// The merged/unsharded table as Parquet (feature `parquet`).
-#[cfg(feature = "parquet")]
-fn parquet(chart: &Chart, rows: &[Vec<f64>], out: &Path) -> Result<PathBuf, ReportError> {
-    let names = chart.columns();
-    let mut cols = vec![Vec::new(); names.len()];
-    for r in rows {
-        for (c, v) in cols.iter_mut().zip(r) {
-            c.push(*v);
-        }
-    }
-    let p = out.join(format!("{}.parquet", chart.spec.chart.name));
-    super::parquet_out::write_table(&p, &names, cols).map_err(io(&p))?;
-    Ok(p)
-}
-
-#[cfg(not(feature = "parquet"))]
-fn parquet(_: &Chart, _: &[Vec<f64>], _: &Path) -> Result<PathBuf, ReportError> {
-    Err(ReportError::Unsupported(
-        "this build has no Parquet support: rebuild with `--features parquet`".into(),
-    ))
 }

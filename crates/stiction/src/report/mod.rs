@@ -2,6 +2,7 @@
 //! PNG/SVG plots. The numerics live below; this layer only writes what they return.
 
 pub mod chart;
+mod chart_table;
 pub mod fit;
 mod frf_out;
 pub(crate) mod heatmap;
@@ -10,10 +11,13 @@ pub(crate) mod legend;
 pub mod parquet_out;
 pub(crate) mod plot;
 pub mod recorders;
+pub mod replot;
+pub mod reproduce;
 mod rest_errors;
 mod shards;
 pub mod study;
 mod summary_plot;
+pub use summary_plot::scalars;
 pub(crate) mod ticks;
 pub use crate::core::units;
 

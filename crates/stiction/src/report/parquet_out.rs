@@ -84,12 +84,10 @@ impl ParquetRecorder {
     }
 }
 
-impl Recorder for ParquetRecorder {
-    fn begin(&mut self, s: &[String], o: &[String]) {
-        let names: Vec<&str> = std::iter::once("t")
-            .chain(s.iter().map(String::as_str))
-            .chain(o.iter().map(String::as_str))
-            .collect();
+impl ParquetRecorder {
+    /// Start the file with these columns (a chart's table; a run's are `t`, states, outputs).
+    pub fn begin_columns<S: AsRef<str>>(&mut self, names: &[S]) {
+        let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
         self.code = names.iter().map(|n| is_code(n)).collect();
         let schema = Arc::new(Schema::new(
             names
@@ -113,22 +111,45 @@ impl Recorder for ParquetRecorder {
             None => {}
         }
     }
+
+    /// Append one row (one value per column, in order).
+    pub fn push_row(&mut self, row: &[f64]) -> std::io::Result<()> {
+        self.push_values(row.iter().copied())
+    }
+
+    fn push_values(&mut self, row: impl Iterator<Item = f64>) -> std::io::Result<()> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        for (c, v) in self.columns.iter_mut().zip(row) {
+            c.push(v);
+        }
+        if self.columns.first().is_some_and(|c| c.len() >= BATCH) {
+            self.flush_batch()?;
+        }
+        Ok(())
+    }
+}
+
+impl Recorder for ParquetRecorder {
+    fn begin(&mut self, s: &[String], o: &[String]) {
+        let names: Vec<&str> = std::iter::once("t")
+            .chain(s.iter().map(String::as_str))
+            .chain(o.iter().map(String::as_str))
+            .collect();
+        self.begin_columns(&names);
+    }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
         if self.error.is_some() {
             return Flow::Stop;
         }
-        for (c, v) in
-            self.columns.iter_mut().zip(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()))
-        {
-            c.push(v);
-        }
-        if self.columns[0].len() >= BATCH {
-            if let Err(e) = self.flush_batch() {
+        match self.push_values(std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied())) {
+            Ok(()) => Flow::Continue,
+            Err(e) => {
                 self.error = Some(e);
-                return Flow::Stop;
+                Flow::Stop
             }
         }
-        Flow::Continue
     }
 }
 

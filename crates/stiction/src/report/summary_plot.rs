@@ -12,7 +12,9 @@ use std::path::{Path, PathBuf};
 /// At most this many panels (results) in one figure.
 const MAX_PANELS: usize = 6;
 
-fn scalars(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, f64)>) {
+/// Every number in `v` with its dotted key (`period.period_s`), in the value's order: the
+/// scalar results of a run's analyses, for this figure and for `stiction reproduce`'s index.
+pub fn scalars(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, f64)>) {
     match v {
         serde_json::Value::Object(m) => {
             for (k, x) in m {

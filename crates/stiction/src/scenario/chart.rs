@@ -365,10 +365,35 @@ impl Chart {
         shard: Option<crate::analysis::sweep::Shard>,
         tick: impl Fn() + Sync,
     ) -> Vec<Vec<f64>> {
-        crate::analysis::sweep::run(&self.x, &self.y, shard, |x, y| self.evaluate(x, y), tick)
-            .into_iter()
-            .map(|(i, vals)| std::iter::once(i as f64).chain(vals).collect())
-            .collect()
+        let mut rows = Vec::new();
+        let done: Result<(), std::convert::Infallible> = self.sweep_chunked(shard, tick, |c| {
+            rows.extend(c);
+            Ok(())
+        });
+        let Ok(()) = done;
+        rows
+    }
+
+    /// [`Chart::sweep`] streamed: `sink` gets the rows chunk by chunk, in index order
+    /// ([`crate::analysis::sweep::run_chunked`]); memory is bounded by a chunk.
+    pub fn sweep_chunked<E>(
+        &self,
+        shard: Option<crate::analysis::sweep::Shard>,
+        tick: impl Fn() + Sync,
+        mut sink: impl FnMut(Vec<Vec<f64>>) -> Result<(), E>,
+    ) -> Result<(), E> {
+        use crate::analysis::sweep::{run_chunked, CHUNK};
+        run_chunked(
+            &self.x,
+            &self.y,
+            shard,
+            |x, y| self.evaluate(x, y),
+            tick,
+            CHUNK,
+            |c| {
+                sink(c.into_iter().map(|(i, vals)| std::iter::once(i as f64).chain(vals).collect()).collect())
+            },
+        )
     }
 
     /// Evaluate point `(x, y)` into the values of one row (after `index`).

@@ -37,13 +37,32 @@ pub fn read_columns(
     delim: u8,
     wanted: &[(String, String)],
 ) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
+    read(path, delim, wanted, false)
+}
+
+/// [`read_columns`] that keeps `NaN`, `inf` and Parquet nulls (as `NaN`) instead of refusing
+/// them: for drawing a table whose cells may have no value (`stiction plot`).
+pub fn read_columns_with_gaps(
+    path: &Path,
+    delim: u8,
+    wanted: &[(String, String)],
+) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
+    read(path, delim, wanted, true)
+}
+
+fn read(
+    path: &Path,
+    delim: u8,
+    wanted: &[(String, String)],
+    gaps: bool,
+) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
     // the section's `file` key: `data.columns.f` -> `data.file`, `input.column` -> `input.file`
     let file_at = wanted.first().map_or("file".to_string(), |w| {
         w.0.split_once('.').map_or(w.0.clone(), |(s, _)| format!("{s}.file"))
     });
     if path.extension().and_then(|e| e.to_str()) == Some("parquet") {
         #[cfg(feature = "parquet")]
-        return read_parquet(path, wanted, &file_at);
+        return read_parquet(path, wanted, &file_at, gaps);
         #[cfg(not(feature = "parquet"))]
         return Err(SpecError::at(
             file_at,
@@ -93,7 +112,7 @@ pub fn read_columns(
                     ),
                 )
             })?;
-            if !v.is_finite() {
+            if !v.is_finite() && !gaps {
                 return Err(SpecError::at(
                     at.clone(),
                     format!(
@@ -115,6 +134,7 @@ fn read_parquet(
     path: &Path,
     wanted: &[(String, String)],
     file_at: &str,
+    gaps: bool,
 ) -> Result<(Vec<Vec<f64>>, usize), SpecError> {
     use arrow_array::cast::AsArray;
     use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, Int8Type};
@@ -168,7 +188,7 @@ fn read_parquet(
                     ))
                 }
             };
-            if let Some(r) = values.iter().position(|v| !v.is_finite()) {
+            if let Some(r) = values.iter().position(|v| !v.is_finite() && !gaps) {
                 return Err(SpecError::at(
                     at.clone(),
                     format!(
