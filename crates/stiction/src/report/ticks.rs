@@ -148,15 +148,17 @@ pub fn power_of_ten(k: i32) -> String {
 }
 
 /// Ticks of a logarithmic axis, `lo`, `hi` in log10 units: at decades (every second or
-/// third one on long axes) labelled `10ᵏ`; an axis of less than about a decade and a half
-/// gets 1-2-5 values within the decade, labelled as numbers.
+/// third one on long axes) labelled `10ᵏ`; an axis spanning fewer than three decade ticks
+/// gets 1-2-5 values (1, 2, 5, 10, 20, 50, …), labelled as numbers.
 pub fn decades(lo: f64, hi: f64, n: usize) -> Ticks {
     let (lo, hi) = if lo <= hi { (lo, hi) } else { (hi, lo) };
     if !(lo.is_finite() && hi.is_finite()) {
         return linear(lo, hi, n);
     }
     let (first, last) = ((lo - 1e-9).ceil() as i32, (hi + 1e-9).floor() as i32);
-    if last - first >= 1 {
+    // two decade ticks or more: decades; fewer (an axis of 1..50 has only 10^0 and 10^1)
+    // read better with the 1-2-5 values between them
+    if last - first >= 2 {
         let every = ((last - first) as usize).div_ceil(n.max(1)).max(1) as i32;
         let at: Vec<f64> = (first..=last).filter(|k| (k - first) % every == 0).map(f64::from).collect();
         let labels = at.iter().map(|&k| power_of_ten(k as i32)).collect();
@@ -170,7 +172,11 @@ pub fn decades(lo: f64, hi: f64, n: usize) -> Ticks {
         for m in 1..10 {
             let v = f64::from(m) * base;
             let p = v.log10();
-            if p >= lo - 1e-12 && p <= hi + 1e-12 && (hi - lo < 0.5 || [1, 2, 5].contains(&m)) {
+            if p >= lo - 1e-12
+                && p <= hi + 1e-12
+                && (hi - lo < 0.5 || [1, 2, 5].contains(&m))
+                && !at.contains(&p)
+            {
                 at.push(p);
                 labels.push(format_value(v, base));
             }
@@ -237,6 +243,9 @@ mod tests {
         // twelve decades, about six ticks: every second decade
         let long = decades(-6.0, 6.0, 6);
         assert_eq!(long.at.len(), 7);
+        // 1 to 50: 1, 2, 5, 10, 20, 50 (two decade ticks alone would say little)
+        let few = decades(0.0, 50f64.log10(), 8);
+        assert_eq!(few.labels, ["1", "2", "5", "10", "20", "50"]);
         // within one decade: 1-2-5 values as numbers
         let short = decades(0.1, 0.9, 8);
         assert_eq!(short.labels, vec!["2", "5"]);
