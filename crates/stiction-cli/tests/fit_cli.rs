@@ -168,7 +168,7 @@ free = ["friction.k1", "friction.k2", "friction.w1", "friction.w2"]
     let run = read(&rerun.join("ms_two_fitted.csv"));
     // a run's CSV header carries units (`friction [N]`)
     let col = |rows: &[Vec<String>], name: &str| {
-        rows[0].iter().position(|c| c == name || c.starts_with(&format!("{name} ["))).unwrap()
+        rows[0].iter().position(|c| stiction::scenario::data_file::header_is(c, name)).unwrap()
     };
     let (rt, rf) = (col(&run, "t"), col(&run, "friction"));
     let (st, sm) = (col(&series, "t"), col(&series, "model"));

@@ -49,7 +49,7 @@ impl Table {
         let i = self
             .header
             .iter()
-            .position(|h| h == name || h.split_once(" [").is_some_and(|(n, _)| n == name))
+            .position(|h| stiction::scenario::data_file::header_is(h, name))
             .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
         self.rows.iter().map(|r| r[i]).collect()
     }

@@ -65,7 +65,7 @@ impl Fit {
     /// A fit from the text of a fit file whose relative paths start at `base`.
     pub fn from_toml(src: &str, base: &Path) -> Result<Self, SpecError> {
         let file: FitFile = toml::from_str(src).map_err(|e| {
-            let line = e.span().map(|s| src[..s.start.min(src.len())].matches('\n').count() + 1);
+            let line = e.span().map(|s| crate::scenario::byte_to_line(src, s.start));
             let path = line.and_then(|l| crate::scenario::error::path_at_line(src, l)).unwrap_or_default();
             SpecError { path, line, message: crate::scenario::error::toml_message(src, &e) }
         })?;

@@ -16,13 +16,7 @@ const INTEGER_COLUMNS: [&str; 2] = ["class", "samples"];
 /// `{:e}` (shortest round-trip form, so a row read back and written again is byte-identical).
 pub(super) fn format_row(row: &[f64], integer: &[bool]) -> String {
     std::iter::once(format!("{}", row[0] as u64))
-        .chain(row[1..].iter().zip(&integer[1..]).map(|(v, &int)| {
-            if int && v.fract() == 0.0 && v.abs() < 1e15 {
-                format!("{}", *v as i64)
-            } else {
-                format!("{v:e}")
-            }
-        }))
+        .chain(row[1..].iter().zip(&integer[1..]).map(|(&v, &int)| super::recorders::format_cell(v, int)))
         .collect::<Vec<_>>()
         .join(",")
 }

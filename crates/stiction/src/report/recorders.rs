@@ -6,6 +6,16 @@ pub use crate::sim::Tee;
 use crate::sim::{Event, Flow, Recorder};
 use std::io::Write;
 
+/// One CSV cell: an integral value of an `integer` column (a mode code, a count) as an
+/// integer, anything else in `{:e}` (the shortest form that reads back to the same `f64`).
+pub(crate) fn format_cell(v: f64, integer: bool) -> String {
+    if integer && v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Streams every sample as a CSV row (`t`, states, outputs) through a buffered writer.
 pub struct CsvRecorder<W: Write> {
     w: csv::Writer<W>,
@@ -48,13 +58,11 @@ impl<W: Write> Recorder for CsvRecorder<W> {
         self.row.clear();
         let code = &self.code;
         self.row.extend(
-            std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).enumerate().map(|(k, v)| {
-                if code.get(k).copied().unwrap_or(false) && v.fract() == 0.0 && v.abs() < 1e15 {
-                    format!("{}", v as i64)
-                } else {
-                    format!("{v:e}")
-                }
-            }),
+            std::iter::once(t)
+                .chain(x.iter().copied())
+                .chain(y.iter().copied())
+                .enumerate()
+                .map(|(k, v)| format_cell(v, code.get(k).copied().unwrap_or(false))),
         );
         match self.w.write_record(&self.row) {
             Ok(()) => Flow::Continue,

@@ -81,8 +81,8 @@ fn experiment(file: &Path, out: &Path) -> Result<Entry, String> {
     let mut rows = Vec::new();
     let mut more = Vec::new();
     for r in &results {
-        let json: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap_or_default();
-        rows.push((r.run.clone(), r.status.name().to_string(), numbers(&json["analysis"])));
+        let analysis = serde_json::to_value(&r.analysis).unwrap_or_default();
+        rows.push((r.run.clone(), r.status.name().to_string(), numbers(&analysis)));
         more.extend(figures(r.files.iter().map(PathBuf::from)));
     }
     // the first run's figures (and the compare and summary figures of the set) are shown

@@ -241,7 +241,7 @@ impl Chart {
     /// Parse and validate a chart file.
     pub fn parse(src: &str) -> Result<Chart, SpecError> {
         let spec: ChartSpec = toml::from_str(src).map_err(|e| {
-            let line = e.span().map(|s| src[..s.start.min(src.len())].matches('\n').count() + 1);
+            let line = e.span().map(|s| super::byte_to_line(src, s.start));
             let msg = super::error::toml_message(src, &e);
             SpecError::at(
                 "",

@@ -59,7 +59,8 @@ pub struct Scenario {
     pub spec: ScenarioSpec,
 }
 
-fn byte_to_line(src: &str, byte: usize) -> usize {
+/// The 1-based line of byte `byte` of `src` (TOML errors give byte spans).
+pub(crate) fn byte_to_line(src: &str, byte: usize) -> usize {
     src[..byte.min(src.len())].matches('\n').count() + 1
 }
 
