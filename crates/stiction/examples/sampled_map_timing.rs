@@ -10,10 +10,10 @@ use stiction::analysis::sampled_map::{MapState, SampledDrive};
 fn run(d: &SampledDrive, x0: f64, n: usize) -> f64 {
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
     let mut acc = 0.0;
-    for _ in 0..n {
-        d.step(&mut s);
-        acc += s.x;
-    }
+    d.iterate(&mut s, n, |_, st, _| {
+        acc += st.x;
+        true
+    });
     acc
 }
 
@@ -23,8 +23,13 @@ fn main() {
     let starts: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(64);
     // case "mixed": settles into the dead zone (many stuck intervals); "sliding": tiny
     // friction, slow decay, almost every interval slides and reverses.
-    let f = if args.get(3).map(String::as_str) == Some("sliding") { 1e-4 } else { 0.05 };
-    let d = SampledDrive { m: 1.0, c: 0.1, f, kp: 4.0, kd: 0.0, ts: 0.05, delay: 0 };
+    // "undamped": c = 0 (parabolic intervals, no exp/log), F 1e-3, kp 1.
+    let mut d = SampledDrive { m: 1.0, c: 0.1, f: 0.05, kp: 4.0, kd: 0.0, ts: 0.05, delay: 0 };
+    match args.get(3).map(String::as_str) {
+        Some("sliding") => d.f = 1e-4,
+        Some("undamped") => (d.c, d.f, d.kp) = (0.0, 1e-3, 1.0),
+        _ => {}
+    }
     let x0s: Vec<f64> = (0..starts).map(|k| 0.2 + 0.8 * k as f64 / starts as f64).collect();
     let mut walls = Vec::new();
     let mut check = 0.0;

@@ -44,26 +44,121 @@ impl Outcome {
 
 /// Run from `(x0, 0)` for at most `max_samples`; divergence when `|x| > blowup·|x0|`.
 pub fn classify(d: &SampledDrive, x0: f64, max_samples: usize, blowup: f64) -> Outcome {
+    classify_traced::<false>(d, x0, max_samples, blowup).0
+}
+
+/// [`classify`] and, in the same pass, the concavity of the envelope when the run settles
+/// ([`envelope`]'s `concave`, `None` when it does not settle or has fewer than three peaks):
+/// the chart's two answers from one simulation, without storing the states.
+pub fn classify_with_envelope(
+    d: &SampledDrive,
+    x0: f64,
+    max_samples: usize,
+    blowup: f64,
+) -> (Outcome, Option<bool>) {
+    let (o, peaks) = classify_traced::<true>(d, x0, max_samples, blowup);
+    let concave = match o {
+        Outcome::Settled { samples, .. } if samples > 0 && peaks.count >= 3 => Some(peaks.concave),
+        _ => None,
+    };
+    (o, concave)
+}
+
+/// What [`classify`] watches after every sample.
+struct Watch {
+    bound: f64,
+    tail: usize,
+    amp: f64,
+    end: Option<Outcome>,
+    peaks: Peaks,
+}
+
+impl Watch {
+    /// Whether to go on after sample `k` reached `st` (a method rather than a closure body
+    /// so that it is inlined into each of `iterate`'s loops: called, it costs +80 % time).
+    #[inline(always)]
+    fn see<const PEAKS: bool>(&mut self, d: &SampledDrive, k: usize, st: &MapState) -> bool {
+        if PEAKS {
+            self.peaks.push(st.x);
+        }
+        if !st.x.is_finite() || st.x.abs() > self.bound {
+            self.end = Some(Outcome::Diverged { samples: k + 1 });
+            return false;
+        }
+        if k >= self.tail {
+            self.amp = self.amp.max(st.x.abs());
+        }
+        if d.settled(st) {
+            self.end = Some(Outcome::Settled { samples: k + 1, x: st.x });
+            return false;
+        }
+        true
+    }
+}
+
+/// [`classify`], tracking the peaks of `|x|` where `PEAKS`.
+fn classify_traced<const PEAKS: bool>(
+    d: &SampledDrive,
+    x0: f64,
+    max_samples: usize,
+    blowup: f64,
+) -> (Outcome, Peaks) {
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
-    let bound = blowup * x0.abs().max(f64::MIN_POSITIVE);
-    let tail = max_samples - max_samples / 10;
-    let mut amp: f64 = 0.0;
-    for k in 0..max_samples {
-        if d.settled(&s) {
-            return Outcome::Settled { samples: k, x: s.x };
-        }
-        d.step(&mut s);
-        if !s.x.is_finite() || s.x.abs() > bound {
-            return Outcome::Diverged { samples: k + 1 };
-        }
-        if k >= tail {
-            amp = amp.max(s.x.abs());
-        }
-    }
+    let mut w = Watch {
+        bound: blowup * x0.abs().max(f64::MIN_POSITIVE),
+        tail: max_samples - max_samples / 10,
+        amp: 0.0,
+        end: None,
+        peaks: Peaks::new(x0),
+    };
     if d.settled(&s) {
-        return Outcome::Settled { samples: max_samples, x: s.x };
+        w.end = Some(Outcome::Settled { samples: 0, x: s.x });
+    } else {
+        d.iterate(&mut s, max_samples, |k, st, _| w.see::<PEAKS>(d, k, st));
     }
-    Outcome::Bounded { amplitude: amp }
+    (w.end.unwrap_or(Outcome::Bounded { amplitude: w.amp }), w.peaks)
+}
+
+/// Peaks of `|x|` over a sequence of sample positions (local maxima `b ≥ a`, `b > c`,
+/// starting with `|x0|`) and whether their second differences all stay ≤ `1e-12 |x0|`:
+/// kept as a running state, so the envelope needs no stored run.
+struct Peaks {
+    tol: f64,
+    /// The last two values of `|x|`.
+    prev: [f64; 2],
+    /// Values seen so far.
+    seen: usize,
+    /// The last two peaks.
+    last: [f64; 2],
+    count: usize,
+    concave: bool,
+    /// Every peak, when the caller wants them.
+    all: Option<Vec<f64>>,
+}
+
+impl Peaks {
+    fn new(x0: f64) -> Peaks {
+        let a = x0.abs();
+        Peaks { tol: 1e-12 * a, prev: [0.0, a], seen: 1, last: [0.0, a], count: 1, concave: true, all: None }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, x: f64) {
+        let c = x.abs();
+        let [a, b] = self.prev;
+        if self.seen >= 2 && b >= a && b > c {
+            if self.count >= 2 && b - 2.0 * self.last[1] + self.last[0] > self.tol {
+                self.concave = false;
+            }
+            self.last = [self.last[1], b];
+            self.count += 1;
+            if let Some(all) = &mut self.all {
+                all.push(b);
+            }
+        }
+        self.prev = [b, c];
+        self.seen += 1;
+    }
 }
 
 /// The critical initial amplitude: the supremum of `x0` in `[lo, hi]` from which the loop
@@ -105,15 +200,12 @@ pub struct Envelope {
 
 /// Envelope of the run from `(x0, 0)` over at most `max_samples` samples.
 pub fn envelope(d: &SampledDrive, x0: f64, max_samples: usize) -> Envelope {
-    let states = d.simulate(x0, 0.0, max_samples);
-    let mut peaks = vec![x0.abs()];
-    for w in states.windows(3) {
-        let (a, b, c) = (w[0].x.abs(), w[1].x.abs(), w[2].x.abs());
-        if b >= a && b > c {
-            peaks.push(b); // local maximum of |x| over the samples
-        }
-    }
-    let tol = 1e-12 * x0.abs();
-    let concave = peaks.len() >= 3 && peaks.windows(3).all(|p| p[2] - 2.0 * p[1] + p[0] <= tol);
-    Envelope { peaks, concave }
+    let mut p = Peaks { all: Some(vec![x0.abs()]), ..Peaks::new(x0) };
+    let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
+    d.iterate(&mut s, max_samples, |_, st, _| {
+        p.push(st.x);
+        true
+    });
+    let concave = p.count >= 3 && p.concave;
+    Envelope { peaks: p.all.unwrap_or_default(), concave }
 }

@@ -86,64 +86,15 @@ impl SampledDrive {
         Ok(())
     }
 
-    /// Exact motion over `t` with constant net force `a` (no velocity zero inside).
-    #[inline]
-    fn advance(&self, x: f64, v: f64, a: f64, t: f64) -> (f64, f64) {
-        if self.c > 0.0 {
-            let lam = self.c / self.m;
-            let vinf = a / self.c;
-            let one_minus_e = -(-lam * t).exp_m1();
-            (x + vinf * t + (v - vinf) * one_minus_e / lam, vinf + (v - vinf) * (1.0 - one_minus_e))
-        } else {
-            (x + v * t + a * t * t / (2.0 * self.m), v + a * t / self.m)
-        }
-    }
-
-    /// Time until the velocity reaches zero under net force `a`, if it does.
-    #[inline]
-    fn zero_time(&self, v: f64, a: f64) -> Option<f64> {
-        if v * a >= 0.0 {
-            return None; // accelerating or coasting: no zero
-        }
-        Some(if self.c > 0.0 { (self.m / self.c) * (-self.c * v / a).ln_1p() } else { -self.m * v / a })
-    }
-
     /// Exact motion over one sample interval from `(x, v)` under the held force `u`.
     #[inline]
-    pub fn interval(&self, mut x: f64, mut v: f64, u: f64) -> (f64, f64, Interval) {
-        let mut rem = self.ts;
-        let mut info = Interval { u, ..Interval::default() };
-        // At most: one zero while decelerating, then a slip that cannot reverse (u is constant).
-        for _ in 0..4 {
-            if rem <= 0.0 {
-                break;
-            }
-            let s = if v == 0.0 {
-                if u.abs() <= self.f {
-                    info.stuck = true;
-                    return (x, 0.0, info);
-                }
-                u.signum()
-            } else {
-                v.signum()
-            };
-            let a = u - self.f * s;
-            match self.zero_time(v, a) {
-                Some(tz) if tz < rem => {
-                    let (xn, _) = self.advance(x, v, a, tz);
-                    x = xn;
-                    v = 0.0;
-                    rem -= tz;
-                    info.zeros += 1;
-                }
-                _ => {
-                    let (xn, vn) = self.advance(x, v, a, rem);
-                    return (xn, vn, info);
-                }
-            }
+    pub fn interval(&self, x: f64, v: f64, u: f64) -> (f64, f64, Interval) {
+        let k = Consts::of(self);
+        if self.c > 0.0 {
+            k.interval::<true>(x, v, u)
+        } else {
+            k.interval::<false>(x, v, u)
         }
-        info.stuck = v == 0.0 && u.abs() <= self.f;
-        (x, v, info)
     }
 
     /// Control force computed from a sample.
@@ -155,12 +106,39 @@ impl SampledDrive {
     /// One sample period of the closed loop.
     #[inline]
     pub fn step(&self, s: &mut MapState) -> Interval {
-        let now = self.control(s.x, s.v);
-        let u = if self.delay == 0 { now } else { std::mem::replace(&mut s.pending, now) };
-        let (x, v, info) = self.interval(s.x, s.v, u);
-        s.x = x;
-        s.v = v;
+        let mut info = Interval::default();
+        self.iterate(s, 1, |_, _, i| {
+            info = *i;
+            true
+        });
         info
+    }
+
+    /// Up to `n` sample periods of the closed loop from `s`; after each, `visit(k, state,
+    /// interval)` (`k` from 0) says whether to go on. Returns the periods taken.
+    ///
+    /// The branches on damping (`c > 0`: exponential intervals, else parabolic), delay and
+    /// derivative gain are taken once here, not per sample: each case is its own loop with
+    /// the drive's constants precomputed (the same arithmetic as [`SampledDrive::interval`],
+    /// so results are bit-identical however the map is stepped).
+    #[inline]
+    pub fn iterate(
+        &self,
+        s: &mut MapState,
+        n: usize,
+        visit: impl FnMut(usize, &MapState, &Interval) -> bool,
+    ) -> usize {
+        let k = Consts::of(self);
+        match (self.c > 0.0, self.delay != 0, self.kd != 0.0) {
+            (true, false, false) => k.run::<true, false, false>(s, n, visit),
+            (true, false, true) => k.run::<true, false, true>(s, n, visit),
+            (true, true, false) => k.run::<true, true, false>(s, n, visit),
+            (true, true, true) => k.run::<true, true, true>(s, n, visit),
+            (false, false, false) => k.run::<false, false, false>(s, n, visit),
+            (false, false, true) => k.run::<false, false, true>(s, n, visit),
+            (false, true, false) => k.run::<false, true, false>(s, n, visit),
+            (false, true, true) => k.run::<false, true, true>(s, n, visit),
+        }
     }
 
     /// Whether the loop rests for good: stuck, and every force it will apply from here on is
@@ -175,10 +153,219 @@ impl SampledDrive {
         let mut s = MapState { x: x0, v: v0, pending: 0.0 };
         let mut out = Vec::with_capacity(n + 1);
         out.push(s);
-        for _ in 0..n {
-            self.step(&mut s);
-            out.push(s);
-        }
+        self.iterate(&mut s, n, |_, st, _| {
+            out.push(*st);
+            true
+        });
         out
+    }
+}
+
+/// `g(z) = (z − 1 + e^{−z})/z²` for `z ≥ 0` (`g(0) = 1/2`): by its series below 0.1 (nine
+/// terms, truncation < 1e-16 relative), else in closed form (cancellation costs at most one
+/// digit there).
+fn g(z: f64) -> f64 {
+    if z < 0.1 {
+        // Σ_k (−z)^k/(k+2)!, k = 0..8, by Horner
+        const C: [f64; 9] = [
+            1.0 / 2.0,
+            1.0 / 6.0,
+            1.0 / 24.0,
+            1.0 / 120.0,
+            1.0 / 720.0,
+            1.0 / 5040.0,
+            1.0 / 40320.0,
+            1.0 / 362880.0,
+            1.0 / 3628800.0,
+        ];
+        C.iter().rev().fold(0.0, |acc, c| acc * -z + c)
+    } else {
+        (z + (-z).exp_m1()) / (z * z)
+    }
+}
+
+/// The drive's constants, computed once per run of the map rather than once per sample.
+#[derive(Debug, Clone, Copy)]
+struct Consts {
+    m: f64,
+    c: f64,
+    f: f64,
+    kp: f64,
+    kd: f64,
+    ts: f64,
+    /// `c/m` [1/s] (unused when `c = 0`).
+    lam: f64,
+    /// `m/c` [s] (unused when `c = 0`).
+    m_over_c: f64,
+    /// `1/c` [m/(N·s)] (unused when `c = 0`).
+    inv_c: f64,
+    /// `1/m` [1/kg].
+    inv_m: f64,
+    /// `1/(2m)` [1/kg].
+    inv_two_m: f64,
+    /// `(1 + 1e-9)·ts` (undamped) or `(1 + 1e-9)(e^{c ts/m} − 1)` (damped): the bound of
+    /// [`Consts::zero_within_ts`].
+    zero_reach: f64,
+    /// The whole sample period as a [`Span`].
+    full: Span,
+}
+
+/// A stretch of time `t` with the factors of the closed-form motion that depend only on `t`:
+/// computed once for the whole period `ts` (most intervals), per piece after a velocity zero.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    /// Length [s].
+    t: f64,
+    /// `1 − e^{−c t/m}` (damped).
+    one_minus_e: f64,
+    /// `(1 − e^{−c t/m}) m/c` [s] (damped).
+    ome_lam: f64,
+    /// `t² g(c t/m)/m`, `g(z) = (z − 1 + e^{−z})/z²` [s²/kg] (damped).
+    tt_g_m: f64,
+    /// `t/m` [s/kg] (undamped).
+    t_m: f64,
+    /// `t²/(2m)` [s²/kg] (undamped).
+    tt_2m: f64,
+}
+
+impl Consts {
+    fn of(d: &SampledDrive) -> Consts {
+        let mut k = Consts {
+            m: d.m,
+            c: d.c,
+            f: d.f,
+            kp: d.kp,
+            kd: d.kd,
+            ts: d.ts,
+            lam: d.c / d.m,
+            m_over_c: d.m / d.c,
+            inv_c: 1.0 / d.c,
+            inv_m: 1.0 / d.m,
+            inv_two_m: 0.5 / d.m,
+            zero_reach: (1.0 + 1e-9) * if d.c > 0.0 { (d.c / d.m * d.ts).exp_m1() } else { d.ts },
+            full: Span { t: 0.0, one_minus_e: 0.0, ome_lam: 0.0, tt_g_m: 0.0, t_m: 0.0, tt_2m: 0.0 },
+        };
+        k.full = k.span(d.ts);
+        k
+    }
+
+    /// The factors of a stretch of length `t`.
+    #[inline(always)]
+    fn span(&self, t: f64) -> Span {
+        let z = self.lam * t;
+        let one_minus_e = -(-z).exp_m1();
+        Span {
+            t,
+            one_minus_e,
+            ome_lam: one_minus_e * self.m_over_c,
+            tt_g_m: t * t * g(z) * self.inv_m,
+            t_m: t * self.inv_m,
+            tt_2m: t * t * self.inv_two_m,
+        }
+    }
+
+    /// Exact motion over `t` with constant net force `a` (no velocity zero inside): for
+    /// `DAMPED` the exponential, else the parabola. Divisions by the drive's constants are
+    /// multiplications by their reciprocals: they sit on the loop-carried dependency chain
+    /// (x_{k+1} depends on them), so a division's latency would set the map's speed.
+    /// The factors that depend on the time only come precomputed in `p` (for the whole
+    /// period, once per drive: no `exp_m1` per sample while sliding through).
+    #[inline(always)]
+    fn advance<const DAMPED: bool>(&self, x: f64, v: f64, a: f64, p: &Span) -> (f64, f64) {
+        if DAMPED {
+            // x + (a/c) t + (v − a/c)(1 − e^{−λt})/λ, rearranged so that the two large terms
+            // (a/c) t and (a/c)(1 − e^{−λt})/λ do not cancel: for small λt they lost
+            // log10(1/λt) digits (3.7e-8 relative from rest at λt = 5e-5)
+            let vinf = a * self.inv_c;
+            (x + v * p.ome_lam + a * p.tt_g_m, vinf + (v - vinf) * (1.0 - p.one_minus_e))
+        } else {
+            (x + v * p.t + a * p.tt_2m, v + a * p.t_m)
+        }
+    }
+
+    /// Time until the velocity reaches zero under net force `a`, if it does.
+    #[inline(always)]
+    fn zero_time<const DAMPED: bool>(&self, v: f64, a: f64) -> Option<f64> {
+        if v * a >= 0.0 {
+            return None; // accelerating or coasting: no zero
+        }
+        Some(if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a })
+    }
+
+    /// [`Consts::zero_time`] where the zero may lie within one sample period, else `None`
+    /// without computing it: `tz < ts` is `m|v| < ts|a|` (undamped) or `c|v| < |a| (e^{c ts/m}
+    /// − 1)` (damped), tested with a relative margin of 1e-9 so that every zero near the end of
+    /// the interval is still computed exactly. Saves the division (and the logarithm) on the
+    /// intervals that slide through.
+    #[inline(always)]
+    fn zero_within_ts<const DAMPED: bool>(&self, v: f64, a: f64) -> Option<f64> {
+        if v * a >= 0.0 {
+            return None;
+        }
+        let reach = if DAMPED { self.c * v.abs() } else { self.m * v.abs() };
+        if reach > a.abs() * self.zero_reach {
+            return None;
+        }
+        self.zero_time::<DAMPED>(v, a)
+    }
+
+    /// Exact motion over one sample interval from `(x, v)` under the held force `u`: while
+    /// sliding, at most one velocity zero (the net force is constant, so a decelerating slide
+    /// stops at most once); from rest (given, or after that zero) the contact sticks for the
+    /// rest of the interval if `|u| ≤ F`, else slides in the direction of `u` without a
+    /// further zero. Written as two branches, not a loop over pieces: the "moving?" test is
+    /// then a predicted branch rather than a select on the loop-carried chain. The friction
+    /// force `F sgn(v)` is `F.copysign(v)`: branch-free (the sign flips at every reversal,
+    /// where a branch mispredicts) and one bit operation on the chain instead of a multiply.
+    #[inline(always)]
+    fn interval<const DAMPED: bool>(&self, mut x: f64, v: f64, u: f64) -> (f64, f64, Interval) {
+        let mut rem = self.ts;
+        let mut info = Interval { u, ..Interval::default() };
+        if v != 0.0 {
+            let a = u - self.f.copysign(v);
+            match self.zero_within_ts::<DAMPED>(v, a) {
+                Some(tz) if tz < rem => {
+                    x = self.advance::<DAMPED>(x, v, a, &self.span(tz)).0;
+                    rem -= tz;
+                    info.zeros = 1;
+                }
+                _ => {
+                    let (xn, vn) = self.advance::<DAMPED>(x, v, a, &self.full);
+                    return (xn, vn, info);
+                }
+            }
+        }
+        if u.abs() <= self.f {
+            info.stuck = true;
+            return (x, 0.0, info);
+        }
+        let rest = if info.zeros == 0 { self.full } else { self.span(rem) };
+        let (xn, vn) = self.advance::<DAMPED>(x, 0.0, u - self.f.copysign(u), &rest);
+        (xn, vn, info)
+    }
+
+    /// The sample loop of one case of [`SampledDrive::iterate`].
+    #[inline(always)]
+    fn run<const DAMPED: bool, const DELAY: bool, const KD: bool>(
+        &self,
+        s: &mut MapState,
+        n: usize,
+        mut visit: impl FnMut(usize, &MapState, &Interval) -> bool,
+    ) -> usize {
+        // a local copy, so that the state lives in registers rather than behind `s`
+        let mut st = *s;
+        for k in 0..n {
+            let now = if KD { -self.kp * st.x - self.kd * st.v } else { -self.kp * st.x };
+            let u = if DELAY { std::mem::replace(&mut st.pending, now) } else { now };
+            let (x, v, info) = self.interval::<DAMPED>(st.x, st.v, u);
+            st.x = x;
+            st.v = v;
+            if !visit(k, &st, &info) {
+                *s = st;
+                return k + 1;
+            }
+        }
+        *s = st;
+        n
     }
 }

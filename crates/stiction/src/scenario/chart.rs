@@ -19,7 +19,7 @@
 //! ```
 
 use super::error::{did_you_mean, SpecError};
-use crate::analysis::sampled_friction::{classify, critical_amplitude, envelope, Outcome};
+use crate::analysis::sampled_friction::{classify_with_envelope, critical_amplitude, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
 use crate::analysis::sampled_stability::{
     dominant_damping_ratio, dominant_eigenvalue, effective_damping, spectral_radius,
@@ -412,7 +412,7 @@ impl Chart {
         if self.friction {
             let c = &self.spec.classify;
             let x0 = self.x0(x, y);
-            let o = classify(&d, x0, c.samples, c.blowup);
+            let (o, concave) = classify_with_envelope(&d, x0, c.samples, c.blowup);
             let (samples, last) = match o {
                 Outcome::Settled { samples, x } => (samples as f64, x),
                 Outcome::Diverged { samples } => (samples as f64, f64::NAN),
@@ -426,17 +426,7 @@ impl Chart {
                 f64::NAN
             };
             // envelope of the settling decay: 1 concave, 0 not, NaN when it does not settle
-            let concave = match o {
-                Outcome::Settled { samples, .. } if samples > 0 => {
-                    let e = envelope(&d, x0, samples);
-                    if e.peaks.len() >= 3 {
-                        f64::from(u8::from(e.concave))
-                    } else {
-                        f64::NAN
-                    }
-                }
-                _ => f64::NAN,
-            };
+            let concave = concave.map_or(f64::NAN, |c| f64::from(u8::from(c)));
             row.extend([o.code() as f64, samples, last, crit, concave]);
         }
         row
