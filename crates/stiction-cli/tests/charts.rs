@@ -111,6 +111,45 @@ fn bad_shards_and_chart_files_are_refused() {
     assert!(err.contains("grid.x.param") && err.contains("did you mean `ts`?"), "{err}");
 }
 
+/// A grid beyond 1e7 points validates (the rows stream; the limit is 2^26), one beyond 2^26
+/// is refused naming it, and a row of 4100 points is drawn at every 3rd point, said in the
+/// title, with every point in the table.
+#[test]
+fn large_grids_validate_and_are_drawn_at_a_stride() {
+    let d = temp_dir("bigchart");
+    let base = std::fs::read_to_string(chart("ts_kp_friction")).unwrap();
+    let grid = |nx: usize, ny: usize| {
+        base.replace("n = 120 }\ny", &format!("n = {nx} }}\ny"))
+            .replace("n = 120, log", &format!("n = {ny}, log"))
+            .replace("samples = 4000", "samples = 20")
+    };
+    let f = d.join("big.toml");
+    let shard = |f: &std::path::Path| {
+        stiction(&[
+            "sweep",
+            f.to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+            "--shard",
+            "1/100000",
+            "--quiet",
+        ])
+    };
+    std::fs::write(&f, grid(4000, 4000)).unwrap();
+    let o = shard(&f);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::write(&f, grid(8193, 8193)).unwrap();
+    let o = shard(&f);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2^26"), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::write(&f, grid(4100, 2).replace("plots = [\"png\"]", "plots = [\"svg\"]")).unwrap();
+    let o = stiction(&["sweep", f.to_str().unwrap(), "--out", d.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(csv(&d, "ts_kp_friction").col("class").len(), 8200);
+    let svg = std::fs::read_to_string(d.join("ts_kp_friction-chart.svg")).unwrap();
+    assert!(svg.contains("(drawn on a 1367 x 2 subgrid)"), "title says the stride");
+}
+
 #[cfg(feature = "parquet")]
 #[test]
 fn chart_results_can_be_written_as_parquet() {

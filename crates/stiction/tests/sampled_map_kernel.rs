@@ -157,7 +157,7 @@ fn step_and_iterate_are_bit_identical() {
     let mut a = MapState { x: 0.8, v: -0.1, pending: 0.0 };
     let mut b = a;
     let mut seen = Vec::new();
-    d.iterate(&mut b, 500, |_, s, _| {
+    d.iterate(&mut b, 500, |_, s: &MapState, _: &stiction::analysis::sampled_map::Interval| {
         seen.push(*s);
         true
     });

@@ -3,7 +3,7 @@
 //! or keeps oscillating; below a critical initial amplitude it settles even where the
 //! frictionless loop is unstable, with a concave vibration envelope.
 
-use super::sampled_map::{MapState, SampledDrive};
+use super::sampled_map::{Interval, MapState, MapVisit, SampledDrive};
 
 /// Outcome of one run of the exact map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,8 +64,10 @@ pub fn classify_with_envelope(
     (o, concave)
 }
 
-/// What [`classify`] watches after every sample.
-struct Watch {
+/// What [`classify`] watches after every sample (a visitor type rather than a closure, so
+/// that it is inlined into each of `iterate`'s loops).
+struct Watch<'a, const PEAKS: bool> {
+    d: &'a SampledDrive,
     bound: f64,
     tail: usize,
     amp: f64,
@@ -73,11 +75,10 @@ struct Watch {
     peaks: Peaks,
 }
 
-impl Watch {
-    /// Whether to go on after sample `k` reached `st` (a method rather than a closure body
-    /// so that it is inlined into each of `iterate`'s loops: called, it costs +80 % time).
+impl<const PEAKS: bool> MapVisit for &mut Watch<'_, PEAKS> {
     #[inline(always)]
-    fn see<const PEAKS: bool>(&mut self, d: &SampledDrive, k: usize, st: &MapState) -> bool {
+    fn visit(&mut self, k: usize, st: &MapState, _: &Interval) -> bool {
+        let d = self.d;
         if PEAKS {
             self.peaks.push(st.x);
         }
@@ -104,7 +105,8 @@ fn classify_traced<const PEAKS: bool>(
     blowup: f64,
 ) -> (Outcome, Peaks) {
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
-    let mut w = Watch {
+    let mut w = Watch::<PEAKS> {
+        d,
         bound: blowup * x0.abs().max(f64::MIN_POSITIVE),
         tail: max_samples - max_samples / 10,
         amp: 0.0,
@@ -114,7 +116,7 @@ fn classify_traced<const PEAKS: bool>(
     if d.settled(&s) {
         w.end = Some(Outcome::Settled { samples: 0, x: s.x });
     } else {
-        d.iterate(&mut s, max_samples, |k, st, _| w.see::<PEAKS>(d, k, st));
+        d.iterate(&mut s, max_samples, &mut w);
     }
     (w.end.unwrap_or(Outcome::Bounded { amplitude: w.amp }), w.peaks)
 }
@@ -202,7 +204,7 @@ pub struct Envelope {
 pub fn envelope(d: &SampledDrive, x0: f64, max_samples: usize) -> Envelope {
     let mut p = Peaks { all: Some(vec![x0.abs()]), ..Peaks::new(x0) };
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
-    d.iterate(&mut s, max_samples, |_, st, _| {
+    d.iterate(&mut s, max_samples, |_, st: &MapState, _: &Interval| {
         p.push(st.x);
         true
     });

@@ -107,7 +107,7 @@ impl SampledDrive {
     #[inline]
     pub fn step(&self, s: &mut MapState) -> Interval {
         let mut info = Interval::default();
-        self.iterate(s, 1, |_, _, i| {
+        self.iterate(s, 1, |_, _: &MapState, i: &Interval| {
             info = *i;
             true
         });
@@ -122,12 +122,7 @@ impl SampledDrive {
     /// the drive's constants precomputed (the same arithmetic as [`SampledDrive::interval`],
     /// so results are bit-identical however the map is stepped).
     #[inline]
-    pub fn iterate(
-        &self,
-        s: &mut MapState,
-        n: usize,
-        visit: impl FnMut(usize, &MapState, &Interval) -> bool,
-    ) -> usize {
+    pub fn iterate(&self, s: &mut MapState, n: usize, visit: impl MapVisit) -> usize {
         let k = Consts::of(self);
         match (self.c > 0.0, self.delay != 0, self.kd != 0.0) {
             (true, false, false) => k.run::<true, false, false>(s, n, visit),
@@ -153,7 +148,7 @@ impl SampledDrive {
         let mut s = MapState { x: x0, v: v0, pending: 0.0 };
         let mut out = Vec::with_capacity(n + 1);
         out.push(s);
-        self.iterate(&mut s, n, |_, st, _| {
+        self.iterate(&mut s, n, |_, st: &MapState, _: &Interval| {
             out.push(*st);
             true
         });
@@ -181,6 +176,23 @@ fn g(z: f64) -> f64 {
         C.iter().rev().fold(0.0, |acc, c| acc * -z + c)
     } else {
         (z + (-z).exp_m1()) / (z * z)
+    }
+}
+
+/// What [`SampledDrive::iterate`] calls after every sample: `visit(k, state, interval)`
+/// says whether to go on. Any `FnMut(usize, &MapState, &Interval) -> bool` is one; a
+/// visitor of its own type can mark `visit` `#[inline(always)]`, which a closure cannot on
+/// stable Rust (LLVM does not always inline a closure into the eight loops of `iterate`: a
+/// call per sample cost the chart classification +60 % time).
+pub trait MapVisit {
+    /// After sample `k` (from 0) reached `state` over `interval`: go on?
+    fn visit(&mut self, k: usize, state: &MapState, interval: &Interval) -> bool;
+}
+
+impl<F: FnMut(usize, &MapState, &Interval) -> bool> MapVisit for F {
+    #[inline(always)]
+    fn visit(&mut self, k: usize, state: &MapState, interval: &Interval) -> bool {
+        self(k, state, interval)
     }
 }
 
@@ -350,7 +362,7 @@ impl Consts {
         &self,
         s: &mut MapState,
         n: usize,
-        mut visit: impl FnMut(usize, &MapState, &Interval) -> bool,
+        mut visit: impl MapVisit,
     ) -> usize {
         // a local copy, so that the state lives in registers rather than behind `s`
         let mut st = *s;
@@ -360,7 +372,7 @@ impl Consts {
             let (x, v, info) = self.interval::<DAMPED>(st.x, st.v, u);
             st.x = x;
             st.v = v;
-            if !visit(k, &st, &info) {
+            if !visit.visit(k, &st, &info) {
                 *s = st;
                 return k + 1;
             }

@@ -226,27 +226,48 @@ fn axis_label(name: &str) -> String {
     format!("{name}{unit}")
 }
 
+/// Most grid points drawn per axis: a figure of ~1000 pixels cannot show more, and the cells
+/// of a 4096² chart would take ~1 GB to draw. Larger grids are drawn at every k-th point
+/// (the title says so; the table holds every point).
+pub const MAX_DRAWN_PER_AXIS: usize = 2048;
+
+/// The stride that draws at most [`MAX_DRAWN_PER_AXIS`] of `n` points.
+pub fn drawn_stride(n: usize) -> usize {
+    n.div_ceil(MAX_DRAWN_PER_AXIS).max(1)
+}
+
 /// The heat map of the value per grid point (`class` or `spectral_radius`, index order).
-fn heat_map(chart: &Chart, values: &[f64], path: &Path) -> Result<(), String> {
-    let nx = chart.x.values.len();
-    let title = if chart.friction {
+fn heat_map(chart: &Chart, values: &[f32], path: &Path) -> Result<(), String> {
+    let (nx, ny) = (chart.x.values.len(), chart.y.values.len());
+    let (sx, sy) = (drawn_stride(nx), drawn_stride(ny));
+    let mut title = if chart.friction {
         format!("{}: settled (blue) / bounded (orange) / diverged (red)", chart.spec.chart.name)
     } else {
         format!("{}: spectral radius (green: < 1, stable)", chart.spec.chart.name)
     };
+    let (xs, ys): (Vec<f64>, Vec<f64>) = (
+        chart.x.values.iter().copied().step_by(sx).collect(),
+        chart.y.values.iter().copied().step_by(sy).collect(),
+    );
+    if sx * sy > 1 {
+        title += &format!(" (drawn on a {} x {} subgrid)", xs.len(), ys.len());
+    }
     let boundary_colors = [BLACK, RGBColor(120, 0, 160)];
     let heat = Heat {
         title,
         xlabel: axis_label(&chart.x.name),
         ylabel: axis_label(&chart.y.name),
-        xs: chart.x.values.clone(),
-        ys: chart.y.values.clone(),
         log: (chart.spec.grid.x.log, chart.spec.grid.y.log),
-        cells: values
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| (chart.x.values[i % nx], chart.y.values[i / nx], cell_color(chart.friction, v)))
+        cells: (0..ny)
+            .step_by(sy)
+            .flat_map(|iy| (0..nx).step_by(sx).map(move |ix| (ix, iy)))
+            .map(|(ix, iy)| {
+                let v = f64::from(values[iy * nx + ix]);
+                (chart.x.values[ix], chart.y.values[iy], cell_color(chart.friction, v))
+            })
             .collect(),
+        xs,
+        ys,
         lines: boundaries(chart)
             .into_iter()
             .zip(boundary_colors)

@@ -35,8 +35,9 @@ pub(super) struct Kept {
     /// Points settled / bounded / diverged (friction charts).
     pub classes: [usize; 3],
     /// The heat map's value (`class` or `spectral_radius`) per grid point, `NaN` where the
-    /// point is not in this file (another shard's).
-    pub heat: Vec<f64>,
+    /// point is not in this file (another shard's); single precision, a colour needs no
+    /// more (a 4096² chart keeps 67 MB).
+    pub heat: Vec<f32>,
 }
 
 /// A chart table being written.
@@ -92,7 +93,7 @@ impl TableOut {
             kept: Kept {
                 rows: 0,
                 classes: [0; 3],
-                heat: if heat { vec![f64::NAN; total] } else { Vec::new() },
+                heat: if heat { vec![f32::NAN; total] } else { Vec::new() },
             },
         })
     }
@@ -111,7 +112,7 @@ impl TableOut {
             }
         }
         if let Some(h) = self.kept.heat.get_mut(row[0] as usize) {
-            *h = row[self.heat_col];
+            *h = row[self.heat_col] as f32;
         }
         self.kept.rows += 1;
         Ok(())

@@ -27,6 +27,10 @@ use crate::analysis::sampled_stability::{
 use crate::analysis::sweep::Axis;
 use serde::Deserialize;
 
+/// Most points of one chart, 2^26 (8192²): rows are streamed to disk, so the bound is the
+/// heat map's single-precision value per point (268 MB at the limit).
+pub const MAX_CHART_POINTS: usize = 1 << 26;
+
 /// A chart file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -255,8 +259,8 @@ impl Chart {
         super::error::check_stem("chart.name", &spec.chart.name).map_err(|e| e.locate(Some(src)))?;
         let x = axis("grid.x", &spec.grid.x).map_err(|e| e.locate(Some(src)))?;
         let y = axis("grid.y", &spec.grid.y).map_err(|e| e.locate(Some(src)))?;
-        if x.values.len() * y.values.len() > 10_000_000 {
-            return Err(SpecError::at("grid", format!("{} x {} points: allowed at most 1e7 per chart (use more charts or shards of a coarser grid)", x.values.len(), y.values.len())).locate(Some(src)));
+        if x.values.len() * y.values.len() > MAX_CHART_POINTS {
+            return Err(SpecError::at("grid", format!("{} x {} points: allowed at most 2^26 = 67108864 per chart (8192 x 8192; use shards of it or several charts)", x.values.len(), y.values.len())).locate(Some(src)));
         }
         let hash = crate::experiment::study::fnv1a(&[src.as_bytes()]);
         let chart = Chart { spec, x, y, friction, hash };
