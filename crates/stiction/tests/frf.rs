@@ -13,7 +13,14 @@ use stiction::sim::Options;
 use stiction::solve::Tolerance;
 
 fn settings() -> FrfSettings {
-    FrfSettings { amplitude: 0.7, settle: 30, settle_time: 0.0, measure: 4, samples_per_period: 2000 }
+    FrfSettings {
+        amplitude: 0.7,
+        settle: 30,
+        settle_time: 0.0,
+        settle_tol: 0.0,
+        measure: 4,
+        samples_per_period: 2000,
+    }
 }
 
 #[test]
@@ -40,6 +47,47 @@ fn linear_first_order_drive_has_the_first_order_bode_curve() {
         assert!((p.phase - phase).abs() < 1e-4, "ω {}: phase {} vs {phase}", p.omega, p.phase);
         assert!(p.distortion < 1e-4, "linear: {}", p.distortion);
     }
+}
+
+/// Settling ends once the period-start state repeats: at low frequency after a few periods
+/// of the 30 allowed, with the same gain and phase to 1e-7 as the full 30 (Coulomb friction
+/// with stick phases, where the position drifts at the solver's accuracy from period to
+/// period); where the transient outlasts 30 periods, the bound is run out.
+#[test]
+fn settling_stops_when_the_period_start_state_repeats() {
+    let omegas = [0.05, 0.5, 30.0];
+    let opts = Options { tol: Tolerance { rtol: 1e-9, atol: 1e-12 }, ..Options::default() };
+    let make = |w: f64| {
+        let sys = FrictionSystem::new(
+            Box::new(FirstOrderDrive::new(1.0, 1.0).unwrap()),
+            Box::new(Coulomb::new(0.5, 0.5).unwrap()),
+            Treatment::Exact,
+            Input::Sine { offset: 0.0, amplitude: 0.7, omega: w, phase: 0.0 },
+        );
+        let x0 = sys.initial_state(&[0.0, 0.0]);
+        Some((sys, x0))
+    };
+    let full = frequency_response(&omegas, &settings(), &opts, 1, make);
+    let adaptive = frequency_response(&omegas, &FrfSettings { settle_tol: 1e-6, ..settings() }, &opts, 1, make);
+    for (f, a) in full.iter().zip(&adaptive) {
+        assert!(f.ok && a.ok);
+        assert_eq!(f.settle_periods, 30);
+        assert!((a.gain / f.gain - 1.0).abs() < 1e-7, "ω {}: gain {} vs {}", a.omega, a.gain, f.gain);
+        assert!((a.phase - f.phase).abs() < 1e-7, "ω {}: phase {} vs {}", a.omega, a.phase, f.phase);
+    }
+    assert!(adaptive[0].settle_periods <= 4, "ω 0.05: {} periods", adaptive[0].settle_periods);
+    // without friction the transient e^{-t} outlasts 30 periods of ω = 30 (6.3 s): the bound
+    let linear = frequency_response(&[30.0], &FrfSettings { settle_tol: 1e-6, ..settings() }, &opts, 1, |w| {
+        let sys = FrictionSystem::new(
+            Box::new(FirstOrderDrive::new(1.0, 1.0).unwrap()),
+            Box::new(Viscous::new(0.0).unwrap()),
+            Treatment::Exact,
+            Input::Sine { offset: 0.0, amplitude: 0.7, omega: w, phase: 0.0 },
+        );
+        let x0 = sys.initial_state(&[0.0, 0.0]);
+        Some((sys, x0))
+    });
+    assert_eq!(linear[0].settle_periods, 30, "ω 30: the transient outlasts the bound");
 }
 
 #[test]

@@ -25,6 +25,8 @@ pub struct FrfPoint {
     pub distortion: f64,
     /// Simulation status at this frequency (failed points are values, not aborts).
     pub ok: bool,
+    /// Periods simulated before measuring.
+    pub settle_periods: usize,
 }
 
 /// First-harmonic Fourier coefficients `(a, b)` of equally spaced samples `y` over whole
@@ -56,10 +58,15 @@ pub fn first_harmonic(t: &[f64], y: &[f64], omega: f64) -> (f64, f64, f64) {
 pub struct FrfSettings {
     /// Input amplitude `A`.
     pub amplitude: f64,
-    /// Periods simulated before measuring (at least).
+    /// Periods simulated before measuring, at most (`settle_tol` ends it earlier).
     pub settle: usize,
-    /// Time simulated before measuring (at least) [s]; the larger of the two, in whole periods.
+    /// Time simulated before measuring, at least [s]; in whole periods, and the bound of the
+    /// settling is the larger of the two.
     pub settle_time: f64,
+    /// The transient has died when the state at two successive period starts differs by at
+    /// most `settle_tol·max(|x_i|) + atol` in every component, twice in a row (0: always
+    /// settle the whole bound).
+    pub settle_tol: f64,
     /// Periods measured.
     pub measure: usize,
     /// Samples per period in the measurement.
@@ -84,23 +91,25 @@ where
         .par_iter()
         .map(|&w| {
             let period = 2.0 * std::f64::consts::PI / w;
-            let failed =
-                FrfPoint { omega: w, gain: f64::NAN, phase: f64::NAN, distortion: f64::NAN, ok: false };
+            let mut failed = FrfPoint {
+                omega: w,
+                gain: f64::NAN,
+                phase: f64::NAN,
+                distortion: f64::NAN,
+                ok: false,
+                settle_periods: 0,
+            };
             let Some((mut sys, x0)) = make(w) else { return failed };
-            let settle = s.settle.max((s.settle_time / period).ceil() as usize);
+            let Some((settle, x_settled)) = settle(&mut sys, x0, period, s, opts) else { return failed };
+            failed.settle_periods = settle;
             let t_settle = settle as f64 * period;
             let t_end = (settle + s.measure) as f64 * period;
             let dt = period / s.samples_per_period as f64;
-            // the transient at the solver's own steps, unrecorded; then the measured periods
-            // with at most one step per sample (the samples then come from short steps'
-            // dense output): recording and bounding the steps of the whole run cost 10-100x
-            let o = Options { sampling: Sampling::None, ..opts.clone() };
-            let rep = Simulator::new(o).run_with(&mut sys, 0.0, &x0, t_settle, &mut NullRecorder);
-            if rep.status != Status::Success {
-                return failed;
-            }
+            // the measured periods with at most one step per sample (the samples then come
+            // from short steps' dense output): recording and bounding the steps of the whole
+            // run cost 10-100x
             let o = Options { sampling: Sampling::Interval(dt), h_max: opts.h_max.min(dt), ..opts.clone() };
-            let sol = Simulator::new(o).run(&mut sys, t_settle, &rep.x, t_end);
+            let sol = Simulator::new(o).run(&mut sys, t_settle, &x_settled, t_end);
             let ok = sol.status == Status::Success;
             let (start, end) = (0, s.measure * s.samples_per_period); // whole periods, end excluded
             let ns = sol.x.len();
@@ -116,7 +125,70 @@ where
                 phase: b.atan2(a),
                 distortion: if h1 > 0.0 { rest / (h1 / std::f64::consts::SQRT_2) } else { f64::NAN },
                 ok,
+                settle_periods: settle,
             }
         })
         .collect()
+}
+
+/// The range of every state over the accepted steps of a run.
+#[derive(Default)]
+struct Range {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl crate::sim::Recorder for Range {
+    fn sample(&mut self, _t: f64, x: &[f64], _y: &[f64]) -> crate::sim::Flow {
+        if self.lo.is_empty() {
+            (self.lo, self.hi) = (x.to_vec(), x.to_vec());
+        }
+        for ((l, h), v) in self.lo.iter_mut().zip(&mut self.hi).zip(x) {
+            *l = l.min(*v);
+            *h = h.max(*v);
+        }
+        crate::sim::Flow::Continue
+    }
+}
+
+/// Run the transient at the solver's own steps, unrecorded: first the whole periods that
+/// `settle_time` asks for (at least one), then period by period until the state at the period
+/// starts repeats (per state, `settle_tol` times its range over the period plus the solver's
+/// `atol`: a position at rest at the period starts still has its swing as scale) or the bound `max(settle, ⌈settle_time/T⌉)` is reached.
+/// Returns the periods run and the state then; `None` if a run fails. At low frequencies
+/// this ends after a few periods where the bound would simulate ten or twenty (the shipped
+/// FRF ran 8.8 s for this).
+fn settle<S: OdeSystem>(
+    sys: &mut S,
+    x0: Vec<f64>,
+    period: f64,
+    s: &FrfSettings,
+    opts: &Options,
+) -> Option<(usize, Vec<f64>)> {
+    let o = Options { sampling: Sampling::None, ..opts.clone() };
+    let sim = Simulator::new(o);
+    let floor = (s.settle_time / period).ceil() as usize;
+    let bound = s.settle.max(floor);
+    let first = if s.settle_tol > 0.0 { floor.max(1).min(bound) } else { bound };
+    let rep = sim.run_with(sys, 0.0, &x0, first as f64 * period, &mut NullRecorder);
+    if rep.status != Status::Success {
+        return None;
+    }
+    let (mut done, mut x, mut calm) = (first, rep.x, 0);
+    let steps = Simulator::new(Options { sampling: Sampling::EverySteps, ..opts.clone() });
+    while done < bound && calm < 2 {
+        let mut range = Range::default();
+        let rep = steps.run_with(sys, done as f64 * period, &x, (done + 1) as f64 * period, &mut range);
+        if rep.status != Status::Success {
+            return None;
+        }
+        let same = x
+            .iter()
+            .zip(&rep.x)
+            .zip(range.lo.iter().zip(&range.hi))
+            .all(|((a, b), (lo, hi))| (a - b).abs() <= s.settle_tol * (hi - lo) + opts.tol.atol);
+        calm = if same { calm + 1 } else { 0 };
+        (x, done) = (rep.x, done + 1);
+    }
+    Some((done, x))
 }

@@ -30,12 +30,18 @@ pub struct FrfConfig {
     pub amplitude: f64,
     /// Measured column (a state or an output), e.g. `w`.
     pub output: String,
-    /// Periods before measuring (at least).
+    /// Periods before measuring, at most: settling ends earlier once the state at two
+    /// successive period starts agrees to `settle_tol`, twice in a row.
     #[serde(default = "settle")]
     pub settle: usize,
-    /// Time before measuring (at least) [s], for slow transients at high frequency.
+    /// Time before measuring, at least [s], for slow transients at high frequency; the
+    /// bound of the settling is the larger of the two.
     #[serde(default)]
     pub settle_time: f64,
+    /// Relative change of the state from one period start to the next below which the
+    /// transient counts as gone (0: always settle the whole bound).
+    #[serde(default = "settle_tol")]
+    pub settle_tol: f64,
     /// Periods measured.
     #[serde(default = "measure")]
     pub measure: usize,
@@ -46,6 +52,9 @@ pub struct FrfConfig {
 
 fn settle() -> usize {
     20
+}
+fn settle_tol() -> f64 {
+    1e-6
 }
 fn measure() -> usize {
     4
@@ -125,6 +134,12 @@ impl Analysis for Frf {
                 format!("value {} is out of range: allowed [0, inf)", f.settle_time),
             ));
         }
+        if !(f.settle_tol.is_finite() && (0.0..1.0).contains(&f.settle_tol)) {
+            return Err(SpecError::at(
+                "settle_tol",
+                format!("value {} is out of range: allowed [0, 1)", f.settle_tol),
+            ));
+        }
         let names = column_names(sc);
         if !names.contains(&f.output) {
             return Err(SpecError::at(
@@ -147,6 +162,7 @@ impl Analysis for Frf {
             amplitude: f.amplitude,
             settle: f.settle,
             settle_time: f.settle_time,
+            settle_tol: f.settle_tol,
             measure: f.measure,
             samples_per_period: f.samples,
         };
