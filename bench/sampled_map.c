@@ -20,9 +20,9 @@ static double g(double z) {
 
 static void advance(const drive *d, double *x, double *v, double a, double t) {
     if (d->c == 0.0) { *x = *x + *v * t + a * (t * t * inv_two_m); *v = *v + a * (t * inv_m); return; }
-    double lam = d->c / d->m, vinf = a * inv_c, ome = -expm1(-lam * t);
+    double lam = d->c / d->m, ome = -expm1(-lam * t);
     *x = *x + *v * (ome * m_over_c) + a * (t * t * g(lam * t) * inv_m);
-    *v = vinf + (*v - vinf) * (1.0 - ome);
+    *v = *v * (1.0 - ome) + a * (ome * inv_c);
 }
 
 static void interval(const drive *d, double *x, double *v, double u) {

@@ -50,6 +50,10 @@ enum Command {
         /// Plot format(s), overriding the file's `output.plots` (repeatable).
         #[arg(long, value_enum)]
         plot: Vec<PlotFormat>,
+        /// Draw no figures, whatever the file's `output.plots` (data and JSON only; rendering
+        /// is most of the time of a short run).
+        #[arg(long, conflicts_with = "plot")]
+        no_plots: bool,
         /// No progress bar, no summary lines.
         #[arg(long)]
         quiet: bool,
@@ -439,7 +443,7 @@ fn main() -> ExitCode {
             }
             Err(e) => bad_input(in_file(&file, e)),
         },
-        Command::Run { file, out, format, plot, quiet, set } => {
+        Command::Run { file, out, format, plot, no_plots, quiet, set } => {
             let mut runs = match load(&file, &set).and_then(|e| e.runs()) {
                 Ok(r) => r,
                 Err(e) => return bad_input(in_file(&file, e)),
@@ -466,7 +470,7 @@ fn main() -> ExitCode {
             let opts = stiction::report::RunOptions {
                 out_dir,
                 formats,
-                plots: (!plot.is_empty()).then(|| {
+                plots: (no_plots || !plot.is_empty()).then(|| {
                     plot.iter()
                         .map(|p| if matches!(p, PlotFormat::Png) { Plot::Png } else { Plot::Svg })
                         .collect()

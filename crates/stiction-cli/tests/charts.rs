@@ -344,7 +344,7 @@ fn the_sampled_study_through_the_simulator_matches_the_exact_map_chart_point_by_
         assert_eq!(r[at("analysis.sampled_map.class")], class, "point {k} (ts {ts}, kp {kp})");
         let rho: f64 = r[at("analysis.sampled_map.spectral_radius")].parse().unwrap();
         assert!((rho - c.col("spectral_radius")[k]).abs() < 1e-12);
-        if r[at("analysis.sampled_map.settles_within_run")] == "1e0" {
+        if r[at("analysis.sampled_map.settles_within_run")].parse::<f64>() == Ok(1.0) {
             // the general simulator rests where the exact map does
             let (map, sim): (f64, f64) = (
                 r[at("analysis.sampled_map.rest_x")].parse().unwrap(),

@@ -509,3 +509,31 @@ fn sampled_p_coulomb_settles_where_the_exact_map_does_although_unstable_without_
     assert!((x.last().unwrap() - sim).abs() < 1e-12);
     assert_png(&d, "sampled_p_coulomb-timeseries.png");
 }
+
+/// `--no-plots` writes the data and the JSON and no figure (the file asks for PNGs); the
+/// CSV is the same as with plots.
+#[test]
+fn no_plots_writes_data_and_summary_only() {
+    let (a, b) = (temp_dir("noplots-a"), temp_dir("noplots-b"));
+    for (d, extra) in [(&a, Some("--no-plots")), (&b, None)] {
+        let mut args =
+            vec!["run", "../../experiments/karnopp_ramp.toml", "--out", d.to_str().unwrap(), "--quiet"];
+        args.extend(extra);
+        let o = stiction(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let names = |d: &std::path::Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert!(names(&a).iter().all(|n| !n.ends_with(".png") && !n.ends_with(".svg")), "{:?}", names(&a));
+    assert!(names(&b).iter().any(|n| n.ends_with(".png")));
+    let read = |d: &std::path::Path| std::fs::read(d.join("karnopp_ramp.csv")).unwrap();
+    assert_eq!(read(&a), read(&b));
+    let o = stiction(&["run", "../../experiments/karnopp_ramp.toml", "--no-plots", "--plot", "png"]);
+    assert_eq!(o.status.code(), Some(2), "--no-plots with --plot is refused");
+}

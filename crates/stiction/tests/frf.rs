@@ -68,7 +68,8 @@ fn settling_stops_when_the_period_start_state_repeats() {
         Some((sys, x0))
     };
     let full = frequency_response(&omegas, &settings(), &opts, 1, make);
-    let adaptive = frequency_response(&omegas, &FrfSettings { settle_tol: 1e-6, ..settings() }, &opts, 1, make);
+    let adaptive =
+        frequency_response(&omegas, &FrfSettings { settle_tol: 1e-6, ..settings() }, &opts, 1, make);
     for (f, a) in full.iter().zip(&adaptive) {
         assert!(f.ok && a.ok);
         assert_eq!(f.settle_periods, 30);
@@ -77,16 +78,17 @@ fn settling_stops_when_the_period_start_state_repeats() {
     }
     assert!(adaptive[0].settle_periods <= 4, "ω 0.05: {} periods", adaptive[0].settle_periods);
     // without friction the transient e^{-t} outlasts 30 periods of ω = 30 (6.3 s): the bound
-    let linear = frequency_response(&[30.0], &FrfSettings { settle_tol: 1e-6, ..settings() }, &opts, 1, |w| {
-        let sys = FrictionSystem::new(
-            Box::new(FirstOrderDrive::new(1.0, 1.0).unwrap()),
-            Box::new(Viscous::new(0.0).unwrap()),
-            Treatment::Exact,
-            Input::Sine { offset: 0.0, amplitude: 0.7, omega: w, phase: 0.0 },
-        );
-        let x0 = sys.initial_state(&[0.0, 0.0]);
-        Some((sys, x0))
-    });
+    let linear =
+        frequency_response(&[30.0], &FrfSettings { settle_tol: 1e-6, ..settings() }, &opts, 1, |w| {
+            let sys = FrictionSystem::new(
+                Box::new(FirstOrderDrive::new(1.0, 1.0).unwrap()),
+                Box::new(Viscous::new(0.0).unwrap()),
+                Treatment::Exact,
+                Input::Sine { offset: 0.0, amplitude: 0.7, omega: w, phase: 0.0 },
+            );
+            let x0 = sys.initial_state(&[0.0, 0.0]);
+            Some((sys, x0))
+        });
     assert_eq!(linear[0].settle_periods, 30, "ω 30: the transient outlasts the bound");
 }
 

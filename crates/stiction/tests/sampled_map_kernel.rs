@@ -93,7 +93,8 @@ proptest! {
         // the textbook form cancels (a/c) t against (a/c)(1 − e^{−λt})/λ: its own rounding
         let cancel = if d.c > 0.0 { 8.0 * f64::EPSILON * ((u.abs() + d.f) / d.c + v0.abs()) * d.ts } else { 0.0 };
         prop_assert!((x - xt).abs() <= 1e-13 * scale + cancel, "x {} vs {}", x, xt);
-        prop_assert!((v - vt).abs() <= 1e-13 * (v0.abs() + (u.abs() + d.f) * d.ts / d.m), "v {} vs {}", v, vt);
+        let cancel_v = if d.c > 0.0 { 8.0 * f64::EPSILON * (u.abs() + d.f) / d.c } else { 0.0 };
+        prop_assert!((v - vt).abs() <= 1e-13 * (v0.abs() + (u.abs() + d.f) * d.ts / d.m) + cancel_v, "v {} vs {}", v, vt);
         prop_assert_eq!(info.stuck, stuck);
     }
 
@@ -157,8 +158,8 @@ fn step_and_iterate_are_bit_identical() {
     let mut a = MapState { x: 0.8, v: -0.1, pending: 0.0 };
     let mut b = a;
     let mut seen = Vec::new();
-    d.iterate(&mut b, 500, |_, s: &MapState, _: &stiction::analysis::sampled_map::Interval| {
-        seen.push(*s);
+    d.iterate(&mut b, 500, |_, s: MapState, _: stiction::analysis::sampled_map::Interval| {
+        seen.push(s);
         true
     });
     for s in &seen {
@@ -178,7 +179,15 @@ fn light_damping_keeps_every_digit() {
         let (m, ts, u) = (0.7, 0.01, 1.3);
         let c = lam_t / ts * m;
         let d = SampledDrive { m, c, f: 0.0, kp: 0.0, kd: 0.0, ts, delay: 0 };
-        let (x, _, _) = d.interval(0.0, 0.0, u);
+        let (x, v, _) = d.interval(0.0, 0.0, u);
+        // v = (a/m) t Σ_{k≥1} (−λt)^{k−1}/k!
+        let (mut term, mut vs, mut k): (f64, f64, f64) = (u / m * ts, 0.0, 1.0);
+        while term.abs() > 1e-20 * vs.abs() || k < 3.0 {
+            vs += term;
+            k += 1.0;
+            term *= -lam_t / k;
+        }
+        assert!((v - vs).abs() <= 1e-14 * vs, "λts {lam_t}: v {v} vs {vs}");
         let (mut term, mut series, mut k): (f64, f64, f64) = (u / m * ts * ts / 2.0, 0.0, 2.0);
         while term.abs() > 1e-20 * series.abs() || k < 4.0 {
             series += term;

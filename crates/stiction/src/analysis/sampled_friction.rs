@@ -77,7 +77,7 @@ struct Watch<'a, const PEAKS: bool> {
 
 impl<const PEAKS: bool> MapVisit for &mut Watch<'_, PEAKS> {
     #[inline(always)]
-    fn visit(&mut self, k: usize, st: &MapState, _: &Interval) -> bool {
+    fn visit(&mut self, k: usize, st: MapState, _: Interval) -> bool {
         let d = self.d;
         if PEAKS {
             self.peaks.push(st.x);
@@ -89,7 +89,7 @@ impl<const PEAKS: bool> MapVisit for &mut Watch<'_, PEAKS> {
         if k >= self.tail {
             self.amp = self.amp.max(st.x.abs());
         }
-        if d.settled(st) {
+        if d.settled(&st) {
             self.end = Some(Outcome::Settled { samples: k + 1, x: st.x });
             return false;
         }
@@ -204,7 +204,7 @@ pub struct Envelope {
 pub fn envelope(d: &SampledDrive, x0: f64, max_samples: usize) -> Envelope {
     let mut p = Peaks { all: Some(vec![x0.abs()]), ..Peaks::new(x0) };
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
-    d.iterate(&mut s, max_samples, |_, st: &MapState, _: &Interval| {
+    d.iterate(&mut s, max_samples, |_, st: MapState, _: Interval| {
         p.push(st.x);
         true
     });

@@ -107,8 +107,8 @@ impl SampledDrive {
     #[inline]
     pub fn step(&self, s: &mut MapState) -> Interval {
         let mut info = Interval::default();
-        self.iterate(s, 1, |_, _: &MapState, i: &Interval| {
-            info = *i;
+        self.iterate(s, 1, |_, _: MapState, i: Interval| {
+            info = i;
             true
         });
         info
@@ -148,8 +148,8 @@ impl SampledDrive {
         let mut s = MapState { x: x0, v: v0, pending: 0.0 };
         let mut out = Vec::with_capacity(n + 1);
         out.push(s);
-        self.iterate(&mut s, n, |_, st: &MapState, _: &Interval| {
-            out.push(*st);
+        self.iterate(&mut s, n, |_, st: MapState, _: Interval| {
+            out.push(st);
             true
         });
         out
@@ -186,12 +186,12 @@ fn g(z: f64) -> f64 {
 /// call per sample cost the chart classification +60 % time).
 pub trait MapVisit {
     /// After sample `k` (from 0) reached `state` over `interval`: go on?
-    fn visit(&mut self, k: usize, state: &MapState, interval: &Interval) -> bool;
+    fn visit(&mut self, k: usize, state: MapState, interval: Interval) -> bool;
 }
 
-impl<F: FnMut(usize, &MapState, &Interval) -> bool> MapVisit for F {
+impl<F: FnMut(usize, MapState, Interval) -> bool> MapVisit for F {
     #[inline(always)]
-    fn visit(&mut self, k: usize, state: &MapState, interval: &Interval) -> bool {
+    fn visit(&mut self, k: usize, state: MapState, interval: Interval) -> bool {
         self(k, state, interval)
     }
 }
@@ -232,6 +232,8 @@ struct Span {
     one_minus_e: f64,
     /// `(1 − e^{−c t/m}) m/c` [s] (damped).
     ome_lam: f64,
+    /// `(1 − e^{−c t/m})/c` [s/kg] (damped).
+    ome_c: f64,
     /// `t² g(c t/m)/m`, `g(z) = (z − 1 + e^{−z})/z²` [s²/kg] (damped).
     tt_g_m: f64,
     /// `t/m` [s/kg] (undamped).
@@ -255,7 +257,15 @@ impl Consts {
             inv_m: 1.0 / d.m,
             inv_two_m: 0.5 / d.m,
             zero_reach: (1.0 + 1e-9) * if d.c > 0.0 { (d.c / d.m * d.ts).exp_m1() } else { d.ts },
-            full: Span { t: 0.0, one_minus_e: 0.0, ome_lam: 0.0, tt_g_m: 0.0, t_m: 0.0, tt_2m: 0.0 },
+            full: Span {
+                t: 0.0,
+                one_minus_e: 0.0,
+                ome_lam: 0.0,
+                ome_c: 0.0,
+                tt_g_m: 0.0,
+                t_m: 0.0,
+                tt_2m: 0.0,
+            },
         };
         k.full = k.span(d.ts);
         k
@@ -270,6 +280,7 @@ impl Consts {
             t,
             one_minus_e,
             ome_lam: one_minus_e * self.m_over_c,
+            ome_c: one_minus_e * self.inv_c,
             tt_g_m: t * t * g(z) * self.inv_m,
             t_m: t * self.inv_m,
             tt_2m: t * t * self.inv_two_m,
@@ -285,11 +296,11 @@ impl Consts {
     #[inline(always)]
     fn advance<const DAMPED: bool>(&self, x: f64, v: f64, a: f64, p: &Span) -> (f64, f64) {
         if DAMPED {
-            // x + (a/c) t + (v − a/c)(1 − e^{−λt})/λ, rearranged so that the two large terms
-            // (a/c) t and (a/c)(1 − e^{−λt})/λ do not cancel: for small λt they lost
-            // log10(1/λt) digits (3.7e-8 relative from rest at λt = 5e-5)
-            let vinf = a * self.inv_c;
-            (x + v * p.ome_lam + a * p.tt_g_m, vinf + (v - vinf) * (1.0 - p.one_minus_e))
+            // x + (a/c) t + (v − a/c)(1 − e^{−λt})/λ and v e^{−λt} + (a/c)(1 − e^{−λt}),
+            // rearranged so that no two large terms cancel: with the terminal velocity a/c
+            // written out, small λt lost log10(1/λt) digits of the position (3.7e-8
+            // relative from rest at λt = 5e-5) and |a/c|/|v| of the velocity
+            (x + v * p.ome_lam + a * p.tt_g_m, v * (1.0 - p.one_minus_e) + a * p.ome_c)
         } else {
             (x + v * p.t + a * p.tt_2m, v + a * p.t_m)
         }
@@ -372,7 +383,7 @@ impl Consts {
             let (x, v, info) = self.interval::<DAMPED>(st.x, st.v, u);
             st.x = x;
             st.v = v;
-            if !visit.visit(k, &st, &info) {
+            if !visit.visit(k, st, info) {
                 *s = st;
                 return k + 1;
             }

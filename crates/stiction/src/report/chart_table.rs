@@ -13,12 +13,14 @@ use std::path::{Path, PathBuf};
 const INTEGER_COLUMNS: [&str; 2] = ["class", "samples"];
 
 /// One CSV row: the index and the integer columns (`integer[k]`) as integers, the values in
-/// `{:e}` (shortest round-trip form, so a row read back and written again is byte-identical).
+/// shortest round-trip form (so a row read back and written again is byte-identical).
 pub(super) fn format_row(row: &[f64], integer: &[bool]) -> String {
-    std::iter::once(format!("{}", row[0] as u64))
-        .chain(row[1..].iter().zip(&integer[1..]).map(|(&v, &int)| super::recorders::format_cell(v, int)))
-        .collect::<Vec<_>>()
-        .join(",")
+    let mut s = format!("{}", row[0] as u64);
+    for (&v, &int) in row[1..].iter().zip(&integer[1..]) {
+        s.push(',');
+        super::recorders::push_cell(&mut s, v, int);
+    }
+    s
 }
 
 /// `path` + `.partial`: where a file is written until it is complete.

@@ -23,18 +23,17 @@ pub fn write(
     );
     text += if df.is_some() { ",df_gain [-],df_phase_rad [rad],df_phase_deg [deg]\n" } else { "\n" };
     for (i, p) in f.points.iter().enumerate() {
-        text += &format!(
-            "{:e},{:e},{:e},{:e},{:e},{:e},{}",
-            p.omega,
-            p.gain,
-            20.0 * p.gain.log10(),
-            p.phase,
-            p.phase.to_degrees(),
-            p.distortion,
-            u8::from(p.ok)
-        );
+        let cells = [p.omega, p.gain, 20.0 * p.gain.log10(), p.phase, p.phase.to_degrees(), p.distortion];
+        for v in cells {
+            super::recorders::push_cell(&mut text, v, false);
+            text.push(',');
+        }
+        text += if p.ok { "1" } else { "0" };
         if let Some(q) = df.and_then(|d| d.get(i)) {
-            text += &format!(",{:e},{:e},{:e}", q.gain, q.phase, q.phase.to_degrees());
+            for v in [q.gain, q.phase, q.phase.to_degrees()] {
+                text.push(',');
+                super::recorders::push_cell(&mut text, v, false);
+            }
         }
         text.push('\n');
     }

@@ -7,19 +7,34 @@ use crate::sim::{Event, Flow, Recorder};
 use std::io::Write;
 
 /// One CSV cell: an integral value of an `integer` column (a mode code, a count) as an
-/// integer, anything else in `{:e}` (the shortest form that reads back to the same `f64`).
+/// integer, anything else in the shortest form that reads back to the same `f64`.
 pub(crate) fn format_cell(v: f64, integer: bool) -> String {
+    let mut s = String::new();
+    push_cell(&mut s, v, integer);
+    s
+}
+
+/// [`format_cell`] appended to `out`. Finite values by Ryū (the `ryu` crate, already a
+/// dependency of serde_json: shortest round-trip digits, `0.25`, `1e-7`, `1.0`), about 3x
+/// faster than `{:e}` and without an allocation per cell; NaN as `NaN`, infinities as
+/// `inf`/`-inf` (what `{:e}` wrote and our readers and pandas parse).
+pub(crate) fn push_cell(out: &mut String, v: f64, integer: bool) {
     if integer && v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{}", v as i64)
+        use std::fmt::Write as _;
+        let _ = write!(out, "{}", v as i64);
+    } else if v.is_finite() {
+        out.push_str(ryu::Buffer::new().format_finite(v));
+    } else if v.is_nan() {
+        out.push_str("NaN");
     } else {
-        format!("{v:e}")
+        out.push_str(if v > 0.0 { "inf" } else { "-inf" });
     }
 }
 
 /// Streams every sample as a CSV row (`t`, states, outputs) through a buffered writer.
 pub struct CsvRecorder<W: Write> {
-    w: csv::Writer<W>,
-    row: Vec<String>,
+    w: W,
+    row: String,
     units: UnitSystem,
     /// Per column: a small-integer code, written as an integer.
     code: Vec<bool>,
@@ -31,7 +46,7 @@ impl<W: Write> CsvRecorder<W> {
     /// Write to `w`; the header names each column with its unit, `x [m]` (pandas reads it as
     /// the column name; our data readers match `x` to `x [m]`).
     pub fn new(w: W, units: UnitSystem) -> Self {
-        CsvRecorder { w: csv::Writer::from_writer(w), row: Vec::new(), units, code: Vec::new(), error: None }
+        CsvRecorder { w, row: String::new(), units, code: Vec::new(), error: None }
     }
     /// Flush and report the first error.
     pub fn finish(mut self) -> std::io::Result<()> {
@@ -50,24 +65,25 @@ impl<W: Write> Recorder for CsvRecorder<W> {
             .collect();
         self.code = names.iter().map(|n| is_code(n)).collect();
         let head: Vec<String> = names.iter().map(|n| label(n, self.units)).collect();
-        if let Err(e) = self.w.write_record(&head) {
+        // names are identifiers with a unit, `x [m]`: nothing a CSV reader needs quoted
+        if let Err(e) = writeln!(self.w, "{}", head.join(",")) {
             self.error = Some(e.into());
         }
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
+        // one reused line buffer; numbers need no CSV quoting
         self.row.clear();
-        let code = &self.code;
-        self.row.extend(
-            std::iter::once(t)
-                .chain(x.iter().copied())
-                .chain(y.iter().copied())
-                .enumerate()
-                .map(|(k, v)| format_cell(v, code.get(k).copied().unwrap_or(false))),
-        );
-        match self.w.write_record(&self.row) {
+        for (k, v) in std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).enumerate() {
+            if k > 0 {
+                self.row.push(',');
+            }
+            push_cell(&mut self.row, v, self.code.get(k).copied().unwrap_or(false));
+        }
+        self.row.push('\n');
+        match self.w.write_all(self.row.as_bytes()) {
             Ok(()) => Flow::Continue,
             Err(e) => {
-                self.error = Some(e.into());
+                self.error = Some(e);
                 Flow::Stop
             }
         }

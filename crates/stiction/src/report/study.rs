@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 fn cell(m: &Metric) -> String {
     match m {
-        Metric::Num(v) => format!("{v:e}"),
+        Metric::Num(v) => super::recorders::format_cell(*v, false),
         Metric::Text(t) => t.clone(),
     }
 }
@@ -23,7 +23,7 @@ fn write_csv(study: &Study, rows: &[Row], path: &Path) -> Result<(), ReportError
     w.write_record(study.columns()).map_err(err)?;
     for r in rows {
         let rec: Vec<String> = std::iter::once(r.index.to_string())
-            .chain(r.x.iter().map(|v| format!("{v:e}")))
+            .chain(r.x.iter().map(|&v| super::recorders::format_cell(v, false)))
             .chain(r.metrics.iter().map(cell))
             .chain([r.status.clone()])
             .collect();
