@@ -72,17 +72,18 @@ def main():
     peers = {}
     for method in ["Radau", "BDF", "LSODA"]:
         pts = []
-        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8]:
+        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8] + ([1e-9, 1e-10] if method == "LSODA" else []):
             w, x, st = scipy_run(method, rtol, rtol * 1e-2, max(1, repeat // 2))
             e = err(x, ref)
             pts.append((e, w))
             print(f"{'scipy ' + method:<22}{rtol:>8.0e}{e:>12.2e}{w:>18.4f}", flush=True)
         peers[method] = sorted(pts)
-    for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]:
-        w, x, d = ours(rtol, repeat)
-        e = err(x, ref)
-        rows.append((rtol, e, w))
-        print(f"{'stiction ros34pw2':<22}{rtol:>8.0e}{e:>12.2e}{w:>18.6f}   steps {d['steps']}", flush=True)
+    for ours_method in ["ros34pw2", "rodasp"]:
+        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]:
+            w, x, d = ours(rtol, repeat, ours_method)
+            e = err(x, ref)
+            rows.append((ours_method, rtol, e, w))
+            print(f"{'stiction ' + ours_method:<22}{rtol:>8.0e}{e:>12.2e}{w:>18.6f}   steps {d['steps']}", flush=True)
 
     print("\nwall-time ratio scipy / stiction at matched error (log-log interpolation of scipy's curve):")
     for method, pts in peers.items():
@@ -90,10 +91,10 @@ def main():
         lw = np.log([p[1] for p in pts])
         order = np.argsort(le)
         le, lw = le[order], lw[order]
-        for rtol, e, w in rows:
+        for m, rtol, e, w in rows:
             if le[0] <= math.log(e) <= le[-1]:
                 ws = math.exp(np.interp(math.log(e), le, lw))
-                print(f"  vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
+                print(f"  {m:<9} vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
     print("\n(the scipy right-hand side is plain Python, as a user would write it)")
 
 

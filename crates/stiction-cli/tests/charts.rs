@@ -238,7 +238,9 @@ fn studies_sweep_any_parameter_merge_bit_identically_and_refuse_foreign_shards()
         stiction_ok(&["sweep", fs, "--out", sharded.to_str().unwrap(), "--quiet", "--shard", k]);
     }
     let p = sharded.join("osc_fs.shard-1-of-2.csv");
-    let bent = std::fs::read_to_string(&p).unwrap().replacen("\n0,9e-1,", "\n0,NaN,", 1);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let bent = text.replacen("\n0,0.9,", "\n0,NaN,", 1);
+    assert_ne!(bent, text, "the first row's axis value was edited");
     std::fs::write(&p, bent).unwrap();
     let o = stiction(&["merge", fs, "--out", sharded.to_str().unwrap()]);
     assert!(
@@ -304,7 +306,9 @@ fn chart_merge_refuses_shards_of_another_drive_and_edited_rows() {
     stiction_ok(&["sweep", a, "--out", o, "--quiet", "--shard", "2/2"]);
     stiction_ok(&["merge", a, "--out", o]);
     let p = out.join("small.shard-1-of-2.csv");
-    let bent = std::fs::read_to_string(&p).unwrap().replacen("\n0,1e-2,", "\n0,NaN,", 1);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let bent = text.replacen("\n0,0.01,", "\n0,NaN,", 1);
+    assert_ne!(bent, text, "the first row's axis value was edited");
     std::fs::write(&p, bent).unwrap();
     let r = stiction(&["merge", a, "--out", o]);
     assert!(

@@ -15,6 +15,7 @@ fn main() {
     let method = match args.get(3).map(String::as_str) {
         Some("dp5") => Method::Dp5,
         Some("bs3") => Method::Bs3,
+        Some("rodasp") => Method::Rodasp,
         _ => Method::Ros34pw2,
     };
     let opts = Options {

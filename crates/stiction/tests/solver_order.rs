@@ -57,7 +57,7 @@ fn every_method_shows_its_order() {
 #[test]
 fn dense_output_is_accurate_between_steps() {
     // Interpolation error at off-grid instants must shrink at least with order 3 in h.
-    for m in [Method::Rk4, Method::Bs3, Method::Dp5, Method::Ros34pw2] {
+    for m in [Method::Rk4, Method::Bs3, Method::Dp5, Method::Ros34pw2, Method::Rodasp] {
         let err = |n: usize| {
             let t_end = 2.0;
             let opts = Options {
@@ -80,24 +80,27 @@ fn rosenbrock_is_stable_and_accurate_on_a_stiff_problem() {
     // λ = −1e6: explicit methods would need h < 2e-6; the L-stable W-method takes large
     // steps and still meets the tolerance.
     let lambda = -1e6;
-    let opts = Options {
-        tol: Tolerance { rtol: 1e-8, atol: 1e-10 },
-        sampling: Sampling::None,
-        ..Options::default()
-    };
-    let sol = Simulator::new(opts).run(&mut Test { lambda }, 0.0, &[0.5, 1.0, 0.0], 2.0);
-    assert_eq!(sol.status, Status::Success);
-    let e = exact(lambda, 0.5, 2.0);
-    let x = sol.last_state();
-    for i in 0..3 {
-        assert!((x[i] - e[i]).abs() < 1e-6, "component {i}: {} vs {}", x[i], e[i]);
+    for method in [Method::Ros34pw2, Method::Rodasp] {
+        let opts = Options {
+            method,
+            tol: Tolerance { rtol: 1e-8, atol: 1e-10 },
+            sampling: Sampling::None,
+            ..Options::default()
+        };
+        let sol = Simulator::new(opts).run(&mut Test { lambda }, 0.0, &[0.5, 1.0, 0.0], 2.0);
+        assert_eq!(sol.status, Status::Success);
+        let e = exact(lambda, 0.5, 2.0);
+        let x = sol.last_state();
+        for i in 0..3 {
+            assert!((x[i] - e[i]).abs() < 1e-6, "{}: component {i}: {} vs {}", method.name(), x[i], e[i]);
+        }
+        assert!(sol.stats.accepted < 2000, "{}: {:?}", method.name(), sol.stats);
     }
-    assert!(sol.stats.accepted < 2000, "{:?}", sol.stats);
 }
 
 #[test]
 fn adaptive_error_follows_tolerance() {
-    for m in [Method::Bs3, Method::Dp5, Method::Ros34pw2] {
+    for m in [Method::Bs3, Method::Dp5, Method::Ros34pw2, Method::Rodasp] {
         let run = |rtol: f64| {
             let opts = Options {
                 method: m,

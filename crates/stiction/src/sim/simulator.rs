@@ -7,7 +7,7 @@ use super::solution::{Event, Solution, Status};
 use crate::core::{EventAction, OdeSystem};
 use crate::solve::control::step_factor;
 use crate::solve::erk::Erk;
-use crate::solve::rosenbrock::{Rosenbrock, ROS34PW2};
+use crate::solve::rosenbrock::{Rosenbrock, RODASP, ROS34PW2};
 use crate::solve::{root, tableau, Method, Stats, Stepper, Tolerance};
 
 /// Solver options.
@@ -133,6 +133,7 @@ impl Simulator {
             Method::Bs3 => self.integrate(Erk::new(&tableau::BS3, n), sys, t0, x0, t_end, rec),
             Method::Dp5 => self.integrate(Erk::new(&tableau::DP5, n), sys, t0, x0, t_end, rec),
             Method::Ros34pw2 => self.integrate(Rosenbrock::new(&ROS34PW2, n), sys, t0, x0, t_end, rec),
+            Method::Rodasp => self.integrate(Rosenbrock::new(&RODASP, n), sys, t0, x0, t_end, rec),
         }
     }
 

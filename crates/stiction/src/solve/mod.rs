@@ -43,12 +43,22 @@ pub enum Method {
     /// Rosenbrock-W ROS34PW2 (Rang & Angermann 2005), order 3(2), L-stable, adaptive;
     /// the default for stiff friction (LuGre, GMS).
     Ros34pw2,
+    /// Rosenbrock RODASP (Steinebach 1995), order 4(3), L-stable, stiffly accurate, adaptive,
+    /// a Jacobian per step: fewer steps than ROS34PW2 at tight tolerances.
+    Rodasp,
 }
 
 impl Method {
     /// All methods, for listings and conformance tests.
-    pub const ALL: [Method; 6] =
-        [Method::Euler, Method::Heun, Method::Rk4, Method::Bs3, Method::Dp5, Method::Ros34pw2];
+    pub const ALL: [Method; 7] = [
+        Method::Euler,
+        Method::Heun,
+        Method::Rk4,
+        Method::Bs3,
+        Method::Dp5,
+        Method::Ros34pw2,
+        Method::Rodasp,
+    ];
 
     /// Name used in files.
     pub fn name(self) -> &'static str {
@@ -59,6 +69,7 @@ impl Method {
             Method::Bs3 => "bs3",
             Method::Dp5 => "dp5",
             Method::Ros34pw2 => "ros34pw2",
+            Method::Rodasp => "rodasp",
         }
     }
     /// Classical order of the propagated solution.
@@ -70,11 +81,12 @@ impl Method {
             Method::Bs3 => 3,
             Method::Dp5 => 5,
             Method::Ros34pw2 => 3,
+            Method::Rodasp => 4,
         }
     }
     /// Whether the method controls its step size from an embedded error estimate.
     pub fn is_adaptive(self) -> bool {
-        matches!(self, Method::Bs3 | Method::Dp5 | Method::Ros34pw2)
+        matches!(self, Method::Bs3 | Method::Dp5 | Method::Ros34pw2 | Method::Rodasp)
     }
 }
 

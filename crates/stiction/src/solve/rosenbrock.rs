@@ -34,6 +34,9 @@ pub struct RosenbrockTableau {
     pub order: u32,
     /// Order of `b̂`.
     pub embedded_order: u32,
+    /// A W-method keeps its order with any Jacobian approximation, so a Jacobian may be
+    /// carried over a few steps; otherwise it is evaluated at every step.
+    pub w_method: bool,
 }
 
 /// ROS34PW2 (Rang & Angermann 2005, Table 4.1).
@@ -53,7 +56,60 @@ pub static ROS34PW2: RosenbrockTableau = RosenbrockTableau {
     b_hat: &[3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01, 2.1793326075422950e-01],
     order: 3,
     embedded_order: 2,
+    w_method: true,
 };
+
+/// RODASP (G. Steinebach, "Order-reduction of ROW-methods for DAEs and method of lines
+/// applications", Preprint 1741, TH Darmstadt, 1995): 6 stages, order 4 with an embedded
+/// order-3 solution, L-stable and stiffly accurate (`b` is the last row of `β = α + Γ`, `b̂`
+/// the fifth), built to keep its order on stiff problems where RODAS4 loses it. Not a
+/// W-method: it needs the Jacobian at every step. Coefficients as published in the
+/// `(α, β)` form; `γ_ij = β_ij − α_ij`.
+#[rustfmt::skip]
+pub static RODASP: RosenbrockTableau = RosenbrockTableau {
+    stages: 6,
+    gamma: 0.25,
+    alpha: &RODASP_ALPHA,
+    gamma_ij: &RODASP_GAMMA,
+    b: &[-8.0368370789113464e-2, -5.6490613592447572e-2, 0.4882856300427991, 0.5057162114816189, -0.1071428571428569, 0.25],
+    b_hat: &[-1.764437648774483, -0.4747565572063027, 2.369691846915802, 0.6195023590649829, 0.25, 0.0],
+    order: 4,
+    embedded_order: 3,
+    w_method: false,
+};
+
+/// RODASP's `β_ij` (strictly lower), from which `γ_ij = β_ij − α_ij`.
+#[rustfmt::skip]
+const RODASP_BETA: [f64; 36] = [
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    -0.049392, -0.014112, 0.0, 0.0, 0.0, 0.0,
+    -0.4820494693877561, -0.1008795555555556, 0.9267290249433117, 0.0, 0.0, 0.0,
+    -1.764437648774483, -0.4747565572063027, 2.369691846915802, 0.6195023590649829, 0.0, 0.0,
+    -8.0368370789113464e-2, -5.6490613592447572e-2, 0.4882856300427991, 0.5057162114816189, -0.1071428571428569, 0.0,
+];
+
+/// `γ_ij = β_ij − α_ij` of RODASP, computed at compile time.
+const RODASP_GAMMA: [f64; 36] = {
+    let mut g = [0.0; 36];
+    let a = RODASP_ALPHA;
+    let mut i = 0;
+    while i < 36 {
+        g[i] = RODASP_BETA[i] - a[i];
+        i += 1;
+    }
+    g
+};
+
+#[rustfmt::skip]
+const RODASP_ALPHA: [f64; 36] = [
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.75, 0.0, 0.0, 0.0, 0.0, 0.0,
+    8.6120400814152190e-2, 0.1238795991858478, 0.0, 0.0, 0.0, 0.0,
+    0.7749345355073236, 0.1492651549508680, -0.2941996904581916, 0.0, 0.0, 0.0,
+    5.308746682646142, 1.330892140037269, -5.374137811655562, -0.2655010110278497, 0.0, 0.0,
+    -1.764437648774483, -0.4747565572063027, 2.369691846915802, 0.6195023590649829, 0.25, 0.0,
+];
 
 /// Rosenbrock-W stepper with a finite-difference Jacobian and cubic Hermite dense output.
 pub struct Rosenbrock {
@@ -167,7 +223,8 @@ impl Stepper for Rosenbrock {
         let (n, tab) = (self.n, self.tab);
         let s = tab.stages;
         let retry = std::mem::replace(&mut self.pending, true);
-        let stale = self.jac_age.map_or(true, |age| age > JACOBIAN_MAX_AGE);
+        let max_age = if tab.w_method { JACOBIAN_MAX_AGE } else { 0 };
+        let stale = self.jac_age.map_or(true, |age| age > max_age);
         if stale || (retry && !self.jac_here) {
             self.jacobian(sys, t, x, tol, stats);
             self.jac_age = Some(0);
@@ -258,6 +315,48 @@ impl Stepper for Rosenbrock {
 #[cfg(test)]
 mod tests {
     use super::ROS34PW2 as T;
+
+    /// Order conditions up to 4 for Rosenbrock methods (Hairer–Wanner II, Table IV.7.1),
+    /// `β_ij = α_ij + γ_ij`, `β_i = Σ_j β_ij`, `α_i = Σ_j α_ij`; residuals to 1e-13 (the
+    /// coefficients are published to 16 digits).
+    #[test]
+    fn rodasp_satisfies_order_conditions_4_and_3() {
+        let t = &super::RODASP;
+        let (s, g) = (t.stages, t.gamma);
+        let a = |i: usize, j: usize| t.alpha[i * s + j];
+        let beta = |i: usize, j: usize| t.alpha[i * s + j] + t.gamma_ij[i * s + j];
+        let ai: Vec<f64> = (0..s).map(|i| (0..i).map(|j| a(i, j)).sum()).collect();
+        let bi: Vec<f64> = (0..s).map(|i| (0..i).map(|j| beta(i, j)).sum()).collect();
+        // β_jk β_k and β_jk α_k² summed over k < j
+        let bb: Vec<f64> = (0..s).map(|j| (0..j).map(|k| beta(j, k) * bi[k]).sum()).collect();
+        let ba2: Vec<f64> = (0..s).map(|j| (0..j).map(|k| beta(j, k) * ai[k] * ai[k]).sum()).collect();
+        let bbb: Vec<f64> = (0..s).map(|j| (0..j).map(|k| beta(j, k) * bb[k]).sum()).collect();
+        let ab: Vec<f64> = (0..s).map(|j| (0..j).map(|k| a(j, k) * bi[k]).sum()).collect();
+        for (w, ord) in [(t.b, 4), (t.b_hat, 3)] {
+            let sum = |f: &dyn Fn(usize) -> f64| (0..s).map(|i| w[i] * f(i)).sum::<f64>();
+            let conds: Vec<(f64, f64)> = [
+                (sum(&|_| 1.0), 1.0),
+                (sum(&|i| bi[i]), 0.5 - g),
+                (sum(&|i| ai[i] * ai[i]), 1.0 / 3.0),
+                (sum(&|i| bb[i]), 1.0 / 6.0 - g + g * g),
+                (sum(&|i| ai[i].powi(3)), 0.25),
+                (sum(&|i| ai[i] * ab[i]), 1.0 / 8.0 - g / 3.0),
+                (sum(&|i| ba2[i]), 1.0 / 12.0 - g / 3.0),
+                (sum(&|i| bbb[i]), 1.0 / 24.0 - g / 2.0 + 1.5 * g * g - g.powi(3)),
+            ]
+            .into_iter()
+            .take(if ord == 4 { 8 } else { 4 })
+            .collect();
+            for (k, (got, want)) in conds.iter().enumerate() {
+                assert!((got - want).abs() < 1e-13, "order {ord}, condition {k}: {got} vs {want}");
+            }
+        }
+        // stiffly accurate: b is the last row of β with γ on the diagonal
+        for j in 0..s - 1 {
+            assert!((t.b[j] - beta(s - 1, j)).abs() < 1e-15);
+        }
+        assert_eq!(t.b[s - 1], g);
+    }
 
     /// Order conditions up to 3 for Rosenbrock methods (Hairer–Wanner II, Table IV.7.1),
     /// with `β_ij = α_ij + γ_ij`, `β_i = Σ_j β_ij`, `α_i = Σ_j α_ij`.
