@@ -216,8 +216,10 @@ fn draw_plots(
     } else {
         sc.output.plot.clone()
     };
-    let mut files = Vec::new();
-    for spec in specs {
+    // the figures are built here and rendered in parallel below (rendering and PNG encoding
+    // are most of the time of a short run)
+    let mut jobs = Vec::new();
+    for spec in &specs {
         let (name, x) = (&spec.name, &spec.x);
         let base = if suffix.is_empty() { sc.label.clone() } else { sc.name.clone() };
         let path = dir.join(format!("{base}-{name}{suffix}.{ext}"));
@@ -272,11 +274,16 @@ fn draw_plots(
         };
         // an x-y plot of one panel (a loop, a portrait) reads better nearly square
         let layout = plot::Layout { height: (x != "t" && panels.len() == 1).then_some(640), logx: spec.logx };
-        plot::panels_with(&path, &title, &units::label(x, sc.units), &panels, &layout)
-            .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
-        files.push(path);
+        jobs.push((path, title, units::label(x, sc.units), panels, layout));
     }
-    Ok(files)
+    use rayon::prelude::*;
+    jobs.into_par_iter()
+        .map(|(path, title, xlabel, panels, layout)| {
+            plot::panels_with(&path, &title, &xlabel, &panels, &layout)
+                .map_err(|message| ReportError::Plot { path: path.display().to_string(), message })?;
+            Ok(path)
+        })
+        .collect()
 }
 
 /// The description shortened to a title (at most 100 characters, cut at a word).
