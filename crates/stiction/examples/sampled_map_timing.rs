@@ -10,7 +10,7 @@ use stiction::analysis::sampled_map::{MapState, SampledDrive};
 fn run(d: &SampledDrive, x0: f64, n: usize) -> f64 {
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
     let mut acc = 0.0;
-    d.iterate(&mut s, n, |_, st: MapState, _: stiction::analysis::sampled_map::Interval| {
+    d.iterate(&mut s, n, |_, st, _| {
         acc += st.x;
         true
     });

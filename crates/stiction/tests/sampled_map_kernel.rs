@@ -158,7 +158,7 @@ fn step_and_iterate_are_bit_identical() {
     let mut a = MapState { x: 0.8, v: -0.1, pending: 0.0 };
     let mut b = a;
     let mut seen = Vec::new();
-    d.iterate(&mut b, 500, |_, s: MapState, _: stiction::analysis::sampled_map::Interval| {
+    d.iterate(&mut b, 500, |_, s, _| {
         seen.push(s);
         true
     });

@@ -64,8 +64,8 @@ pub struct FrfSettings {
     /// settling is the larger of the two.
     pub settle_time: f64,
     /// The transient has died when the state at two successive period starts differs by at
-    /// most `settle_tol·max(|x_i|) + atol` in every component, twice in a row (0: always
-    /// settle the whole bound).
+    /// most `settle_tol` times its range over the period plus `atol`, in every component,
+    /// twice in a row (0: always settle the whole bound).
     pub settle_tol: f64,
     /// Periods measured.
     pub measure: usize,
@@ -154,8 +154,8 @@ impl crate::sim::Recorder for Range {
 /// Run the transient at the solver's own steps, unrecorded: first the whole periods that
 /// `settle_time` asks for (at least one), then period by period until the state at the period
 /// starts repeats (per state, `settle_tol` times its range over the period plus the solver's
-/// `atol`: a position at rest at the period starts still has its swing as scale) or the bound `max(settle, ⌈settle_time/T⌉)` is reached.
-/// Returns the periods run and the state then; `None` if a run fails. At low frequencies
+/// `atol`: a position at rest at the period starts still has its swing as scale) or the
+/// bound `max(settle, ⌈settle_time/T⌉)` is reached. Returns the periods run and the state then; `None` if a run fails. At low frequencies
 /// this ends after a few periods where the bound would simulate ten or twenty (the shipped
 /// FRF ran 8.8 s for this).
 fn settle<S: OdeSystem>(

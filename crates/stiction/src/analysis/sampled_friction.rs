@@ -3,7 +3,7 @@
 //! or keeps oscillating; below a critical initial amplitude it settles even where the
 //! frictionless loop is unstable, with a concave vibration envelope.
 
-use super::sampled_map::{Interval, MapState, MapVisit, SampledDrive};
+use super::sampled_map::{MapState, SampledDrive};
 
 /// Outcome of one run of the exact map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,10 +64,8 @@ pub fn classify_with_envelope(
     (o, concave)
 }
 
-/// What [`classify`] watches after every sample (a visitor type rather than a closure, so
-/// that it is inlined into each of `iterate`'s loops).
-struct Watch<'a, const PEAKS: bool> {
-    d: &'a SampledDrive,
+/// What [`classify`] watches after every sample.
+struct Watch<const PEAKS: bool> {
     bound: f64,
     tail: usize,
     amp: f64,
@@ -75,10 +73,10 @@ struct Watch<'a, const PEAKS: bool> {
     peaks: Peaks,
 }
 
-impl<const PEAKS: bool> MapVisit for &mut Watch<'_, PEAKS> {
+impl<const PEAKS: bool> Watch<PEAKS> {
+    /// After sample `k` (from 0) reached `st`: go on?
     #[inline(always)]
-    fn visit(&mut self, k: usize, st: MapState, _: Interval) -> bool {
-        let d = self.d;
+    fn see(&mut self, d: &SampledDrive, k: usize, st: MapState) -> bool {
         if PEAKS {
             self.peaks.push(st.x);
         }
@@ -106,7 +104,6 @@ fn classify_traced<const PEAKS: bool>(
 ) -> (Outcome, Peaks) {
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
     let mut w = Watch::<PEAKS> {
-        d,
         bound: blowup * x0.abs().max(f64::MIN_POSITIVE),
         tail: max_samples - max_samples / 10,
         amp: 0.0,
@@ -116,7 +113,7 @@ fn classify_traced<const PEAKS: bool>(
     if d.settled(&s) {
         w.end = Some(Outcome::Settled { samples: 0, x: s.x });
     } else {
-        d.iterate(&mut s, max_samples, &mut w);
+        d.iterate(&mut s, max_samples, |k, st, _| w.see(d, k, st));
     }
     (w.end.unwrap_or(Outcome::Bounded { amplitude: w.amp }), w.peaks)
 }
@@ -126,10 +123,9 @@ fn classify_traced<const PEAKS: bool>(
 /// kept as a running state, so the envelope needs no stored run.
 struct Peaks {
     tol: f64,
-    /// The last two values of `|x|`.
+    /// The last two values of `|x|` (before the second value, NaN and `|x0|`: every
+    /// comparison with NaN is false, so no peak is found at `x0`).
     prev: [f64; 2],
-    /// Values seen so far.
-    seen: usize,
     /// The last two peaks.
     last: [f64; 2],
     count: usize,
@@ -141,14 +137,14 @@ struct Peaks {
 impl Peaks {
     fn new(x0: f64) -> Peaks {
         let a = x0.abs();
-        Peaks { tol: 1e-12 * a, prev: [0.0, a], seen: 1, last: [0.0, a], count: 1, concave: true, all: None }
+        Peaks { tol: 1e-12 * a, prev: [f64::NAN, a], last: [0.0, a], count: 1, concave: true, all: None }
     }
 
     #[inline(always)]
     fn push(&mut self, x: f64) {
         let c = x.abs();
         let [a, b] = self.prev;
-        if self.seen >= 2 && b >= a && b > c {
+        if b >= a && b > c {
             if self.count >= 2 && b - 2.0 * self.last[1] + self.last[0] > self.tol {
                 self.concave = false;
             }
@@ -159,7 +155,6 @@ impl Peaks {
             }
         }
         self.prev = [b, c];
-        self.seen += 1;
     }
 }
 
@@ -204,7 +199,7 @@ pub struct Envelope {
 pub fn envelope(d: &SampledDrive, x0: f64, max_samples: usize) -> Envelope {
     let mut p = Peaks { all: Some(vec![x0.abs()]), ..Peaks::new(x0) };
     let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
-    d.iterate(&mut s, max_samples, |_, st: MapState, _: Interval| {
+    d.iterate(&mut s, max_samples, |_, st, _| {
         p.push(st.x);
         true
     });

@@ -103,11 +103,12 @@ impl SampledDrive {
         -self.kp * x - self.kd * v
     }
 
-    /// One sample period of the closed loop.
+    /// One sample period of the closed loop (the drive's constants are prepared per call:
+    /// for many samples use [`SampledDrive::iterate`]).
     #[inline]
     pub fn step(&self, s: &mut MapState) -> Interval {
         let mut info = Interval::default();
-        self.iterate(s, 1, |_, _: MapState, i: Interval| {
+        self.iterate(s, 1, |_, _, i| {
             info = i;
             true
         });
@@ -122,7 +123,12 @@ impl SampledDrive {
     /// the drive's constants precomputed (the same arithmetic as [`SampledDrive::interval`],
     /// so results are bit-identical however the map is stepped).
     #[inline]
-    pub fn iterate(&self, s: &mut MapState, n: usize, visit: impl MapVisit) -> usize {
+    pub fn iterate(
+        &self,
+        s: &mut MapState,
+        n: usize,
+        visit: impl FnMut(usize, MapState, Interval) -> bool,
+    ) -> usize {
         let k = Consts::of(self);
         match (self.c > 0.0, self.delay != 0, self.kd != 0.0) {
             (true, false, false) => k.run::<true, false, false>(s, n, visit),
@@ -148,7 +154,7 @@ impl SampledDrive {
         let mut s = MapState { x: x0, v: v0, pending: 0.0 };
         let mut out = Vec::with_capacity(n + 1);
         out.push(s);
-        self.iterate(&mut s, n, |_, st: MapState, _: Interval| {
+        self.iterate(&mut s, n, |_, st, _| {
             out.push(st);
             true
         });
@@ -176,23 +182,6 @@ fn g(z: f64) -> f64 {
         C.iter().rev().fold(0.0, |acc, c| acc * -z + c)
     } else {
         (z + (-z).exp_m1()) / (z * z)
-    }
-}
-
-/// What [`SampledDrive::iterate`] calls after every sample: `visit(k, state, interval)`
-/// says whether to go on. Any `FnMut(usize, &MapState, &Interval) -> bool` is one; a
-/// visitor of its own type can mark `visit` `#[inline(always)]`, which a closure cannot on
-/// stable Rust (LLVM does not always inline a closure into the eight loops of `iterate`: a
-/// call per sample cost the chart classification +60 % time).
-pub trait MapVisit {
-    /// After sample `k` (from 0) reached `state` over `interval`: go on?
-    fn visit(&mut self, k: usize, state: MapState, interval: Interval) -> bool;
-}
-
-impl<F: FnMut(usize, MapState, Interval) -> bool> MapVisit for F {
-    #[inline(always)]
-    fn visit(&mut self, k: usize, state: MapState, interval: Interval) -> bool {
-        self(k, state, interval)
     }
 }
 
@@ -224,7 +213,7 @@ struct Consts {
 
 /// A stretch of time `t` with the factors of the closed-form motion that depend only on `t`:
 /// computed once for the whole period `ts` (most intervals), per piece after a velocity zero.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct Span {
     /// Length [s].
     t: f64,
@@ -257,15 +246,7 @@ impl Consts {
             inv_m: 1.0 / d.m,
             inv_two_m: 0.5 / d.m,
             zero_reach: (1.0 + 1e-9) * if d.c > 0.0 { (d.c / d.m * d.ts).exp_m1() } else { d.ts },
-            full: Span {
-                t: 0.0,
-                one_minus_e: 0.0,
-                ome_lam: 0.0,
-                ome_c: 0.0,
-                tt_g_m: 0.0,
-                t_m: 0.0,
-                tt_2m: 0.0,
-            },
+            full: Span::default(),
         };
         k.full = k.span(d.ts);
         k
@@ -306,19 +287,11 @@ impl Consts {
         }
     }
 
-    /// Time until the velocity reaches zero under net force `a`, if it does.
-    #[inline(always)]
-    fn zero_time<const DAMPED: bool>(&self, v: f64, a: f64) -> Option<f64> {
-        if v * a >= 0.0 {
-            return None; // accelerating or coasting: no zero
-        }
-        Some(if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a })
-    }
-
-    /// [`Consts::zero_time`] where the zero may lie within one sample period, else `None`
-    /// without computing it: `tz < ts` is `m|v| < ts|a|` (undamped) or `c|v| < |a| (e^{c ts/m}
-    /// − 1)` (damped), tested with a relative margin of 1e-9 so that every zero near the end of
-    /// the interval is still computed exactly. Saves the division (and the logarithm) on the
+    /// Time until the velocity reaches zero under net force `a`, where that zero may lie
+    /// within one sample period, else `None` without computing it: none while accelerating or
+    /// coasting; `tz < ts` is `m|v| < ts|a|` (undamped) or `c|v| < |a| (e^{c ts/m} − 1)`
+    /// (damped), tested with a relative margin of 1e-9 so that every zero near the end of the
+    /// interval is still computed exactly. Saves the division (and the logarithm) on the
     /// intervals that slide through.
     #[inline(always)]
     fn zero_within_ts<const DAMPED: bool>(&self, v: f64, a: f64) -> Option<f64> {
@@ -329,7 +302,7 @@ impl Consts {
         if reach > a.abs() * self.zero_reach {
             return None;
         }
-        self.zero_time::<DAMPED>(v, a)
+        Some(if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a })
     }
 
     /// Exact motion over one sample interval from `(x, v)` under the held force `u`: while
@@ -373,7 +346,7 @@ impl Consts {
         &self,
         s: &mut MapState,
         n: usize,
-        mut visit: impl MapVisit,
+        mut visit: impl FnMut(usize, MapState, Interval) -> bool,
     ) -> usize {
         // a local copy, so that the state lives in registers rather than behind `s`
         let mut st = *s;
@@ -383,7 +356,7 @@ impl Consts {
             let (x, v, info) = self.interval::<DAMPED>(st.x, st.v, u);
             st.x = x;
             st.v = v;
-            if !visit.visit(k, st, info) {
+            if !visit(k, st, info) {
                 *s = st;
                 return k + 1;
             }

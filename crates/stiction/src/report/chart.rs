@@ -229,10 +229,10 @@ fn axis_label(name: &str) -> String {
 /// Most grid points drawn per axis: a figure of ~1000 pixels cannot show more, and the cells
 /// of a 4096² chart would take ~1 GB to draw. Larger grids are drawn at every k-th point
 /// (the title says so; the table holds every point).
-pub const MAX_DRAWN_PER_AXIS: usize = 2048;
+const MAX_DRAWN_PER_AXIS: usize = 2048;
 
 /// The stride that draws at most [`MAX_DRAWN_PER_AXIS`] of `n` points.
-pub fn drawn_stride(n: usize) -> usize {
+fn drawn_stride(n: usize) -> usize {
     n.div_ceil(MAX_DRAWN_PER_AXIS).max(1)
 }
 

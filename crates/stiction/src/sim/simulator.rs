@@ -259,14 +259,12 @@ impl Simulator {
 
             // Event location on the dense output of this step, scanned in EVENT_SCAN
             // sub-intervals so a guard that dips below zero and recovers within one long
-            // step (a stuck contact under a sine force takes long steps) is not missed.
-            // (no call at all for a system without guards: `events` may cost a contact
-            // evaluation even when it writes nothing)
-            if ne > 0 {
-                sys.events(t_new, &x_new, &mut g_new);
-            }
+            // step (a stuck contact under a sine force takes long steps) is not missed. A
+            // system without guards is not asked at all (`events` may cost a contact
+            // evaluation even when it writes nothing).
             let mut first: Option<(f64, usize)> = None;
             if ne > 0 {
+                sys.events(t_new, &x_new, &mut g_new);
                 g_lo.copy_from_slice(&g_prev);
                 let mut ta = t;
                 for k in 1..=EVENT_SCAN {

@@ -68,11 +68,11 @@ pub static ROS34PW2: RosenbrockTableau = RosenbrockTableau {
 #[rustfmt::skip]
 pub static RODASP: RosenbrockTableau = RosenbrockTableau {
     stages: 6,
-    gamma: 0.25,
+    gamma: RODASP_G,
     alpha: &RODASP_ALPHA,
     gamma_ij: &RODASP_GAMMA,
-    b: &[-8.0368370789113464e-2, -5.6490613592447572e-2, 0.4882856300427991, 0.5057162114816189, -0.1071428571428569, 0.25],
-    b_hat: &[-1.764437648774483, -0.4747565572063027, 2.369691846915802, 0.6195023590649829, 0.25, 0.0],
+    b: &beta_row(5),
+    b_hat: &beta_row(4),
     order: 4,
     embedded_order: 3,
     w_method: false,
@@ -88,6 +88,22 @@ const RODASP_BETA: [f64; 36] = [
     -1.764437648774483, -0.4747565572063027, 2.369691846915802, 0.6195023590649829, 0.0, 0.0,
     -8.0368370789113464e-2, -5.6490613592447572e-2, 0.4882856300427991, 0.5057162114816189, -0.1071428571428569, 0.0,
 ];
+
+/// Row `i` of RODASP's `β` with `γ` on the diagonal: `b` is the last row (stiffly accurate),
+/// `b̂` the one before, as published.
+const fn beta_row(i: usize) -> [f64; 6] {
+    let mut r = [0.0; 6];
+    let mut j = 0;
+    while j < i {
+        r[j] = RODASP_BETA[i * 6 + j];
+        j += 1;
+    }
+    r[i] = RODASP_G;
+    r
+}
+
+/// RODASP's diagonal `γ`.
+const RODASP_G: f64 = 0.25;
 
 /// `γ_ij = β_ij − α_ij` of RODASP, computed at compile time.
 const RODASP_GAMMA: [f64; 36] = {
@@ -314,69 +330,61 @@ impl Stepper for Rosenbrock {
 
 #[cfg(test)]
 mod tests {
-    use super::ROS34PW2 as T;
+    use super::{RosenbrockTableau, RODASP, ROS34PW2};
 
-    /// Order conditions up to 4 for Rosenbrock methods (Hairer–Wanner II, Table IV.7.1),
-    /// `β_ij = α_ij + γ_ij`, `β_i = Σ_j β_ij`, `α_i = Σ_j α_ij`; residuals to 1e-13 (the
-    /// coefficients are published to 16 digits).
-    #[test]
-    fn rodasp_satisfies_order_conditions_4_and_3() {
-        let t = &super::RODASP;
+    /// The order conditions of a Rosenbrock method up to order 4 (Hairer–Wanner II, Table
+    /// IV.7.1) for the weights `w`, as `(value, required)` pairs — the first 1, 2, 4 or 8 for
+    /// orders 1 to 4 — with `β_ij = α_ij + γ_ij`, `β_i = Σ_j β_ij`, `α_i = Σ_j α_ij`.
+    fn order_conditions(t: &RosenbrockTableau, w: &[f64], order: u32) -> Vec<(f64, f64)> {
         let (s, g) = (t.stages, t.gamma);
         let a = |i: usize, j: usize| t.alpha[i * s + j];
         let beta = |i: usize, j: usize| t.alpha[i * s + j] + t.gamma_ij[i * s + j];
         let ai: Vec<f64> = (0..s).map(|i| (0..i).map(|j| a(i, j)).sum()).collect();
         let bi: Vec<f64> = (0..s).map(|i| (0..i).map(|j| beta(i, j)).sum()).collect();
-        // β_jk β_k and β_jk α_k² summed over k < j
+        // β_jk β_k, β_jk α_k², β_jk (β_kl β_l) and α_jk β_k summed over k < j
         let bb: Vec<f64> = (0..s).map(|j| (0..j).map(|k| beta(j, k) * bi[k]).sum()).collect();
         let ba2: Vec<f64> = (0..s).map(|j| (0..j).map(|k| beta(j, k) * ai[k] * ai[k]).sum()).collect();
         let bbb: Vec<f64> = (0..s).map(|j| (0..j).map(|k| beta(j, k) * bb[k]).sum()).collect();
         let ab: Vec<f64> = (0..s).map(|j| (0..j).map(|k| a(j, k) * bi[k]).sum()).collect();
-        for (w, ord) in [(t.b, 4), (t.b_hat, 3)] {
-            let sum = |f: &dyn Fn(usize) -> f64| (0..s).map(|i| w[i] * f(i)).sum::<f64>();
-            let conds: Vec<(f64, f64)> = [
-                (sum(&|_| 1.0), 1.0),
-                (sum(&|i| bi[i]), 0.5 - g),
-                (sum(&|i| ai[i] * ai[i]), 1.0 / 3.0),
-                (sum(&|i| bb[i]), 1.0 / 6.0 - g + g * g),
-                (sum(&|i| ai[i].powi(3)), 0.25),
-                (sum(&|i| ai[i] * ab[i]), 1.0 / 8.0 - g / 3.0),
-                (sum(&|i| ba2[i]), 1.0 / 12.0 - g / 3.0),
-                (sum(&|i| bbb[i]), 1.0 / 24.0 - g / 2.0 + 1.5 * g * g - g.powi(3)),
-            ]
-            .into_iter()
-            .take(if ord == 4 { 8 } else { 4 })
-            .collect();
-            for (k, (got, want)) in conds.iter().enumerate() {
-                assert!((got - want).abs() < 1e-13, "order {ord}, condition {k}: {got} vs {want}");
-            }
-        }
-        // stiffly accurate: b is the last row of β with γ on the diagonal
-        for j in 0..s - 1 {
-            assert!((t.b[j] - beta(s - 1, j)).abs() < 1e-15);
-        }
-        assert_eq!(t.b[s - 1], g);
+        let sum = |f: &dyn Fn(usize) -> f64| (0..s).map(|i| w[i] * f(i)).sum::<f64>();
+        let all = [
+            (sum(&|_| 1.0), 1.0),
+            (sum(&|i| bi[i]), 0.5 - g),
+            (sum(&|i| ai[i] * ai[i]), 1.0 / 3.0),
+            (sum(&|i| bb[i]), 1.0 / 6.0 - g + g * g),
+            (sum(&|i| ai[i].powi(3)), 0.25),
+            (sum(&|i| ai[i] * ab[i]), 1.0 / 8.0 - g / 3.0),
+            (sum(&|i| ba2[i]), 1.0 / 12.0 - g / 3.0),
+            (sum(&|i| bbb[i]), 1.0 / 24.0 - g / 2.0 + 1.5 * g * g - g.powi(3)),
+        ];
+        all[..[1, 2, 4, 8][order as usize - 1]].to_vec()
     }
 
-    /// Order conditions up to 3 for Rosenbrock methods (Hairer–Wanner II, Table IV.7.1),
-    /// with `β_ij = α_ij + γ_ij`, `β_i = Σ_j β_ij`, `α_i = Σ_j α_ij`.
-    #[test]
-    fn ros34pw2_satisfies_order_conditions() {
-        let s = T.stages;
-        let g = T.gamma;
-        let a = |i: usize, j: usize| T.alpha[i * s + j];
-        let beta = |i: usize, j: usize| T.alpha[i * s + j] + T.gamma_ij[i * s + j];
-        let ai: Vec<f64> = (0..s).map(|i| (0..i).map(|j| a(i, j)).sum()).collect();
-        let bi: Vec<f64> = (0..s).map(|i| (0..i).map(|j| beta(i, j)).sum()).collect();
-        for (w, ord) in [(T.b, 3), (T.b_hat, 2)] {
-            let sum = |f: &dyn Fn(usize) -> f64| (0..s).map(|i| w[i] * f(i)).sum::<f64>();
-            assert!((sum(&|_| 1.0) - 1.0).abs() < 1e-14);
-            assert!((sum(&|i| bi[i]) - (0.5 - g)).abs() < 1e-14);
-            if ord >= 3 {
-                assert!((sum(&|i| ai[i] * ai[i]) - 1.0 / 3.0).abs() < 1e-14);
-                let bb = sum(&|i| (0..i).map(|j| beta(i, j) * bi[j]).sum());
-                assert!((bb - (1.0 / 6.0 - g + g * g)).abs() < 1e-14);
+    fn assert_order(t: &RosenbrockTableau, tol: f64) {
+        for (w, ord) in [(t.b, t.order), (t.b_hat, t.embedded_order)] {
+            for (k, (got, want)) in order_conditions(t, w, ord).iter().enumerate() {
+                assert!((got - want).abs() < tol, "order {ord}, condition {k}: {got} vs {want}");
             }
         }
+    }
+
+    /// RODASP: order 4 and its embedded order 3, residuals to 1e-13 (the coefficients are
+    /// published to 16 digits), and stiffly accurate.
+    #[test]
+    fn rodasp_satisfies_order_conditions_4_and_3() {
+        let t = &RODASP;
+        assert_order(t, 1e-13);
+        // stiffly accurate: b is the last row of β with γ on the diagonal
+        let s = t.stages;
+        for j in 0..s - 1 {
+            assert!((t.b[j] - (t.alpha[(s - 1) * s + j] + t.gamma_ij[(s - 1) * s + j])).abs() < 1e-15);
+        }
+        assert_eq!(t.b[s - 1], t.gamma);
+    }
+
+    /// ROS34PW2: order 3 and its embedded order 2, residuals to 1e-14.
+    #[test]
+    fn ros34pw2_satisfies_order_conditions() {
+        assert_order(&ROS34PW2, 1e-14);
     }
 }
