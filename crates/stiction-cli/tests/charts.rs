@@ -3,6 +3,7 @@
 
 mod common;
 use common::*;
+use stiction::scenario::data_file::header_is;
 
 fn chart(name: &str) -> String {
     format!("{}/../../charts/{name}.toml", env!("CARGO_MANIFEST_DIR"))
@@ -76,8 +77,11 @@ fn shards_merge_bit_identically_and_threads_do_not_change_results() {
     // class codes and sample counts are integers in the CSV
     let text = String::from_utf8(a).unwrap();
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let class = head.iter().position(|c| *c == "class").unwrap();
-    let samples = head.iter().position(|c| *c == "samples").unwrap();
+    // every column but the index carries its unit
+    assert_eq!(head[0], "index");
+    assert!(head.contains(&"class [-]") && head.contains(&"critical_amplitude [m]"), "{head:?}");
+    let class = head.iter().position(|c| header_is(c, "class")).unwrap();
+    let samples = head.iter().position(|c| header_is(c, "samples")).unwrap();
     for l in text.lines().skip(1).take(50) {
         let f: Vec<&str> = l.split(',').collect();
         assert!(["0", "1", "2"].contains(&f[class]), "class {}", f[class]);
@@ -263,7 +267,7 @@ fn shipped_studies_run_and_a_two_axis_study_draws_heat_maps() {
     let text = std::fs::read_to_string(d.join("lugre_rig_vp.csv")).unwrap();
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |name: &str| -> Vec<f64> {
-        let i = head.iter().position(|h| *h == name).unwrap();
+        let i = head.iter().position(|h| header_is(h, name)).unwrap();
         text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
     };
     let (vp, period) = (col("plant.vp"), col("analysis.period.period_s"));
@@ -336,7 +340,7 @@ fn the_sampled_study_through_the_simulator_matches_the_exact_map_chart_point_by_
     let c = csv(&d, "same_grid");
     let text = std::fs::read_to_string(d.join("sampled_ts_kp.csv")).unwrap();
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let at = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let at = |name: &str| head.iter().position(|h| header_is(h, name)).unwrap();
     let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 144);
     let (mut settled, mut diverged) = (0, 0);
@@ -385,7 +389,7 @@ fn the_pd_coulomb_rest_set_lies_in_the_closed_form_dead_zone() {
     let text = std::fs::read_to_string(d.join("pd_coulomb_rest_set.shard-5-of-12.csv")).unwrap();
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |name: &str| -> Vec<f64> {
-        let i = head.iter().position(|h| *h == name).unwrap();
+        let i = head.iter().position(|h| header_is(h, name)).unwrap();
         text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
     };
     let (x, stuck) = (col("analysis.stuck.final_x"), col("analysis.stuck.ends_stuck"));
@@ -406,9 +410,12 @@ fn the_lugre_rig_map_shows_stick_slip_beside_linearly_stable_sliding() {
     let text = std::fs::read_to_string(d.join("lugre_rig_k_vp.csv")).unwrap();
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |name: &str| -> Vec<f64> {
-        let i = head.iter().position(|h| *h == name).unwrap();
+        let i = head.iter().position(|h| header_is(h, name)).unwrap();
         text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
     };
+    for h in ["plant.vp [m/s]", "analysis.period.period_s [s]", "analysis.sliding_stability.stable [-]"] {
+        assert!(head.contains(&h), "{h} in {head:?}");
+    }
     let (vp, period, stable) =
         (col("plant.vp"), col("analysis.period.period_s"), col("analysis.sliding_stability.stable"));
     assert_eq!(vp.len(), 120);

@@ -68,6 +68,11 @@ fn a_static_fit_writes_report_series_fitted_section_and_plots() {
     assert_eq!(t["friction"]["model"].as_str(), Some("coulomb_viscous"));
     let series = std::fs::read_to_string(out.join("cv_coulomb_viscous.csv")).unwrap();
     assert_eq!(series.lines().count(), 41, "header and 40 pairs");
+    // the columns carry their units (a static fit of the friction force)
+    assert_eq!(
+        series.lines().next().unwrap(),
+        "t [s],x [m],v [m/s],measured [N],model [N],residual [N],window"
+    );
     assert!(
         series.lines().nth(1).unwrap().ends_with(",fit")
             && series.lines().last().unwrap().ends_with(",validation")

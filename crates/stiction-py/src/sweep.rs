@@ -47,6 +47,16 @@ impl StudyHandle {
         self.study.columns()
     }
 
+    /// The unit of each column (`""` where none is known), in the order of `columns()`.
+    fn units(&self) -> Vec<String> {
+        self.study.units.clone()
+    }
+
+    /// The CSV header `stiction sweep` writes: the columns with their units, `plant.m [kg]`.
+    fn header(&self) -> Vec<String> {
+        self.study.header()
+    }
+
     /// Evaluate points `start..stop` (on `threads` threads; 0: all cores) into a dict of
     /// columns: `index` int64, axes float64, numeric metrics float64, labelled metrics and
     /// `status` as lists of str (a labelled metric of a failed point is NaN, as in the CSV).

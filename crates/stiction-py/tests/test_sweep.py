@@ -46,7 +46,12 @@ def test_a_sweep_from_python_equals_the_cli_csv(cli, tmp_path, name):
     rows = cli_rows(cli, study, tmp_path / "out")
     df = stiction.sweep(study)
     header, body = rows[0], rows[1:]
-    assert list(df.columns) == header
+    # the CSV names each column with its unit where one is known; the frame keeps the names
+    ref = stiction.StudyRef.of(study)
+    assert header == ref.header()
+    units = ref.units()
+    assert header == [f"{c} [{units[c]}]" if units[c] else c for c in df.columns]
+    header = list(df.columns)
     assert len(df) == len(body) > 10
     for i, rec in enumerate(body):
         for c, text in zip(header, rec):

@@ -73,4 +73,56 @@ fn a_study_writes_its_table_as_parquet_beside_the_csv() {
         assert_eq!(fx.value(i), r[2].parse::<f64>().unwrap());
         assert_eq!(status.value(i), r.last().unwrap());
     }
+    // the CSV header carries the units; Parquet keeps bare names with the unit as metadata
+    assert_eq!(csv.lines().next().unwrap(), "index,plant.m [kg],final.x [m],t_reached [s],status");
+    let schema = batch.schema();
+    assert_eq!(schema.field_with_name("plant.m").unwrap().metadata()["unit"], "kg");
+    assert_eq!(schema.field_with_name("final.x").unwrap().metadata()["unit"], "m");
+    let index = batch.column_by_name("index").unwrap().as_primitive::<arrow_array::types::Int64Type>();
+    assert_eq!((0..3).map(|i| index.value(i)).collect::<Vec<_>>(), [0, 1, 2]);
+}
+
+#[test]
+fn a_streamed_study_gives_the_rows_of_the_whole_run_in_order_chunk_by_chunk() {
+    let d = std::env::temp_dir().join(format!("stiction-study-chunks-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let base = format!("{}/../../experiments/coulomb_oscillator.toml", env!("CARGO_MANIFEST_DIR"));
+    let study = format!(
+        "[study]\nname = \"ch\"\nbase = \"{base}\"\nmetrics = [\"final.x\"]\n\
+         [set]\n\"experiment.t_end\" = 1.0\n\
+         [[axis]]\npath = \"plant.m\"\nfrom = 1.0\nto = 3.0\nn = 70\n"
+    );
+    std::fs::write(d.join("ch.toml"), study).unwrap();
+    let st = stiction::experiment::study::Study::load(&d.join("ch.toml")).unwrap();
+    let whole = st.run(None, || ());
+    let mut chunks = Vec::new();
+    let done: Result<(), ()> = st.run_chunked(
+        None,
+        16,
+        || (),
+        |c| {
+            chunks.push(c);
+            Ok(())
+        },
+    );
+    done.unwrap();
+    assert_eq!(chunks.iter().map(Vec::len).collect::<Vec<_>>(), [16, 16, 16, 16, 6]);
+    let streamed: Vec<_> = chunks.into_iter().flatten().collect();
+    assert_eq!(streamed.len(), 70);
+    for (a, b) in whole.iter().zip(&streamed) {
+        assert_eq!((a.index, &a.x, &a.status), (b.index, &b.x, &b.status));
+        assert_eq!(format!("{:?}", a.metrics), format!("{:?}", b.metrics));
+    }
+    // a sink's error ends the sweep and is returned
+    let mut calls = 0;
+    let stopped = st.run_chunked(
+        None,
+        16,
+        || (),
+        |_| {
+            calls += 1;
+            Err("disk full")
+        },
+    );
+    assert_eq!((stopped, calls), (Err("disk full"), 1));
 }

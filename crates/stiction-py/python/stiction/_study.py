@@ -51,6 +51,15 @@ class StudyRef:
     def columns(self) -> List[str]:
         return self.handle().columns()
 
+    def units(self) -> Dict[str, str]:
+        """The unit of each column (``""`` where none is known): ``{"plant.m": "kg", ...}``."""
+        h = self.handle()
+        return dict(zip(h.columns(), h.units()))
+
+    def header(self) -> List[str]:
+        """The CSV header ``stiction sweep`` writes: each column with its unit, ``plant.m [kg]``."""
+        return self.handle().header()
+
 
 _HANDLES: Dict[str, Any] = {}
 _LOCK = threading.Lock()

@@ -42,6 +42,51 @@ pub fn label(name: &str, units: UnitSystem) -> String {
     format!("{name} [{}]", unit_of(name, units))
 }
 
+/// `name [unit]`, or the bare name where the unit is not known (`""`).
+pub fn with_unit(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{unit}]")
+    }
+}
+
+/// The unit of a value of the run summary by its path (a study metric): `final.<column>` and
+/// `initial.<column>` by the column, `t_reached`, `stats.wall_s`, and `analysis.<name>.<key>`
+/// (with an index after a list key) as `docs/summary-schema.md` gives them; `""` where it
+/// gives none (labels, nested records): such a column keeps its bare name.
+pub fn summary_unit(path: &str, units: UnitSystem) -> &'static str {
+    if let Some(c) = path.strip_prefix("final.").or_else(|| path.strip_prefix("initial.")) {
+        return unit_of(c, units);
+    }
+    let keys: Vec<&str> = path.split('.').collect();
+    let indexed = |k: usize| keys.len() == k || (keys.len() == k + 1 && keys[k].parse::<usize>().is_ok());
+    match keys.as_slice() {
+        ["t_reached" | "t0" | "t_end"] | ["stats", "wall_s"] => "s",
+        ["analysis", "energy", "relative_residual"] => "-",
+        ["analysis", "energy", _] => "J",
+        ["analysis", _, key, ..] if indexed(3) => analysis_unit(key, units),
+        _ => "",
+    }
+}
+
+fn analysis_unit(key: &str, units: UnitSystem) -> &'static str {
+    let (pos, force) = (unit_of("x", units), unit_of("friction", units));
+    match key {
+        "period_s" | "std_s" | "t_start" | "t_end" | "intervals" | "t" | "total_s" | "longest_s"
+        | "mean_s" | "start_t" => "s",
+        "x_min" | "x_max" | "amplitude" | "rest_x" | "final_x" | "rest_errors" | "simulated_x" => pos,
+        "applied_force" | "friction_force" | "steady_force" => force,
+        "max_real" => "1/s",
+        "effective_damping" => "N*s/m",
+        "cycles" | "discarded" | "count" | "samples" | "slip_onsets" | "fraction" | "spectral_radius"
+        | "damping_ratio" | "eig_re" | "eig_im" | "max_abs_multiplier" | "rest_error_ratios"
+        | "converged" | "stable" | "settles_within_run" | "starts_stuck" | "ends_stuck" | "iterations"
+        | "evaluations" | "residual" => "-",
+        _ => "",
+    }
+}
+
 /// Is the column a small-integer code (a mode or side flag: −1, 0, 1, 2)? Such columns are
 /// written as integers (CSV `1`, Parquet `Int8`).
 pub fn is_code(name: &str) -> bool {
@@ -92,5 +137,28 @@ mod tests {
             assert!(!describe(c).is_empty(), "{c}");
         }
         assert_eq!(label("x", UnitSystem::Rotary), "x [rad]");
+    }
+
+    #[test]
+    fn summary_paths_carry_the_schema_units() {
+        let lin = UnitSystem::Linear;
+        for (path, unit) in [
+            ("final.x", "m"),
+            ("final.v", "m/s"),
+            ("t_reached", "s"),
+            ("analysis.period.period_s", "s"),
+            ("analysis.period.amplitude", "m"),
+            ("analysis.stuck.rest_errors.3", "m"),
+            ("analysis.breakaway.friction_force", "N"),
+            ("analysis.energy.friction_work", "J"),
+            ("analysis.energy.relative_residual", "-"),
+            ("analysis.limit_cycle.stability", ""),
+            ("analysis.limit_cycle.multipliers.0.abs", ""),
+            ("analysis.sampled_map.class", ""),
+        ] {
+            assert_eq!(summary_unit(path, lin), unit, "{path}");
+        }
+        assert_eq!(summary_unit("analysis.period.amplitude", UnitSystem::Rotary), "rad");
+        assert_eq!(with_unit("status", ""), "status");
     }
 }

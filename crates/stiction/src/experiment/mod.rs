@@ -252,6 +252,11 @@ impl Experiment {
         Ok((spec, text))
     }
 
+    /// The units of the selected run's columns (rotary plants: rad, rad/s, N·m).
+    pub fn units(&self) -> Result<crate::core::units::UnitSystem, SpecError> {
+        Ok(scenario::build::unit_system(&self.selected_spec()?.0.spec.plant))
+    }
+
     /// Every numeric parameter of the selected run by path (for [`with`](Self::with)), with
     /// its unit, bounds, meaning and value: the plant, input, controller, reference,
     /// compensation, sampling and actuator tables, then the friction model's parameters.

@@ -123,10 +123,9 @@ impl Run {
             warnings: sc.warnings.clone(),
             events: EventSummary::new(log.count, &log.kinds, &log.events),
             analysis: Analyses(entries),
-            columns: std::iter::once("t".to_string())
-                .chain(sc.system.state_names())
-                .chain(sc.system.output_names())
-                .map(|name| Column { unit: unit_of(&name, sc.units), name, values: Vec::new() })
+            columns: crate::sim::column_names(&sc.system.state_names(), &sc.system.output_names())
+                .into_iter()
+                .map(|name| Column { unit: unit_of(name, sc.units), name: name.into(), values: Vec::new() })
                 .collect(),
             files: Vec::new(),
         }

@@ -163,6 +163,8 @@ pub struct Study {
     /// FNV-1a hash of the study text, the base text and the variant: shards of another study
     /// or base are refused by `merge`.
     pub hash: String,
+    /// The unit of each column (`""` where none is known), in the order of [`Study::columns`].
+    pub units: Vec<String>,
 }
 
 /// FNV-1a, 64 bit: a hash that is the same on every platform and version (std's is not
@@ -287,7 +289,15 @@ impl Study {
         }
         let variant = spec.study.variant.clone().unwrap_or_default();
         let hash = fnv1a(&[text.as_bytes(), base_text.as_bytes(), variant.as_bytes()]);
-        Ok(Study { spec, base, points, axes, hash })
+        let units = column_units(&spec, &base);
+        Ok(Study { spec, base, points, axes, hash, units })
+    }
+
+    /// The CSV header: the [`columns`](Self::columns) with their units, `plant.m [kg]`,
+    /// `final.x [m]`, `analysis.period.period_s [s]`; a column whose unit is not known (a
+    /// label, the index, the status) keeps its bare name.
+    pub fn header(&self) -> Vec<String> {
+        self.columns().iter().zip(&self.units).map(|(c, u)| crate::core::units::with_unit(c, u)).collect()
     }
 
     /// Column names of a row: `index`, the axis paths, the metrics, `status`.
@@ -332,8 +342,34 @@ impl Study {
 
     /// Evaluate every point (or one shard's) in parallel, in point order; `tick` once a point.
     pub fn run(&self, shard: Option<Shard>, tick: impl Fn() + Sync) -> Vec<Row> {
-        let idx: Vec<usize> = (0..self.points.len()).filter(|&i| shard.is_none_or(|s| s.owns(i))).collect();
-        self.run_points(idx, tick)
+        self.run_points(self.owned(shard), tick)
+    }
+
+    /// The points of `shard` (all without one), in order.
+    fn owned(&self, shard: Option<Shard>) -> Vec<usize> {
+        (0..self.points.len()).filter(|&i| shard.is_none_or(|s| s.owns(i))).collect()
+    }
+
+    /// Points per chunk of [`run_chunked`](Self::run_chunked) that keep every thread busy:
+    /// 16 per thread.
+    pub fn default_chunk() -> usize {
+        16 * rayon::current_num_threads().max(1)
+    }
+
+    /// [`run`](Self::run) streamed: `sink` gets the rows `chunk` points at a time (at least
+    /// one) in point order, so memory is bounded by a chunk, not by the study; the first
+    /// error of `sink` ends the sweep and is returned.
+    pub fn run_chunked<E>(
+        &self,
+        shard: Option<Shard>,
+        chunk: usize,
+        tick: impl Fn() + Sync,
+        mut sink: impl FnMut(Vec<Row>) -> Result<(), E>,
+    ) -> Result<(), E> {
+        for c in self.owned(shard).chunks(chunk.max(1)) {
+            sink(self.run_points(c.to_vec(), &tick))?;
+        }
+        Ok(())
     }
 
     /// Evaluate the points `idx` in parallel, in the order given (a chunk of a distributed
@@ -347,6 +383,25 @@ impl Study {
             })
             .collect()
     }
+}
+
+/// Units of `index`, the axes (the parameter tables' unit, else a column's for `initial.*`),
+/// the metrics (the summary schema's) and `status`.
+fn column_units(spec: &StudySpec, base: &Experiment) -> Vec<String> {
+    use crate::core::units::summary_unit;
+    let units = base.units().unwrap_or_default();
+    let params = base.parameters().unwrap_or_default();
+    let axis = |path: &str| {
+        params
+            .iter()
+            .find(|p| p.path == path)
+            .map_or_else(|| summary_unit(path, units).to_string(), |p| p.spec.unit.to_string())
+    };
+    std::iter::once(String::new())
+        .chain(spec.axis.iter().map(|a| axis(&a.path)))
+        .chain(spec.study.metrics.iter().map(|m| summary_unit(m, units).to_string()))
+        .chain([String::new()])
+        .collect()
 }
 
 fn metric(json: &mut Option<serde_json::Value>, r: &super::RunResult, path: &str) -> Metric {

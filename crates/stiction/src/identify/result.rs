@@ -50,6 +50,9 @@ pub struct DataInfo {
     pub velocity_from: String,
     /// The fitted data role.
     pub signal: String,
+    /// Units of the series columns: `t`, `x`, `v` and the fitted signal (the data are in SI
+    /// after the `[data]` scale factors; a simulation-mode fit of a rotary plant is in rad).
+    pub units: std::collections::BTreeMap<String, String>,
     /// Fitting window [s].
     pub fit_window: [f64; 2],
     /// Validation window [s].
@@ -196,12 +199,32 @@ impl FitReport {
                 rows_kept: d.rows_kept,
                 velocity_from: d.velocity_from.clone(),
                 signal: fit.signal().to_string(),
+                units: series_units(fit),
                 fit_window: fit.file.data.fit,
                 validation_window: fit.file.data.validate,
             },
             models,
         }
     }
+}
+
+/// The units of `t`, `x`, `v` and the fitted signal: a simulation-mode fit's by its
+/// experiment's plant, the contact's (m, m/s, N) otherwise.
+fn series_units(fit: &Fit) -> std::collections::BTreeMap<String, String> {
+    use crate::core::units::{unit_of, UnitSystem};
+    let units = match (fit.file.fit.mode, &fit.file.fit.experiment) {
+        (super::spec::Mode::Simulation, Some(file)) => {
+            Experiment::from_file(fit.base.join(file)).and_then(|e| e.units()).unwrap_or_default()
+        }
+        _ => UnitSystem::Linear,
+    };
+    let signal = fit.signal();
+    // the data roles: `f` is the friction force, `u` the command, `normal` a force
+    let role = |r: &str| match r {
+        "f" | "normal" => unit_of("friction", units),
+        r => unit_of(r, units),
+    };
+    ["t", "x", "v", signal].iter().map(|r| (r.to_string(), role(r).to_string())).collect()
 }
 
 /// A mode's problems: the fit window's, and one over fit ∪ validation for the report.

@@ -100,7 +100,7 @@ pub fn merge(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     if let Some((k, _, p)) = shards.iter().enumerate().find(|(j, s)| s.0 != j + 1).map(|(_, s)| s) {
         return Err(ReportError::Unsupported(format!("{}: shard {k} of {n} does not exist", p.display())));
     }
-    let header = chart.columns().join(",");
+    let header = chart.header().join(",");
     let (nx, total, width) =
         (chart.x.values.len(), chart.x.values.len() * chart.y.values.len(), chart.columns().len());
     let mut wall = 0.0;
@@ -214,16 +214,7 @@ fn cell_color(friction: bool, v: f64) -> RGBColor {
 }
 
 fn axis_label(name: &str) -> String {
-    let unit = match name {
-        "ts" => " [s]",
-        "kp" => " [N/m]",
-        "kd" | "c" => " [N*s/m]",
-        "f" => " [N]",
-        "m" => " [kg]",
-        "x0" => " [m]",
-        _ => " [-]",
-    };
-    format!("{name}{unit}")
+    format!("{name} [{}]", crate::scenario::chart::unit(name))
 }
 
 /// Most grid points drawn per axis: a figure of ~1000 pixels cannot show more, and the cells

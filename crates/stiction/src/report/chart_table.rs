@@ -24,7 +24,7 @@ pub(super) fn format_row(row: &[f64], integer: &[bool]) -> String {
 }
 
 /// `path` + `.partial`: where a file is written until it is complete.
-fn partial(path: &Path) -> PathBuf {
+pub(super) fn partial(path: &Path) -> PathBuf {
     let mut p = path.as_os_str().to_owned();
     p.push(".partial");
     PathBuf::from(p)
@@ -66,13 +66,14 @@ impl TableOut {
         let tmp = partial(csv);
         let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
         let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-        writeln!(w, "{}", columns.join(",")).map_err(io(&tmp))?;
+        writeln!(w, "{}", chart.header().join(",")).map_err(io(&tmp))?;
         #[cfg(feature = "parquet")]
         let parquet = match parquet {
             Some(p) => {
                 let mut r = super::parquet_out::ParquetRecorder::create(&partial(p), Default::default())
                     .map_err(io(p))?;
-                r.begin_columns(&columns);
+                let units: Vec<&str> = columns.iter().map(|c| crate::scenario::chart::unit(c)).collect();
+                r.begin_columns_with_units(&columns, &units);
                 Some((p.to_path_buf(), r))
             }
             None => None,

@@ -73,7 +73,7 @@ pub fn write(rep: &FitReport, out: &Path, plots: bool) -> Result<Vec<PathBuf>, R
     for m in &rep.models {
         let stem = format!("{}_{}", rep.name, m.label);
         let csv = out.join(format!("{stem}.csv"));
-        std::fs::write(&csv, series_csv(m)).map_err(io(&csv))?;
+        std::fs::write(&csv, series_csv(rep, m)).map_err(io(&csv))?;
         files.push(csv);
         let toml_path = out.join(format!("{stem}.fitted.toml"));
         let motion = format!("{stem}_motion.csv");
@@ -83,7 +83,7 @@ pub fn write(rep: &FitReport, out: &Path, plots: bool) -> Result<Vec<PathBuf>, R
         files.push(toml_path);
         if rerun {
             let p = out.join(&motion);
-            let mut text = String::from("t,v\n");
+            let mut text = format!("t [s],v [{}]\n", rep.data.units.get("v").map_or("m/s", String::as_str));
             for (t, v) in m.series.t.iter().zip(&m.series.v) {
                 let _ = writeln!(text, "{t},{v}");
             }
@@ -103,9 +103,16 @@ pub fn write(rep: &FitReport, out: &Path, plots: bool) -> Result<Vec<PathBuf>, R
     Ok(files)
 }
 
-fn series_csv(m: &ModelFit) -> String {
+fn series_csv(rep: &FitReport, m: &ModelFit) -> String {
     let s = &m.series;
-    let mut out = String::from("t,x,v,measured,model,residual,window\n");
+    let u = |r: &str| rep.data.units.get(r).map_or("", String::as_str);
+    let y = u(&rep.data.signal);
+    let mut out = format!(
+        "t [{}],x [{}],v [{}],measured [{y}],model [{y}],residual [{y}],window\n",
+        u("t"),
+        u("x"),
+        u("v")
+    );
     for i in 0..s.t.len() {
         let w = if s.fit.contains(&i) {
             "fit"

@@ -16,6 +16,7 @@ pub mod reproduce;
 mod rest_errors;
 mod shards;
 pub mod study;
+mod study_table;
 mod summary_plot;
 pub use summary_plot::scalars;
 pub(crate) mod ticks;

@@ -87,14 +87,21 @@ impl ParquetRecorder {
 impl ParquetRecorder {
     /// Start the file with these columns (a chart's table; a run's are `t`, states, outputs).
     pub fn begin_columns<S: AsRef<str>>(&mut self, names: &[S]) {
+        let units: Vec<&str> = names.iter().map(|n| unit_of(n.as_ref(), self.units)).collect();
+        self.begin_columns_with_units(names, &units);
+    }
+
+    /// [`begin_columns`](Self::begin_columns) with the unit of each column given.
+    pub fn begin_columns_with_units<S: AsRef<str>>(&mut self, names: &[S], units: &[&str]) {
         let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
         self.code = names.iter().map(|n| is_code(n)).collect();
         let schema = Arc::new(Schema::new(
             names
                 .iter()
                 .zip(&self.code)
-                .map(|(n, &code)| {
-                    let meta = [("unit", unit_of(n, self.units)), ("description", describe(n))]
+                .zip(units)
+                .map(|((n, &code), unit)| {
+                    let meta = [("unit", *unit), ("description", describe(n))]
                         .map(|(k, v)| (k.to_string(), v.to_string()));
                     Field::new(*n, if code { DataType::Int8 } else { DataType::Float64 }, code)
                         .with_metadata(meta.into_iter().collect::<std::collections::HashMap<_, _>>())
@@ -133,11 +140,7 @@ impl ParquetRecorder {
 
 impl Recorder for ParquetRecorder {
     fn begin(&mut self, s: &[String], o: &[String]) {
-        let names: Vec<&str> = std::iter::once("t")
-            .chain(s.iter().map(String::as_str))
-            .chain(o.iter().map(String::as_str))
-            .collect();
-        self.begin_columns(&names);
+        self.begin_columns(&crate::sim::column_names(s, o));
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
         if self.error.is_some() {

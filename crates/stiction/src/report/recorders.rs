@@ -59,10 +59,7 @@ impl<W: Write> CsvRecorder<W> {
 
 impl<W: Write> Recorder for CsvRecorder<W> {
     fn begin(&mut self, s: &[String], o: &[String]) {
-        let names: Vec<&str> = std::iter::once("t")
-            .chain(s.iter().map(String::as_str))
-            .chain(o.iter().map(String::as_str))
-            .collect();
+        let names = crate::sim::column_names(s, o);
         self.code = names.iter().map(|n| is_code(n)).collect();
         let head: Vec<String> = names.iter().map(|n| label(n, self.units)).collect();
         // names are identifiers with a unit, `x [m]`: nothing a CSV reader needs quoted
@@ -157,8 +154,7 @@ impl PlotBuffer {
 
 impl Recorder for PlotBuffer {
     fn begin(&mut self, s: &[String], o: &[String]) {
-        self.names =
-            std::iter::once("t".to_string()).chain(s.iter().cloned()).chain(o.iter().cloned()).collect();
+        self.names = crate::sim::column_names(s, o).into_iter().map(String::from).collect();
         self.columns = vec![Vec::new(); self.names.len()];
         self.slot = None;
     }

@@ -493,18 +493,18 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
                 (Box::new(sys), x0, Some(vi))
             }
         };
-    let columns: Vec<String> =
-        std::iter::once("t".to_string()).chain(system.state_names()).chain(system.output_names()).collect();
+    let (states, outputs) = (system.state_names(), system.output_names());
+    let columns = crate::sim::column_names(&states, &outputs);
     for (k, p) in spec.output.plot.iter().enumerate() {
         check_plot(k, p)?;
         for c in std::iter::once(&p.x).chain(p.y.iter().flat_map(PanelColumns::columns)) {
-            if !columns.contains(c) {
+            if !columns.contains(&c.as_str()) {
                 return Err(SpecError::at(
                     format!("output.plot[{k}]"),
                     format!(
                         "unknown column `{c}`; columns: {}{}",
                         columns.join(", "),
-                        did_you_mean(c, columns.iter().map(String::as_str))
+                        did_you_mean(c, columns.iter().copied())
                     ),
                 ));
             }
@@ -520,11 +520,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         t0,
         t_end,
         options,
-        units: match spec.plant {
-            PlantSpec::FirstOrderDrive(_) => crate::core::units::UnitSystem::Rotary,
-            PlantSpec::DcMotor(_) => crate::core::units::UnitSystem::Motor,
-            _ => crate::core::units::UnitSystem::Linear,
-        },
+        units: unit_system(&spec.plant),
         velocity_index,
         position_index: 0,
         friction_name,
@@ -533,4 +529,13 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         output: spec.output.clone(),
         spec: spec.clone(),
     })
+}
+
+/// The units a plant's columns are in (rotary plants: rad, rad/s, N·m).
+pub fn unit_system(plant: &PlantSpec) -> crate::core::units::UnitSystem {
+    match plant {
+        PlantSpec::FirstOrderDrive(_) => crate::core::units::UnitSystem::Rotary,
+        PlantSpec::DcMotor(_) => crate::core::units::UnitSystem::Motor,
+        _ => crate::core::units::UnitSystem::Linear,
+    }
 }

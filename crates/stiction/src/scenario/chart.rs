@@ -198,6 +198,20 @@ pub struct ChartOutput {
 
 const PARAMS: [&str; 9] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P", "x0"];
 
+/// The unit of a chart parameter or result column (`-`: dimensionless or a count/code).
+pub fn unit(name: &str) -> &'static str {
+    match name {
+        "ts" => "s",
+        "kp" => "N/m",
+        "kd" | "c" | "effective_damping" => "N*s/m",
+        "f" => "N",
+        "m" => "kg",
+        // the rest position or the bounded amplitude, and the critical initial amplitude
+        "x0" | "final" | "critical_amplitude" => "m",
+        _ => "-",
+    }
+}
+
 /// A validated chart, ready to evaluate.
 #[derive(Debug, Clone)]
 pub struct Chart {
@@ -338,6 +352,14 @@ impl Chart {
     fn derived(&self) -> [bool; 2] {
         let axes = [self.x.name.as_str(), self.y.name.as_str()];
         [!axes.contains(&"ts"), !axes.contains(&"kp")]
+    }
+
+    /// The CSV header: `index`, then each column with its unit, `ts [s]`, `class [-]` (the
+    /// Parquet file keeps the bare [`columns`](Self::columns) and the unit as field metadata).
+    pub fn header(&self) -> Vec<String> {
+        let columns = self.columns();
+        let head = columns[1..].iter().map(|c| format!("{c} [{}]", unit(c)));
+        std::iter::once(columns[0].clone()).chain(head).collect()
     }
 
     /// Column names of one result row.

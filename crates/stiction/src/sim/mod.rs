@@ -4,6 +4,6 @@ mod recorder;
 pub(crate) mod simulator;
 mod solution;
 
-pub use recorder::{EventLog, Flow, MemoryRecorder, NullRecorder, Recorder, Sampling, Tee};
+pub use recorder::{column_names, EventLog, Flow, MemoryRecorder, NullRecorder, Recorder, Sampling, Tee};
 pub use simulator::{Options, Report, Simulator};
 pub use solution::{Event, Solution, Status};

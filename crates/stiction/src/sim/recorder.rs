@@ -26,6 +26,12 @@ pub enum Flow {
     Stop,
 }
 
+/// The names of a sample's columns in order: `t`, the states, the outputs (what every
+/// recorder's `begin` is told, as one list).
+pub fn column_names<'a>(state_names: &'a [String], output_names: &'a [String]) -> Vec<&'a str> {
+    std::iter::once("t").chain(state_names.iter().chain(output_names).map(String::as_str)).collect()
+}
+
 /// A push sink for samples and events.
 pub trait Recorder {
     /// Called once with the column names.
