@@ -126,3 +126,52 @@ fn a_streamed_study_gives_the_rows_of_the_whole_run_in_order_chunk_by_chunk() {
     );
     assert_eq!((stopped, calls), (Err("disk full"), 1));
 }
+
+#[test]
+fn a_chart_table_in_parquet_has_integer_index_class_and_samples_and_units() {
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::{Float64Type, Int64Type};
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let d = std::env::temp_dir().join(format!("stiction-parquet-chart-{}", std::process::id()));
+    let src =
+        std::fs::read_to_string(format!("{}/../../charts/ts_kp_friction.toml", env!("CARGO_MANIFEST_DIR")))
+            .unwrap();
+    let src = src.replace("plots = [\"png\"]", "plots = []\nformats = [\"parquet\"]");
+    let src = small_grid(&src);
+    let chart = stiction::scenario::chart::Chart::parse(&src).unwrap();
+    stiction::report::chart::sweep(&chart, &d, None, false).unwrap();
+    let name = &chart.spec.chart.name;
+    let reader = ParquetRecordBatchReaderBuilder::try_new(
+        std::fs::File::open(d.join(format!("{name}.parquet"))).unwrap(),
+    )
+    .unwrap()
+    .build()
+    .unwrap();
+    let batch = reader.into_iter().next().unwrap().unwrap();
+    let schema = batch.schema();
+    assert_eq!(schema.field_with_name("ts").unwrap().metadata()["unit"], "s");
+    assert_eq!(schema.field_with_name("critical_amplitude").unwrap().metadata()["unit"], "m");
+    let csv = std::fs::read_to_string(d.join(format!("{name}.csv"))).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = |c: &str| head.iter().position(|h| stiction::scenario::data_file::header_is(h, c)).unwrap();
+    let (index, class, samples) = (
+        batch.column_by_name("index").unwrap().as_primitive::<Int64Type>(),
+        batch.column_by_name("class").unwrap().as_primitive::<Int64Type>(),
+        batch.column_by_name("samples").unwrap().as_primitive::<Int64Type>(),
+    );
+    let ts = batch.column_by_name("ts").unwrap().as_primitive::<Float64Type>();
+    for (i, l) in csv.lines().skip(1).take(batch.num_rows()).enumerate() {
+        let f: Vec<&str> = l.split(',').collect();
+        assert_eq!(index.value(i).to_string(), f[0]);
+        assert_eq!(class.value(i).to_string(), f[at("class")]);
+        assert_eq!(samples.value(i).to_string(), f[at("samples")]);
+        assert_eq!(ts.value(i), f[at("ts")].parse::<f64>().unwrap());
+    }
+}
+
+/// The shipped chart on a 6 x 5 grid (a quick one).
+fn small_grid(src: &str) -> String {
+    let (x, y) = ("n = 120 }", "n = 120, log");
+    assert!(src.contains(x) && src.contains(y), "the shipped chart's grid changed");
+    src.replacen(x, "n = 6 }", 1).replacen(y, "n = 5, log", 1)
+}

@@ -73,7 +73,12 @@ impl TableOut {
                 let mut r = super::parquet_out::ParquetRecorder::create(&partial(p), Default::default())
                     .map_err(io(p))?;
                 let units: Vec<&str> = columns.iter().map(|c| crate::scenario::chart::unit(c)).collect();
-                r.begin_columns_with_units(&columns, &units);
+                let integer: Vec<bool> = columns
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| k == 0 || INTEGER_COLUMNS.contains(&c.as_str()))
+                    .collect();
+                r.begin_columns_with_units(&columns, &units, &integer);
                 Some((p.to_path_buf(), r))
             }
             None => None,

@@ -6,7 +6,7 @@
 
 use crate::core::units::{describe, is_code, unit_of, UnitSystem};
 use crate::sim::{Flow, Recorder};
-use arrow_array::{ArrayRef, Float64Array, Int8Array, RecordBatch};
+use arrow_array::{ArrayRef, Float64Array, Int64Array, Int8Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 use std::fs::File;
@@ -15,6 +15,17 @@ use std::sync::Arc;
 
 const BATCH: usize = 8192;
 
+/// How a column is written.
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    /// `Float64`.
+    Float,
+    /// A mode or side flag (−1..2): `Int8`.
+    Code,
+    /// A count, an index or a class code: `Int64`.
+    Count,
+}
+
 /// Streams samples to a Parquet file.
 pub struct ParquetRecorder {
     file: Option<File>,
@@ -22,8 +33,8 @@ pub struct ParquetRecorder {
     schema: Option<Arc<Schema>>,
     columns: Vec<Vec<f64>>,
     units: UnitSystem,
-    /// Per column: a small-integer code (written as `Int8`).
-    code: Vec<bool>,
+    /// Per column: how it is written.
+    kind: Vec<Kind>,
     error: Option<std::io::Error>,
 }
 
@@ -40,7 +51,7 @@ impl ParquetRecorder {
             schema: None,
             columns: Vec::new(),
             units,
-            code: Vec::new(),
+            kind: Vec::new(),
             error: None,
         })
     }
@@ -53,17 +64,25 @@ impl ParquetRecorder {
         let arrays: Vec<ArrayRef> = self
             .columns
             .iter_mut()
-            .zip(&self.code)
-            .map(|(c, &code)| {
+            .zip(&self.kind)
+            .map(|(c, kind)| {
                 let c = std::mem::take(c);
-                if code {
-                    // codes are -1..2; a value that is not one (NaN after a numerical failure)
-                    // is written as null, not cast to a code
-                    let ok = |v: f64| v.fract() == 0.0 && (-128.0..=127.0).contains(&v);
-                    Arc::new(Int8Array::from(c.iter().map(|&v| ok(v).then_some(v as i8)).collect::<Vec<_>>()))
-                        as ArrayRef
-                } else {
-                    Arc::new(Float64Array::from(c)) as ArrayRef
+                // a value that is not an integer of the type (NaN after a numerical failure)
+                // is written as null, not cast
+                match kind {
+                    Kind::Code => {
+                        let ok = |v: f64| v.fract() == 0.0 && (-128.0..=127.0).contains(&v);
+                        Arc::new(Int8Array::from(
+                            c.iter().map(|&v| ok(v).then_some(v as i8)).collect::<Vec<_>>(),
+                        )) as ArrayRef
+                    }
+                    Kind::Count => {
+                        let ok = |v: f64| v.fract() == 0.0 && v.abs() < 9.0e15;
+                        Arc::new(Int64Array::from(
+                            c.iter().map(|&v| ok(v).then_some(v as i64)).collect::<Vec<_>>(),
+                        ))
+                    }
+                    Kind::Float => Arc::new(Float64Array::from(c)),
                 }
             })
             .collect();
@@ -88,22 +107,36 @@ impl ParquetRecorder {
     /// Start the file with these columns (a chart's table; a run's are `t`, states, outputs).
     pub fn begin_columns<S: AsRef<str>>(&mut self, names: &[S]) {
         let units: Vec<&str> = names.iter().map(|n| unit_of(n.as_ref(), self.units)).collect();
-        self.begin_columns_with_units(names, &units);
+        self.begin_columns_with_units(names, &units, &vec![false; names.len()]);
     }
 
-    /// [`begin_columns`](Self::begin_columns) with the unit of each column given.
-    pub fn begin_columns_with_units<S: AsRef<str>>(&mut self, names: &[S], units: &[&str]) {
+    /// [`begin_columns`](Self::begin_columns) with the unit of each column given, and which
+    /// columns hold integers (counts, indices, class codes: written as `Int64`).
+    pub fn begin_columns_with_units<S: AsRef<str>>(&mut self, names: &[S], units: &[&str], integer: &[bool]) {
         let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
-        self.code = names.iter().map(|n| is_code(n)).collect();
+        self.kind = names
+            .iter()
+            .zip(integer)
+            .map(|(n, &int)| match (is_code(n), int) {
+                (true, _) => Kind::Code,
+                (false, true) => Kind::Count,
+                _ => Kind::Float,
+            })
+            .collect();
         let schema = Arc::new(Schema::new(
             names
                 .iter()
-                .zip(&self.code)
+                .zip(&self.kind)
                 .zip(units)
-                .map(|((n, &code), unit)| {
+                .map(|((n, kind), unit)| {
                     let meta = [("unit", *unit), ("description", describe(n))]
                         .map(|(k, v)| (k.to_string(), v.to_string()));
-                    Field::new(*n, if code { DataType::Int8 } else { DataType::Float64 }, code)
+                    let (t, null) = match kind {
+                        Kind::Code => (DataType::Int8, true),
+                        Kind::Count => (DataType::Int64, true),
+                        Kind::Float => (DataType::Float64, false),
+                    };
+                    Field::new(*n, t, null)
                         .with_metadata(meta.into_iter().collect::<std::collections::HashMap<_, _>>())
                 })
                 .collect::<Vec<_>>(),
