@@ -1,7 +1,8 @@
 //! The stop-type (Prandtl) presliding operator in free motion (experiments/prandtl_free_motion
 //! .toml) against its closed form: elastic loading, sliding against `w`, the reversal, and the
 //! undamped presliding oscillation after it; with three elements (Masing), hysteresis damping
-//! that stops once every element is elastic.
+//! that stops once every element is elastic; and the Coulomb boundary (constant damping rate):
+//! a stiff element's swing shrinks as 2w/k, Coulomb friction stops at the reversal for ever.
 
 use stiction::analyses::{EnergyResult, TurningPoint};
 use stiction::Experiment;
@@ -63,4 +64,32 @@ fn three_elements_damp_by_hysteresis_until_all_are_elastic() {
     // no element switch after the damped swings
     let switches = r.events.list.iter().filter(|e| e.kind == "element_switch").map(|e| e.t);
     assert!(switches.fold(0.0f64, f64::max) < ex[4].t);
+}
+
+#[test]
+fn the_coulomb_boundary_stops_at_the_reversal_and_a_stiff_element_approaches_it() {
+    let (m, w, v0) = (1.0f64, 1.0f64, 1.0f64);
+    // Coulomb (constant damping rate w/m): rest at t = m v0/w, x = m v0^2/(2w), for ever
+    let r = run(Some("coulomb"));
+    assert!(r.status.is_success());
+    let (tr, xr) = (m * v0 / w, m * v0 * v0 / (2.0 * w));
+    let stick = r.events.list.iter().find(|e| e.kind == "stick").expect("the mass sticks");
+    assert!((stick.t - tr).abs() < 1e-10, "stick at {}", stick.t);
+    assert!((r.final_state[0] - xr).abs() < 1e-10 && r.final_state[1] == 0.0, "{:?}", r.final_state);
+    assert_eq!(r.events.by_kind.get("slip"), None, "no break-away: the static level holds");
+    // a stiff element (k = 1e4): the reversal of the closed form, then the swing 2w/k
+    let k = 1.0e4f64;
+    let om = (k / m).sqrt();
+    let ta = (w / k * om / v0).asin() / om;
+    let va = v0 * (om * ta).cos();
+    let (tr_k, xr_k) = (ta + va * m / w, w / k + va * va * m / (2.0 * w));
+    let r = run(Some("stiff"));
+    let ex = r.analysis.get::<Vec<TurningPoint>>().expect("turning points");
+    assert!((ex[0].t - tr_k).abs() < 1e-10 && (ex[0].x - xr_k).abs() < 1e-10, "{:?}", ex[0]);
+    for p in &ex[1..] {
+        let far = if p.maximum { xr_k } else { xr_k - 2.0 * w / k };
+        assert!((p.x - far).abs() < 1e-10, "{p:?}");
+    }
+    // the stiff element's reversal is the Coulomb one to O(1/k)
+    assert!((xr_k - xr).abs() < 2.0 * w / k && (tr_k - tr).abs() < 2.0 / om);
 }
