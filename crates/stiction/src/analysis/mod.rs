@@ -5,6 +5,7 @@ pub mod crossings;
 pub mod describing;
 pub mod frf;
 pub mod period;
+pub mod sampled_energy;
 pub mod sampled_friction;
 pub mod sampled_map;
 pub mod sampled_stability;

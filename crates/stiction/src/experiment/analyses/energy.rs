@@ -11,8 +11,11 @@
 //! must close to the integration tolerance; `residual` is the difference, `relative_residual`
 //! it over the energy that flowed (`throughput`, the integral of the absolute powers: a drive
 //! that returns to rest has net input work near zero however much it moved). `W_F` is the
-//! friction work, dissipation and stored presliding energy together (LuGre's bristles hold `½ σ0 z²` of it at the end); for exact Coulomb
-//! friction it is `Fc` times the distance slid.
+//! friction work, dissipation and stored presliding energy together; it is split by the energy
+//! the model's states hold (`FrictionModel::stored_energy`: LuGre's bristles `½ σ0 z²`, the
+//! Maxwell-slip elements `Σ ½ k_i z_i²`) into `friction_stored` (its change over the run) and
+//! `friction_dissipated = W_F − ΔE_z`. For exact Coulomb friction `W_F` is `Fc` times the
+//! distance slid, all of it dissipated.
 
 use super::{Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
@@ -50,6 +53,12 @@ pub struct EnergyResult {
     pub damping: f64,
     /// Work of the pulling point on the rig's spring `∫ k s vp dt` (else 0).
     pub pulling_work: f64,
+    /// Change of the energy held in the friction model's states `ΔE_z` (LuGre's and the
+    /// elasto-plastic bristles' `½ σ0 z²`, the Maxwell-slip/GMS elements' `Σ ½ k_i z_i²`; 0
+    /// for memoryless laws; `null` where the model has no such potential: Dahl).
+    pub friction_stored: Option<f64>,
+    /// What friction dissipated, `W_F − ΔE_z` (`null` with `friction_stored`).
+    pub friction_dissipated: Option<f64>,
     /// `ΔE − (W_u − W_F − W_D + W_pull)`.
     pub residual: f64,
     /// The energy that flowed: `∫ (|u v| + |F v| + D w² + |k s vp|) dt`.
@@ -190,6 +199,7 @@ impl Analysis for Energy {
         let w = &rep.x[n..];
         let (initial, final_) = (k0 + p0, k1 + p1);
         let residual = (final_ - initial) - (w[0] - w[1] - w[2] + w[3]);
+        let stored = stored_change(sc, &sc.x0, &rep.x[..n])?;
         let scale = w[4].max(initial.abs());
         Ok(EnergyResult {
             initial,
@@ -201,8 +211,26 @@ impl Analysis for Energy {
             damping: w[2],
             pulling_work: w[3],
             throughput: w[4],
+            friction_stored: stored,
+            friction_dissipated: stored.map(|e| w[1] - e),
             residual,
             relative_residual: residual.abs() / scale.max(f64::MIN_POSITIVE),
         })
     }
+}
+
+/// `ΔE_z` of the friction states between `x0` and `x1` (the system's whole states), found
+/// by the model's state names in the system's.
+fn stored_change(sc: &Scenario, x0: &[f64], x1: &[f64]) -> Result<Option<f64>, String> {
+    let f = crate::scenario::build::friction(&sc.spec.friction).map_err(|e| e.message)?;
+    let names = f.state_names();
+    if names.is_empty() {
+        return Ok(f.stored_energy(&[]));
+    }
+    let all = sc.system.state_names();
+    let Some(at) = all.windows(names.len()).position(|w| w == names.as_slice()) else {
+        return Ok(None);
+    };
+    let z = |x: &[f64]| f.stored_energy(&x[at..at + names.len()]);
+    Ok(z(x1).zip(z(x0)).map(|(a, b)| a - b))
 }

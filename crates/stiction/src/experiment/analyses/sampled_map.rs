@@ -11,6 +11,7 @@
 
 use super::{Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
+use crate::analysis::sampled_energy::{zoh_energy, ZohEnergy};
 use crate::analysis::sampled_friction::{classify, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
 use crate::analysis::sampled_stability::{
@@ -68,6 +69,9 @@ pub struct SampledMapResult {
     pub settles_within_run: bool,
     /// The simulator's final position [m].
     pub simulated_x: f64,
+    /// The energy the zero-order hold injects and friction dissipates over the run's samples
+    /// (P control; `null` for PD): [`crate::analysis::sampled_energy`].
+    pub zoh_energy: Option<ZohEnergy>,
 }
 
 /// The drive of `spec`, or why the run is not one.
@@ -140,6 +144,8 @@ impl Analysis for SampledMap {
         let x0 = sc.spec.initial.x - r;
         let o = classify(&d, x0, cfg.samples, cfg.blowup);
         let eig = dominant_eigenvalue(&d);
+        // the samples that fit the run (and the map's budget)
+        let run_samples = (((sc.t_end - sc.t0) / d.ts + 1e-9).floor() as usize).min(cfg.samples);
         let (samples, rest_x, amplitude) = match o {
             Outcome::Settled { samples, x } => (samples, Some(x + r), None),
             Outcome::Diverged { samples } => (samples, None, None),
@@ -157,6 +163,7 @@ impl Analysis for SampledMap {
             amplitude,
             settles_within_run: rest_x.is_some() && (samples as f64) * d.ts < sc.t_end - sc.t0,
             simulated_x: run.report.x[sc.position_index],
+            zoh_energy: zoh_energy(&d, x0, 0.0, run_samples),
         })
     }
 }

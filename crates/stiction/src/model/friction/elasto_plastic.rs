@@ -121,6 +121,9 @@ impl FrictionModel for ElastoPlastic {
     fn state_names(&self) -> Vec<String> {
         vec!["z".into()]
     }
+    fn stored_energy(&self, z: &[f64]) -> Option<f64> {
+        Some(0.5 * self.sigma0 * z[0] * z[0])
+    }
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
         self.sigma0 * z[0] + self.sigma1 * self.zdot(c.v, z[0]) + self.sigma2 * c.v
     }

@@ -135,6 +135,9 @@ impl FrictionModel for Gms {
     fn state_names(&self) -> Vec<String> {
         el::names("gms", self.n())
     }
+    fn stored_energy(&self, z: &[f64]) -> Option<f64> {
+        Some(el::stored_energy(self.n(), &self.k, z))
+    }
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
         let mut dz = vec![0.0; 2 * self.n()];
         self.force_and_derivatives(c, z, &mut dz)

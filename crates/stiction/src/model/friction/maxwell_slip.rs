@@ -77,6 +77,9 @@ impl FrictionModel for MaxwellSlip {
     fn state_names(&self) -> Vec<String> {
         el::names("ms", self.n())
     }
+    fn stored_energy(&self, z: &[f64]) -> Option<f64> {
+        Some(el::stored_energy(self.n(), &self.k, z))
+    }
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
         el::spring_force(self.n(), &self.k, z) + self.sigma2 * c.v
     }

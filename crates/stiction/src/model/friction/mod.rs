@@ -111,6 +111,14 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// Energy [J] held in the internal states `z` (the bristles' `½ σ0 z²`, the elements'
+    /// `Σ ½ k_i z_i²`), so that the friction work splits into what is stored and what is
+    /// dissipated. `Some(0)` for memoryless laws; `None` where the model has no such potential
+    /// (Dahl: its state is the force, with no spring behind it).
+    fn stored_energy(&self, _z: &[f64]) -> Option<f64> {
+        (self.n_states() == 0).then_some(0.0)
+    }
+
     /// Parameter specifications, in the order of [`FrictionModel::values`].
     fn params(&self) -> Vec<ParamSpec>;
 

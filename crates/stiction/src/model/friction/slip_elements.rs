@@ -84,3 +84,8 @@ pub(crate) fn init(n: usize, k: &[f64], v: f64, z: &mut [f64], limit: impl Fn(us
 pub(crate) fn spring_force(n: usize, k: &[f64], z: &[f64]) -> f64 {
     (0..n).map(|i| k[i] * z[i]).sum()
 }
+
+/// Energy in the element springs, `Σ ½ k_i z_i²`.
+pub(crate) fn stored_energy(n: usize, k: &[f64], z: &[f64]) -> f64 {
+    (0..n).map(|i| 0.5 * k[i] * z[i] * z[i]).sum()
+}
