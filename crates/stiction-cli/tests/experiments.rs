@@ -23,6 +23,7 @@ fn every_shipped_experiment_has_a_test() {
         "pd_coulomb",
         "pi_velocity_viscous",
         "pid_antiwindup",
+        "pid_coulomb_df_cycle",
         "pid_coulomb_stick_slip",
         "prandtl_free_motion",
         "reset_integral_coulomb",
@@ -39,6 +40,25 @@ fn every_shipped_experiment_has_a_test() {
         .collect();
     shipped.sort();
     assert_eq!(shipped, tested);
+}
+
+#[test]
+fn pid_coulomb_df_cycle_reports_the_describing_function_beside_the_simulated_swing() {
+    let d = run_experiment("pid_coulomb_df_cycle");
+    let s = summary(&d, "pid_coulomb_df_cycle");
+    assert_eq!(s["status"]["name"], "success");
+    let h = &s["analysis"]["hunting"];
+    let p = &h["predicted"][0];
+    // ω = sqrt(Kp/m), A = 4Fc/(π (Ki m/Kp − Kd)), swing A/ω; unstable (N falls with A)
+    let a = 4.0 / (PI * (4.0 / 3.0 - 0.5));
+    assert!((p["omega"].as_f64().unwrap() - 3f64.sqrt()).abs() < 1e-12);
+    assert!((p["position_amplitude"].as_f64().unwrap() - a / 3f64.sqrt()).abs() < 1e-10);
+    assert_eq!(p["stable"], false);
+    assert_eq!(h["linear_loop_stable"], false);
+    // near the basin boundary the simulated swing and period are within 15 % and 5 %
+    let (ea, ep) = (h["amplitude_error"].as_f64().unwrap(), h["period_error"].as_f64().unwrap());
+    assert!(ea.abs() < 0.15 && ep.abs() < 0.05, "{h}");
+    assert_png(&d, "pid_coulomb_df_cycle-timeseries.png");
 }
 
 #[test]
@@ -238,6 +258,10 @@ fn lugre_pid_hunting_cycles_and_fs_eq_fc_does_not() {
     let x = csv(&d, "lugre_pid_hunting").col("x");
     let late_err = x[x.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
     assert!(late_err > 0.03, "the limit cycle persists: {late_err}");
+    // the describing function has no balance for this stable linear loop, and says so
+    let h = &s["analysis"]["hunting"];
+    assert!(h["predicted"].as_array().unwrap().is_empty() && h["linear_loop_stable"] == true, "{h}");
+    assert!((h["simulated"]["period_s"].as_f64().unwrap() - 24.437).abs() < 1e-2, "{h}");
     let x2 = csv(&d, "lugre_pid_hunting-fs_eq_fc").col("x");
     let late_err2 = x2[x2.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
     assert!(late_err2 < 0.02, "Fs = Fc converges slowly without hunting: {late_err2}");

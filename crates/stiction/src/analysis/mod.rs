@@ -4,6 +4,7 @@
 pub mod crossings;
 pub mod describing;
 pub mod frf;
+pub mod hunting;
 pub mod nonlinearity_df;
 pub mod period;
 pub mod sampled_energy;

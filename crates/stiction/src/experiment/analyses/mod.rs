@@ -10,6 +10,7 @@ mod breakaway;
 mod energy;
 mod extrema;
 mod frf;
+mod hunting;
 mod limit_cycle;
 mod period;
 mod sampled_map;
@@ -20,6 +21,7 @@ pub use breakaway::{Breakaway, BreakawayConfig, BreakawayResult};
 pub use energy::{Energy, EnergyConfig, EnergyResult};
 pub use extrema::{Extrema, ExtremaConfig, TurningPoint};
 pub use frf::{Frf, FrfConfig, FrfResult};
+pub use hunting::{Hunting, HuntingConfig, HuntingResult, Simulated};
 pub use limit_cycle::{LimitCycle, LimitCycleConfig, LimitCycleResult, Multiplier};
 pub use period::{Period, PeriodConfig, PeriodResult};
 pub use sampled_map::{SampledMap, SampledMapConfig, SampledMapResult};
@@ -102,6 +104,7 @@ pub static ANALYSES: &[Entry] = &[
     entry::<SlidingStability>(),
     entry::<LimitCycle>(),
     entry::<Energy>(),
+    entry::<Hunting>(),
 ];
 
 /// An analysis prepared for one run (its section parsed and checked).

@@ -1,0 +1,114 @@
+//! Hunting by harmonic balance (`analysis::hunting`, `[analysis.hunting]`) against closed forms
+//! and against the simulated loop: the Coulomb PID loop's describing-function cycle is the
+//! unstable one that bounds the basin of the rest states (steps below it settle, above it
+//! grow), and the LuGre paper's stick-slip hunting is the case it cannot see.
+
+use std::f64::consts::PI;
+use stiction::analyses::HuntingResult;
+use stiction::analysis::hunting::PidLoop;
+use stiction::analysis::nonlinearity_df as df;
+use stiction::Experiment;
+
+const LOOP: PidLoop = PidLoop { m: 1.0, k: 0.0, kp: 3.0, ki: 4.0, kd: 0.5 };
+
+#[test]
+fn the_loop_gain_and_the_static_balance_have_their_closed_forms() {
+    // G(jω) = s²/(m s³ + Kd s² + Kp s + Ki) at s = jω, written out in complex arithmetic
+    for w in [0.3, 1.0, 1.7320508, 4.0] {
+        let (sr, si) = (0.0, w);
+        let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+        let s2 = mul((sr, si), (sr, si));
+        let s3 = mul(s2, (sr, si));
+        let den = (
+            LOOP.m * s3.0 + LOOP.kd * s2.0 + LOOP.kp * sr + LOOP.ki,
+            LOOP.m * s3.1 + LOOP.kd * s2.1 + LOOP.kp * si,
+        );
+        let d = den.0 * den.0 + den.1 * den.1;
+        let g = ((s2.0 * den.0 + s2.1 * den.1) / d, (s2.1 * den.0 - s2.0 * den.1) / d);
+        let ours = LOOP.g(w);
+        assert!((ours.re - g.0).abs() < 1e-14 && (ours.im - g.1).abs() < 1e-14, "{w}");
+    }
+    // Coulomb: ω² = Kp/m, 4Fc/(πA) = Ki m/Kp − Kd; with viscous σ2 the target drops by σ2
+    let target = LOOP.ki * LOOP.m / LOOP.kp - LOOP.kd;
+    let p = LOOP.predict_static(|a| df::coulomb(1.0, a).re, 1e-6, 1e3);
+    assert_eq!(p.len(), 1);
+    assert!((p[0].omega - 3f64.sqrt()).abs() < 1e-15);
+    assert!((p[0].velocity_amplitude - 4.0 / (PI * target)).abs() < 1e-11);
+    assert_eq!(p[0].stable, Some(false), "N falls with A: the cycle is unstable");
+    let p = LOOP.predict_static(|a| df::coulomb_viscous(1.0, 0.2, a).re, 1e-6, 1e3);
+    assert!((p[0].velocity_amplitude - 4.0 / (PI * (target - 0.2))).abs() < 1e-11);
+    // a stable linear loop (Routh) has no balance for N > 0
+    let stable = PidLoop { kd: 6.0, ..LOOP };
+    assert!(stable.linear_stable() && !LOOP.linear_stable());
+    assert!(stable.predict_static(|a| df::coulomb(1.0, a).re, 1e-9, 1e3).is_empty());
+    // the dynamic Newton, fed the static N, lands on the static solution
+    let d = LOOP.predict_dynamic(|a, _| Some(df::coulomb(1.0, a)), (1.0, 1.5), 1e-6, 1e-12, 50).unwrap();
+    let c = LOOP.predict_static(|a| df::coulomb(1.0, a).re, 1e-6, 1e3)[0];
+    assert!((d.velocity_amplitude - c.velocity_amplitude).abs() < 1e-9 && (d.omega - c.omega).abs() < 1e-9);
+}
+
+fn coulomb_loop(r: f64, t_end: f64) -> stiction::RunResult {
+    let src = "[experiment]\nname = \"h\"\nt_end = 100.0\n[plant]\ntype = \"mass\"\nm = 1.0\n\
+               [friction]\nmodel = \"coulomb\"\nfc = 1.0\nfs = 1.0\n\
+               [controller]\ntype = \"pid\"\nkp = 3.0\nki = 4.0\nkd = 0.5\n\
+               [reference]\ntype = \"constant\"\nvalue = 1.0\n[solver]\nrtol = 1e-10\natol = 1e-12\n\
+               [analysis.hunting]\n";
+    Experiment::from_toml(src)
+        .and_then(|e| e.with("reference.value", r))
+        .and_then(|e| e.with("experiment.t_end", t_end))
+        .unwrap()
+        .run()
+        .unwrap()
+}
+
+#[test]
+fn the_coulomb_cycle_bounds_the_basin_of_the_rest_states() {
+    let h = coulomb_loop(0.1, 50.0);
+    let p = h.analysis.get::<HuntingResult>().unwrap().predicted[0];
+    // steps well inside the predicted swing settle (the mass sticks for good near r) ...
+    let r = coulomb_loop(0.8 * p.position_amplitude, 100.0);
+    assert!((r.final_state[0] - 0.8 * p.position_amplitude).abs() < 1.0 / 3.0 + 1e-9, "{:?}", r.final_state);
+    assert!(r.final_state[1].abs() < 1e-12, "at rest: {:?}", r.final_state);
+    // ... and steps well outside it grow without bound
+    let r = coulomb_loop(1.2 * p.position_amplitude, 100.0);
+    assert!(r.final_state[0].abs() > 1e3, "{:?}", r.final_state);
+    // at the simulated boundary (bisection on the step) the swing stays near the prediction
+    let (mut lo, mut hi) = (0.8 * p.position_amplitude, 1.2 * p.position_amplitude);
+    for _ in 0..14 {
+        let mid = 0.5 * (lo + hi);
+        if coulomb_loop(mid, 60.0).final_state[0].abs() > 10.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let near = coulomb_loop(lo, 30.0);
+    let h = near.analysis.get::<HuntingResult>().unwrap();
+    let s = h.simulated.expect("it swings near the unstable cycle");
+    eprintln!(
+        "critical step {lo:.6} m; DF swing {:.6} m, period {:.6} s; simulated swing {:.6} m, period {:.6} s",
+        p.position_amplitude, p.period_s, s.position_amplitude, s.period_s
+    );
+    // the describing function is a first-harmonic estimate: within 20 % of the swing and
+    // 10 % of the period here (17 % and 5 % measured), and the reported errors are those
+    let (ea, ep) = (h.amplitude_error.unwrap(), h.period_error.unwrap());
+    assert!(ea.abs() < 0.2 && ep.abs() < 0.1, "{ea} {ep}");
+    assert!((ea - (p.position_amplitude / s.position_amplitude - 1.0)).abs() < 1e-12);
+}
+
+#[test]
+fn the_lugre_papers_stick_slip_hunting_is_outside_the_describing_function() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/lugre_pid_hunting.toml");
+    let r = Experiment::from_file(path)
+        .and_then(|e| e.with("output.plots", toml::Value::Array(vec![])))
+        .and_then(|e| e.with("analysis.hunting", toml::Value::Table(toml::Table::new())))
+        .unwrap()
+        .run()
+        .unwrap();
+    let h = r.analysis.get::<HuntingResult>().unwrap();
+    assert!(h.linear_loop_stable && h.predicted.is_empty(), "{h:?}");
+    assert!(h.reason.as_deref().unwrap().contains("linear loop is stable"));
+    // while the simulated loop hunts with the paper's period
+    let s = h.simulated.unwrap();
+    assert!((s.period_s - 24.437).abs() < 0.01, "{s:?}");
+}
