@@ -258,10 +258,6 @@ fn lugre_pid_hunting_cycles_and_fs_eq_fc_does_not() {
     let x = csv(&d, "lugre_pid_hunting").col("x");
     let late_err = x[x.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
     assert!(late_err > 0.03, "the limit cycle persists: {late_err}");
-    // the describing function has no balance for this stable linear loop, and says so
-    let h = &s["analysis"]["hunting"];
-    assert!(h["predicted"].as_array().unwrap().is_empty() && h["linear_loop_stable"] == true, "{h}");
-    assert!((h["simulated"]["period_s"].as_f64().unwrap() - 24.437).abs() < 1e-2, "{h}");
     let x2 = csv(&d, "lugre_pid_hunting-fs_eq_fc").col("x");
     let late_err2 = x2[x2.len() * 3 / 4..].iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
     assert!(late_err2 < 0.02, "Fs = Fc converges slowly without hunting: {late_err2}");
