@@ -60,12 +60,16 @@ pub fn summary_unit(path: &str, units: UnitSystem) -> &'static str {
         return unit_of(c, units);
     }
     let keys: Vec<&str> = path.split('.').collect();
-    let indexed = |k: usize| keys.len() == k || (keys.len() == k + 1 && keys[k].parse::<usize>().is_ok());
     match keys.as_slice() {
         ["t_reached" | "t0" | "t_end"] | ["stats", "wall_s"] => "s",
         ["analysis", "energy", "relative_residual"] => "-",
         ["analysis", "energy", _] => "J",
-        ["analysis", _, key, ..] if indexed(3) => analysis_unit(key, units),
+        ["analysis", "sampled_map", "zoh_energy", "samples"] => "-",
+        ["analysis", "sampled_map", "zoh_energy", ..] => "J",
+        // the last named key, past list indices and nested records (`predicted.0.omega`)
+        ["analysis", _, rest @ ..] => {
+            rest.iter().rev().find(|k| k.parse::<usize>().is_err()).map_or("", |k| analysis_unit(k, units))
+        }
         _ => "",
     }
 }
@@ -75,14 +79,18 @@ fn analysis_unit(key: &str, units: UnitSystem) -> &'static str {
     match key {
         "period_s" | "std_s" | "t_start" | "t_end" | "intervals" | "t" | "total_s" | "longest_s"
         | "mean_s" | "start_t" => "s",
-        "x_min" | "x_max" | "amplitude" | "rest_x" | "final_x" | "rest_errors" | "simulated_x" => pos,
+        "x_min" | "x_max" | "amplitude" | "rest_x" | "final_x" | "rest_errors" | "simulated_x"
+        | "position_amplitude" => pos,
+        "velocity_amplitude" => unit_of("v", units),
+        "omega" => "rad/s",
+        "phase_rad" => "rad",
         "applied_force" | "friction_force" | "steady_force" => force,
         "max_real" => "1/s",
         "effective_damping" => "N*s/m",
         "cycles" | "discarded" | "count" | "samples" | "slip_onsets" | "fraction" | "spectral_radius"
         | "damping_ratio" | "eig_re" | "eig_im" | "max_abs_multiplier" | "rest_error_ratios"
         | "converged" | "stable" | "settles_within_run" | "starts_stuck" | "ends_stuck" | "iterations"
-        | "evaluations" | "residual" => "-",
+        | "evaluations" | "residual" | "period_error" | "amplitude_error" | "linear_loop_stable" => "-",
         _ => "",
     }
 }
@@ -155,6 +163,10 @@ mod tests {
             ("analysis.limit_cycle.stability", ""),
             ("analysis.limit_cycle.multipliers.0.abs", ""),
             ("analysis.sampled_map.class", ""),
+            ("analysis.hunting.predicted.0.position_amplitude", "m"),
+            ("analysis.hunting.simulated.period_s", "s"),
+            ("analysis.hunting.amplitude_error", "-"),
+            ("analysis.sampled_map.zoh_energy.injected_per_sample.3", "J"),
         ] {
             assert_eq!(summary_unit(path, lin), unit, "{path}");
         }
