@@ -44,6 +44,27 @@ fn every_shipped_chart_runs_and_friction_stabilises_part_of_the_unstable_region(
 }
 
 #[test]
+fn the_critical_initial_conditions_chart_maps_a_bounded_basin_of_rest() {
+    let name = "x0_v0_friction";
+    let d = temp_dir("chart-x0-v0");
+    sweep(name, &d, &[], None);
+    assert_png(&d, &format!("{name}-chart.png"));
+    let t = csv(&d, name);
+    let (x0, v0, class) = (t.col("x0"), t.col("v0"), t.col("class"));
+    assert_eq!(class.len(), 100 * 101);
+    // every point is linearly unstable; friction settles a bounded set of starts around rest
+    assert!(t.col("spectral_radius").iter().all(|&r| r > 1.0));
+    let settled: Vec<usize> = (0..class.len()).filter(|&i| class[i] == 0.0).collect();
+    assert!(settled.len() > 200 && settled.len() < class.len() / 2, "{}", settled.len());
+    let reach = settled.iter().fold(0.0f64, |m, &i| m.max(x0[i].hypot(v0[i] / 10f64.sqrt())));
+    assert!(reach < 0.2, "the basin is bounded: {reach}");
+    // its boundary on v0 = 0 (row 50) is the at-rest critical amplitude
+    let row: Vec<usize> = (0..class.len()).filter(|&i| v0[i] == 0.0).collect();
+    assert_eq!(row.len(), 100);
+    assert!(class[row[0]] == 0.0 && class[row[99]] == 2.0);
+}
+
+#[test]
 fn shards_merge_bit_identically_and_threads_do_not_change_results() {
     let name = "ts_kp_friction";
     let whole = temp_dir("whole");

@@ -44,7 +44,14 @@ impl Outcome {
 
 /// Run from `(x0, 0)` for at most `max_samples`; divergence when `|x| > blowup·|x0|`.
 pub fn classify(d: &SampledDrive, x0: f64, max_samples: usize, blowup: f64) -> Outcome {
-    classify_traced::<false>(d, x0, max_samples, blowup).0
+    classify_traced::<false>(d, x0, 0.0, max_samples, blowup).0
+}
+
+/// [`classify`] from a moving start `(x0, v0)` (the dissertation's critical initial conditions
+/// with both nonzero); divergence when `|x|` exceeds `blowup` times the frictionless swing
+/// `sqrt(x0² + m v0²/kp)` of the start (`|x0|` when `v0 = 0`).
+pub fn classify_from(d: &SampledDrive, x0: f64, v0: f64, max_samples: usize, blowup: f64) -> Outcome {
+    classify_traced::<false>(d, x0, v0, max_samples, blowup).0
 }
 
 /// [`classify`] and, in the same pass, the concavity of the envelope when the run settles
@@ -56,7 +63,7 @@ pub fn classify_with_envelope(
     max_samples: usize,
     blowup: f64,
 ) -> (Outcome, Option<bool>) {
-    let (o, peaks) = classify_traced::<true>(d, x0, max_samples, blowup);
+    let (o, peaks) = classify_traced::<true>(d, x0, 0.0, max_samples, blowup);
     let concave = match o {
         Outcome::Settled { samples, .. } if samples > 0 && peaks.count >= 3 => Some(peaks.concave),
         _ => None,
@@ -99,12 +106,16 @@ impl<const PEAKS: bool> Watch<PEAKS> {
 fn classify_traced<const PEAKS: bool>(
     d: &SampledDrive,
     x0: f64,
+    v0: f64,
     max_samples: usize,
     blowup: f64,
 ) -> (Outcome, Peaks) {
-    let mut s = MapState { x: x0, v: 0.0, pending: 0.0 };
+    let mut s = MapState { x: x0, v: v0, pending: 0.0 };
+    // `|x0|` exactly when at rest (the charts' bound, bit for bit)
+    let swing =
+        if v0 == 0.0 { x0.abs() } else { (x0 * x0 + d.m * v0 * v0 / d.kp.max(f64::MIN_POSITIVE)).sqrt() };
     let mut w = Watch::<PEAKS> {
-        bound: blowup * x0.abs().max(f64::MIN_POSITIVE),
+        bound: blowup * swing.max(f64::MIN_POSITIVE),
         tail: max_samples - max_samples / 10,
         amp: 0.0,
         end: None,

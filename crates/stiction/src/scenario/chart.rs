@@ -11,7 +11,7 @@
 //! f = 0.05                     # dry friction [N]
 //! kp = 10.0                    # [N/m]
 //! ts = 0.05                    # [s]
-//! [grid]                       # params: ts kp kd c f m theta P (theta = c ts/m, P = kp m/c^2)
+//! [grid]                       # params: ts kp kd c f m theta P x0 v0 (theta = c ts/m, P = kp m/c^2)
 //! x = { param = "ts", from = 0.001, to = 0.1, n = 100 }
 //! y = { param = "kp", from = 0.1, to = 50, n = 100, log = true }
 //! [classify]
@@ -19,7 +19,7 @@
 //! ```
 
 use super::error::{did_you_mean, SpecError};
-use crate::analysis::sampled_friction::{classify_with_envelope, critical_amplitude, Outcome};
+use crate::analysis::sampled_friction::{classify_from, classify_with_envelope, critical_amplitude, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
 use crate::analysis::sampled_stability::{
     dominant_damping_ratio, dominant_eigenvalue, effective_damping, spectral_radius,
@@ -124,8 +124,8 @@ pub struct GridSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisSpec {
-    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `m`, `theta`, `P`, or `x0` (the initial
-    /// amplitude of a `friction` chart).
+    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `m`, `theta`, `P`, `x0` or `v0` (the initial
+    /// amplitude and velocity of a `friction` chart).
     pub param: String,
     /// First value.
     pub from: f64,
@@ -142,9 +142,12 @@ pub struct AxisSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClassifySpec {
-    /// Initial amplitude `x0` [m] (start at rest).
+    /// Initial amplitude `x0` [m].
     #[serde(default = "x0_default")]
     pub x0: f64,
+    /// Initial velocity `v0` [m/s] (0: start at rest).
+    #[serde(default)]
+    pub v0: f64,
     /// Sample budget per point.
     #[serde(default = "samples_default")]
     pub samples: usize,
@@ -176,6 +179,7 @@ impl Default for ClassifySpec {
     fn default() -> Self {
         ClassifySpec {
             x0: x0_default(),
+            v0: 0.0,
             samples: samples_default(),
             blowup: blowup_default(),
             critical: false,
@@ -196,7 +200,7 @@ pub struct ChartOutput {
     pub formats: Vec<super::spec::DataFormat>,
 }
 
-const PARAMS: [&str; 9] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P", "x0"];
+const PARAMS: [&str; 10] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P", "x0", "v0"];
 
 /// The unit of a chart parameter or result column (`-`: dimensionless or a count/code).
 pub fn unit(name: &str) -> &'static str {
@@ -208,6 +212,7 @@ pub fn unit(name: &str) -> &'static str {
         "m" => "kg",
         // the rest position or the bounded amplitude, and the critical initial amplitude
         "x0" | "final" | "critical_amplitude" => "m",
+        "v0" => "m/s",
         _ => "-",
     }
 }
@@ -293,12 +298,17 @@ impl Chart {
             .map_err(|e| e.locate(Some(src)))?;
         let c = &chart.spec.classify;
         let on_axis = [&chart.x, &chart.y].into_iter().find(|a| a.name == "x0");
-        if on_axis.is_some() && !chart.friction {
+        let start_axis = [&chart.x, &chart.y].into_iter().any(|a| a.name == "x0" || a.name == "v0");
+        if start_axis && !chart.friction {
             return Err(SpecError::at(
                 "grid",
-                "an `x0` axis needs kind = \"friction\" (linear charts do not start anywhere)",
+                "an `x0` or `v0` axis needs kind = \"friction\" (linear charts do not start anywhere)",
             )
             .locate(Some(src)));
+        }
+        if !c.v0.is_finite() {
+            return Err(SpecError::at("classify.v0", format!("value {} is not a finite number", c.v0))
+                .locate(Some(src)));
         }
         let x0s = on_axis.map_or(vec![c.x0], |a| a.values.clone());
         let (lo, hi) = x0s.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
@@ -325,7 +335,7 @@ impl Chart {
                 "c" => d.c = v,
                 "f" => d.f = v,
                 "m" => d.m = v,
-                "x0" => {}
+                "x0" | "v0" => {}
                 _ => dimless.push((name.clone(), v)),
             }
         }
@@ -337,6 +347,15 @@ impl Chart {
             }
         }
         d
+    }
+
+    /// The initial velocity at grid values `(x, y)`: an axis, or `classify.v0`.
+    pub fn v0(&self, x: f64, y: f64) -> f64 {
+        match (self.x.name.as_str(), self.y.name.as_str()) {
+            ("v0", _) => x,
+            (_, "v0") => y,
+            _ => self.spec.classify.v0,
+        }
     }
 
     /// The initial amplitude at grid values `(x, y)`: an axis, or `classify.x0`.
@@ -438,13 +457,20 @@ impl Chart {
         if self.friction {
             let c = &self.spec.classify;
             let x0 = self.x0(x, y);
-            let (o, concave) = classify_with_envelope(&d, x0, c.samples, c.blowup);
+            let v0 = self.v0(x, y);
+            // from a moving start: the outcome; the envelope and the critical amplitude are
+            // defined from rest
+            let (o, concave) = if v0 == 0.0 {
+                classify_with_envelope(&d, x0, c.samples, c.blowup)
+            } else {
+                (classify_from(&d, x0, v0, c.samples, c.blowup), None)
+            };
             let (samples, last) = match o {
                 Outcome::Settled { samples, x } => (samples as f64, x),
                 Outcome::Diverged { samples } => (samples as f64, f64::NAN),
                 Outcome::Bounded { amplitude } => (c.samples as f64, amplitude),
             };
-            let crit = if c.critical {
+            let crit = if c.critical && v0 == 0.0 {
                 let lo = (d.f / d.kp.max(f64::MIN_POSITIVE)).min(x0) * 0.999;
                 critical_amplitude(&d, lo.max(1e-12), c.critical_hi, c.samples, c.blowup, 40)
                     .unwrap_or(f64::NAN)

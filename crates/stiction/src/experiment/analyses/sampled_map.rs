@@ -4,7 +4,8 @@
 //! reference, no encoder or actuator limits — the exact piecewise-analytic map
 //! (`analysis::sampled_map`, independent of the simulator) gives the frictionless stability
 //! of the loop (spectral radius, dominant eigenvalue, damping) and the dry-friction outcome
-//! from the run's own start (settled / bounded / diverged, rest position). When the map
+//! from the run's own start, position and velocity (settled / bounded / diverged, rest
+//! position). When the map
 //! settles within the run, the simulator's final position is reported beside its rest
 //! position: two independent methods in one result. A study over any of the run's
 //! parameters maps these as the charts do.
@@ -12,7 +13,7 @@
 use super::{Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
 use crate::analysis::sampled_energy::{zoh_energy, ZohEnergy};
-use crate::analysis::sampled_friction::{classify, Outcome};
+use crate::analysis::sampled_friction::{classify_from, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
 use crate::analysis::sampled_stability::{
     dominant_damping_ratio, dominant_eigenvalue, effective_damping, spectral_radius,
@@ -57,7 +58,7 @@ pub struct SampledMapResult {
     pub eig_im: f64,
     /// `c − kp ts/2` [N·s/m].
     pub effective_damping: f64,
-    /// `settled`, `bounded` or `diverged` (from the run's initial position, at rest).
+    /// `settled`, `bounded` or `diverged` (from the run's initial position and velocity).
     pub class: &'static str,
     /// Samples the map ran.
     pub samples: usize,
@@ -104,10 +105,8 @@ fn drive(spec: &ScenarioSpec, params: &[(String, f64, &'static str)]) -> Result<
     };
     let free = matches!(spec.input, InputSpec::Constant(ref c) if c.value == 0.0);
     let plain = spec.compensation.is_none() && spec.actuator == ActuatorSpec::default();
-    if !free || !plain || !matches!(spec.treatment, TreatmentSpec::Exact) || spec.initial.v != 0.0 {
-        return Err(
-            "needs no disturbance input, compensation or actuator limits, exact stick, and v(0) = 0".into()
-        );
+    if !free || !plain || !matches!(spec.treatment, TreatmentSpec::Exact) {
+        return Err("needs no disturbance input, compensation or actuator limits, and exact stick".into());
     }
     let d = SampledDrive { m, c, f, kp: pid.kp, kd: pid.kd, ts: s.ts, delay: s.delay as u8 };
     d.validate().map_err(|e| e.to_string())?;
@@ -142,7 +141,8 @@ impl Analysis for SampledMap {
         let sc = run.scenario;
         let (d, r) = drive(&sc.spec, &sc.friction_params)?;
         let x0 = sc.spec.initial.x - r;
-        let o = classify(&d, x0, cfg.samples, cfg.blowup);
+        let v0 = sc.spec.initial.v;
+        let o = classify_from(&d, x0, v0, cfg.samples, cfg.blowup);
         let eig = dominant_eigenvalue(&d);
         // the samples that fit the run (and the map's budget)
         let run_samples = (((sc.t_end - sc.t0) / d.ts + 1e-9).floor() as usize).min(cfg.samples);
@@ -163,7 +163,7 @@ impl Analysis for SampledMap {
             amplitude,
             settles_within_run: rest_x.is_some() && (samples as f64) * d.ts < sc.t_end - sc.t0,
             simulated_x: run.report.x[sc.position_index],
-            zoh_energy: zoh_energy(&d, x0, 0.0, run_samples),
+            zoh_energy: zoh_energy(&d, x0, v0, run_samples),
         })
     }
 }
