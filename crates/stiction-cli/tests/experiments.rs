@@ -59,6 +59,9 @@ fn pid_coulomb_df_cycle_reports_the_describing_function_beside_the_simulated_swi
     let (ea, ep) = (h["amplitude_error"].as_f64().unwrap(), h["period_error"].as_f64().unwrap());
     assert!(ea.abs() < 0.15 && ep.abs() < 0.05, "{h}");
     assert_png(&d, "pid_coulomb_df_cycle-timeseries.png");
+    // the Nyquist curve, the −1/N locus and their intersection
+    assert_png(&d, "pid_coulomb_df_cycle-describing-function.png");
+    assert!(s["files"].as_array().unwrap().iter().any(|f| f.as_str().unwrap().ends_with("-describing-function.png")));
 }
 
 #[test]

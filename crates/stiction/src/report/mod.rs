@@ -6,6 +6,7 @@ mod chart_table;
 pub mod fit;
 mod frf_out;
 pub(crate) mod heatmap;
+mod hunting_plot;
 pub(crate) mod legend;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
@@ -136,6 +137,9 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
         }
         if let Some(st) = result.analysis.get::<StuckResult>() {
             files.extend(rest_errors::write(sc, st, &o.out_dir, &plots)?);
+        }
+        if let Some(h) = result.analysis.get::<crate::experiment::analyses::HuntingResult>() {
+            files.extend(hunting_plot::write(sc, h, &o.out_dir, &plots)?);
         }
         let json = formats.contains(&DataFormat::Json).then(|| o.out_dir.join(format!("{}.json", sc.label)));
         files.extend(json.clone());

@@ -78,7 +78,8 @@ pub struct HuntingResult {
     pub amplitude_error: Option<f64>,
 }
 
-fn pid_loop(spec: &ScenarioSpec) -> Result<PidLoop, String> {
+/// The loop of `spec`, or why it is not one the balance covers.
+pub(crate) fn pid_loop(spec: &ScenarioSpec) -> Result<PidLoop, String> {
     let PlantSpec::Mass(p) = &spec.plant else { return Err("needs a mass plant".into()) };
     let Some(ControllerSpec::Pid(c)) = &spec.controller else {
         return Err("needs a continuous PID controller (type \"pid\")".into());

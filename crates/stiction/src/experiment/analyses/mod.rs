@@ -10,7 +10,7 @@ mod breakaway;
 mod energy;
 mod extrema;
 mod frf;
-mod hunting;
+pub(crate) mod hunting;
 mod limit_cycle;
 mod period;
 mod sampled_map;
