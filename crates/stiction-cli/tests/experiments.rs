@@ -61,7 +61,11 @@ fn pid_coulomb_df_cycle_reports_the_describing_function_beside_the_simulated_swi
     assert_png(&d, "pid_coulomb_df_cycle-timeseries.png");
     // the Nyquist curve, the −1/N locus and their intersection
     assert_png(&d, "pid_coulomb_df_cycle-describing-function.png");
-    assert!(s["files"].as_array().unwrap().iter().any(|f| f.as_str().unwrap().ends_with("-describing-function.png")));
+    assert!(s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|f| f.as_str().unwrap().ends_with("-describing-function.png")));
 }
 
 #[test]
