@@ -7,6 +7,7 @@ use std::f64::consts::PI;
 #[test]
 fn every_shipped_experiment_has_a_test() {
     let tested = [
+        "asymmetric_coulomb_oscillator",
         "coulomb_oscillator",
         "dc_motor_p_zoh",
         "first_order_drive_frf",
@@ -40,6 +41,22 @@ fn every_shipped_experiment_has_a_test() {
         .collect();
     shipped.sort();
     assert_eq!(shipped, tested);
+}
+
+#[test]
+fn asymmetric_coulomb_oscillator_rests_on_the_weak_side() {
+    // closed form in the file's header (and tests/asymmetric_coulomb.rs of the library)
+    let d = run_experiment("asymmetric_coulomb_oscillator");
+    let s = summary(&d, "asymmetric_coulomb_oscillator");
+    assert_eq!(s["status"]["name"], "success");
+    let ex = s["analysis"]["extrema"].as_array().unwrap();
+    let xs: Vec<f64> = ex.iter().map(|p| p["x"].as_f64().unwrap()).collect();
+    for (x, want) in xs.iter().zip([-1.1625, 0.9125, -0.7625, 0.5125, -0.3625, 0.1125]) {
+        assert!((x - want).abs() < 1e-9, "{xs:?}");
+    }
+    assert!((s["final_state"][0].as_f64().unwrap() - 0.0375).abs() < 1e-9);
+    assert_eq!(s["friction"]["model"], "coulomb_asymmetric");
+    assert_png(&d, "asymmetric_coulomb_oscillator-timeseries.png");
 }
 
 #[test]

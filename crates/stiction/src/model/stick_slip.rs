@@ -4,12 +4,13 @@
 //!
 //! Exact switching (the default):
 //! * **stuck** — the contact velocity is held at 0 and the friction force is whatever the
-//!   force balance needs, `F = f_app`; guard `Fs − |f_app|`: break-away when the other
-//!   forces leave `[−Fs, Fs]`, into slip in the direction of `f_app`;
+//!   force balance needs, `F = f_app`; guard `min(Fs⁺ − f_app, f_app + Fs⁻)` (`Fs − |f_app|`
+//!   for a symmetric law): break-away when the other forces leave the static bounds
+//!   `[−Fs⁻, Fs⁺]`, into slip in the direction of `f_app`;
 //! * **slip d** (d = ±1) — `F = F_ss(v)` evaluated on the side `d` (so `F(0) = d·F_ss(0⁺)`);
 //!   guard `d·v`: at `v = 0` (located exactly) the velocity is snapped to 0 and the contact
-//!   sticks if `|f_app| ≤ Fs`, reverses if `f_app` pushes the other way beyond `Fs`, or
-//!   grazes on.
+//!   sticks if `f_app` is within the static bounds, reverses if it pushes the other way
+//!   beyond them, or grazes on.
 
 use super::friction::karnopp::karnopp_band;
 use super::friction::{sgn, FrictionModel};
@@ -92,9 +93,17 @@ pub fn slip_force(map: &dyn FrictionModel, v: f64, d: f64) -> f64 {
 }
 
 /// Friction force of a set-valued map under a treatment. `mode` is used by `Exact` only;
-/// `fs` is the map's static limit, `f_app` the applied force at the contact.
+/// `fs` are the map's static bounds `(Fs⁻, Fs⁺)` (`F ∈ [−Fs⁻, Fs⁺]` at rest), `f_app` the
+/// applied force at the contact.
 #[inline]
-pub fn treated_force(map: &dyn FrictionModel, t: Treatment, mode: Mode, v: f64, f_app: f64, fs: f64) -> f64 {
+pub fn treated_force(
+    map: &dyn FrictionModel,
+    t: Treatment,
+    mode: Mode,
+    v: f64,
+    f_app: f64,
+    fs: (f64, f64),
+) -> f64 {
     match t {
         Treatment::Exact => match mode {
             Mode::Stuck => f_app,
@@ -106,22 +115,23 @@ pub fn treated_force(map: &dyn FrictionModel, t: Treatment, mode: Mode, v: f64, 
     }
 }
 
-/// Guard of the current mode: `Fs − |f_app|` when stuck, `d·v` when slipping.
+/// Guard of the current mode: `min(Fs⁺ − f_app, f_app + Fs⁻)` when stuck (for a symmetric
+/// law exactly `Fs − |f_app|`), `d·v` when slipping.
 #[inline]
-pub fn guard(mode: Mode, v: f64, f_app: f64, fs: f64) -> f64 {
+pub fn guard(mode: Mode, v: f64, f_app: f64, (neg, pos): (f64, f64)) -> f64 {
     match mode {
-        Mode::Stuck => fs - f_app.abs(),
+        Mode::Stuck => (pos - f_app).min(f_app + neg),
         m => m.direction() * v,
     }
 }
 
 /// The transition when the guard of `mode` fires, with its event label. `f_app` is the
 /// applied force at the instant (with the velocity already snapped to 0 for slip modes).
-pub fn transition(mode: Mode, f_app: f64, fs: f64) -> (Mode, &'static str) {
+pub fn transition(mode: Mode, f_app: f64, (neg, pos): (f64, f64)) -> (Mode, &'static str) {
     match mode {
         Mode::Stuck => (Mode::slipping(sgn(f_app)), "slip"),
         m => {
-            if f_app.abs() <= fs {
+            if -neg <= f_app && f_app <= pos {
                 (Mode::Stuck, "stick")
             } else if sgn(f_app) != m.direction() {
                 (Mode::slipping(sgn(f_app)), "reversal")

@@ -8,12 +8,12 @@
 use super::{sgn, Contact, FrictionModel, ParamError, ParamSpec};
 use crate::core::params::{require_ge, validate};
 
-/// Friction inside/outside a Karnopp band: `clamp(f_app, −fs, fs)` for `|v| < dv`, else
-/// `sliding`.
+/// Friction inside/outside a Karnopp band: `clamp(f_app, −neg, pos)` for `|v| < dv` (the
+/// static bounds `[−Fs⁻, Fs⁺]`), else `sliding`.
 #[inline]
-pub(crate) fn karnopp_band(v: f64, f_app: f64, fs: f64, dv: f64, sliding: f64) -> f64 {
+pub(crate) fn karnopp_band(v: f64, f_app: f64, (neg, pos): (f64, f64), dv: f64, sliding: f64) -> f64 {
     if v.abs() < dv {
-        f_app.clamp(-fs, fs)
+        f_app.clamp(-neg, pos)
     } else {
         sliding
     }
@@ -66,7 +66,7 @@ impl FrictionModel for Karnopp {
         "karnopp"
     }
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
-        karnopp_band(c.v, c.f_app, self.fs, self.dv, self.steady_force(c.v))
+        karnopp_band(c.v, c.f_app, (self.fs, self.fs), self.dv, self.steady_force(c.v))
     }
     fn steady_force(&self, v: f64) -> f64 {
         self.fc * sgn(v) + self.sigma2 * v

@@ -20,6 +20,7 @@ macro_rules! plumbing {
 pub(crate) use plumbing;
 
 mod coulomb;
+mod coulomb_asymmetric;
 mod coulomb_viscous;
 mod dahl;
 mod elasto_plastic;
@@ -36,6 +37,7 @@ mod stribeck;
 mod viscous;
 
 pub use coulomb::Coulomb;
+pub use coulomb_asymmetric::CoulombAsymmetric;
 pub use coulomb_viscous::CoulombViscous;
 pub use dahl::Dahl;
 pub use elasto_plastic::ElastoPlastic;
@@ -109,6 +111,12 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
     /// in `[-Fs, Fs]`. `None` for laws that are single-valued at rest.
     fn static_limit(&self) -> Option<f64> {
         None
+    }
+
+    /// The static bounds `(Fs⁻, Fs⁺)` of a set-valued map, `F ∈ [−Fs⁻, Fs⁺]` at rest: the
+    /// symmetric `(Fs, Fs)` unless the law's levels differ by direction (asymmetric Coulomb).
+    fn static_bounds(&self) -> Option<(f64, f64)> {
+        self.static_limit().map(|f| (f, f))
     }
 
     /// Energy [J] held in the internal states `z` (the bristles' `½ σ0 z²`, the elements'

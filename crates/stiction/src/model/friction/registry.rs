@@ -38,6 +38,7 @@ fn boxed<M: FrictionModel + Default + 'static>() -> Box<dyn FrictionModel> {
 /// Every friction model of the library.
 pub static MODELS: &[Entry] = &[
     Entry { name: "coulomb", kind: Kind::Static, summary: "Coulomb with stiction: F = Fc sgn v, F in [-Fs, Fs] at rest", default: boxed::<Coulomb>, spec: |_| Coulomb::spec(), build: |_, p| Ok(Box::new(Coulomb::from_values(p)?)), has_elements: false },
+    Entry { name: "coulomb_asymmetric", kind: Kind::Static, summary: "asymmetric Coulomb with stiction: F = fc_pos (v > 0), -fc_neg (v < 0), F in [-fs_neg, fs_pos] at rest", default: boxed::<CoulombAsymmetric>, spec: |_| CoulombAsymmetric::spec(), build: |_, p| Ok(Box::new(CoulombAsymmetric::from_values(p)?)), has_elements: false },
     Entry { name: "viscous", kind: Kind::Static, summary: "linear viscous: F = sigma2 v", default: boxed::<Viscous>, spec: |_| Viscous::spec(), build: |_, p| Ok(Box::new(Viscous::from_values(p)?)), has_elements: false },
     Entry { name: "coulomb_viscous", kind: Kind::Static, summary: "Coulomb + viscous with stiction: F = Fc sgn v + sigma2 v", default: boxed::<CoulombViscous>, spec: |_| CoulombViscous::spec(), build: |_, p| Ok(Box::new(CoulombViscous::from_values(p)?)), has_elements: false },
     Entry { name: "stribeck", kind: Kind::Static, summary: "Stribeck: F = sgn v [Fc + (Fs-Fc) exp(-(|v|/vs)^delta)] + sigma2 v (delta 2 Gaussian, 1 Tustin)", default: boxed::<Stribeck>, spec: |_| Stribeck::spec(), build: |_, p| Ok(Box::new(Stribeck::from_values(p)?)), has_elements: false },

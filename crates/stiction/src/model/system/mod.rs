@@ -24,8 +24,8 @@ pub struct FrictionSystem {
     friction: Box<dyn FrictionModel>,
     treatment: Treatment,
     act: Actuation,
-    /// Static limit of a set-valued map.
-    fs: Option<f64>,
+    /// Static bounds `(Fs⁻, Fs⁺)` of a set-valued map.
+    fs: Option<(f64, f64)>,
     /// Whether rhs evaluations need the applied force (set-valued map or Karnopp law).
     needs_f_app: bool,
     mode: Mode,
@@ -56,7 +56,7 @@ impl FrictionSystem {
     ) -> Self {
         let mut breakpoints = act.breakpoints();
         breakpoints.sort_by(f64::total_cmp);
-        let fs = friction.static_limit();
+        let fs = friction.static_bounds();
         let needs_f_app = fs.is_some() || friction.needs_applied_force();
         let relay = act.has_relay(0.0).then_some(RelayState {
             mode: RelayMode::Above,
@@ -114,7 +114,7 @@ impl FrictionSystem {
         x
     }
 
-    fn exact(&self) -> Option<f64> {
+    fn exact(&self) -> Option<(f64, f64)> {
         if self.treatment == Treatment::Exact {
             self.fs
         } else {
