@@ -17,15 +17,31 @@ fn velocities() -> Vec<f64> {
     v
 }
 
-/// Steady sliding dissipates (F·v >= 0) and the sliding curve is odd.
+/// The law with the direction reversed: itself for a symmetric law; for asymmetric Coulomb
+/// the levels of the two directions swapped (`[fc_pos, fc_neg, fs_pos, fs_neg]`).
+fn mirrored(m: &dyn FrictionModel) -> Box<dyn FrictionModel> {
+    if m.name() == "coulomb_asymmetric" {
+        let p = m.values();
+        m.with_values(&[p[1], p[0], p[3], p[2]]).unwrap()
+    } else {
+        m.clone_box()
+    }
+}
+
+/// Steady sliding dissipates (F·v >= 0) and the sliding curve is odd (for an asymmetric law:
+/// the mirrored law's curve reversed, `F(v) = −F̃(−v)`; its static bounds swap likewise).
 fn check_steady(m: &dyn FrictionModel) {
+    let mm = mirrored(m);
     for v in velocities() {
         let f = m.steady_force(v);
         assert!(f.is_finite(), "{}: F_ss({v}) = {f}", m.name());
         assert!(f * v >= 0.0, "{}: F_ss({v}) * v = {} < 0", m.name(), f * v);
-        let g = m.steady_force(-v);
+        let g = mm.steady_force(-v);
         assert!((f + g).abs() <= 1e-14 * f.abs().max(1.0), "{}: F_ss not odd at {v}: {f} vs {g}", m.name());
     }
+    let b = m.static_bounds();
+    assert_eq!(b.map(|(n, p)| (p, n)), mm.static_bounds(), "{}: static bounds mirror", m.name());
+    assert_eq!(b.map(|(n, p)| n.max(p)), m.static_limit(), "{}: static_limit is the larger bound", m.name());
     assert_eq!(m.steady_force(0.0), 0.0, "{}: F_ss(0) must be 0", m.name());
 }
 
@@ -111,7 +127,7 @@ fn check_steady_state_of_dynamics(m: &dyn FrictionModel) {
 
 #[test]
 fn every_registered_model_passes_the_conformance_suite() {
-    assert_eq!(MODELS.len(), 12);
+    assert_eq!(MODELS.len(), 13);
     for e in MODELS {
         let m = (e.default)();
         assert_eq!(m.name(), e.name);
