@@ -139,17 +139,13 @@ fn values(kept: &Kept, m: usize) -> (&[f64], Vec<String>) {
     (&kept.values[m], kept.classes[m].clone())
 }
 
-/// `path [unit]` for an axis whose parameter has a unit in the base's tables.
-fn axis_label(study: &Study, path: &str) -> String {
-    let unit = study
-        .base
-        .parameters()
-        .ok()
-        .and_then(|ps| ps.into_iter().find(|p| p.path == path))
-        .map(|p| p.spec.unit);
-    match unit {
-        Some(u) if !u.is_empty() && u != "-" => format!("{path} [{u}]"),
-        _ => path.to_string(),
+/// `path [unit]` for axis `k`, by the unit its CSV column carries (none for a
+/// dimensionless or unknown one).
+fn axis_label(study: &Study, k: usize) -> String {
+    let path = &study.spec.axis[k].path;
+    match study.units[1 + k].as_str() {
+        "" | "-" => path.clone(),
+        u => format!("{path} [{u}]"),
     }
 }
 
@@ -181,7 +177,7 @@ fn plots(study: &Study, kept: &Kept, out: &Path) -> Result<Vec<PathBuf>, ReportE
                     plot::Panel::new(label.clone(), vec![plot::Series { label: label.clone(), x: xs, y: ys }])
                 })
                 .collect();
-            let xlabel = axis_label(study, &spec.axis[0].path);
+            let xlabel = axis_label(study, 0);
             let p = out.join(format!("{name}-metrics.{}", f.ext()));
             plot::panels_with(
                 &p,
@@ -248,8 +244,8 @@ fn plots(study: &Study, kept: &Kept, out: &Path) -> Result<Vec<PathBuf>, ReportE
             };
             let heat = Heat {
                 title: format!("{name}: {metric}"),
-                xlabel: axis_label(study, &spec.axis[0].path),
-                ylabel: axis_label(study, &spec.axis[1].path),
+                xlabel: axis_label(study, 0),
+                ylabel: axis_label(study, 1),
                 xs: study.axes[0].clone(),
                 ys: study.axes[1].clone(),
                 log: (spec.axis[0].log, spec.axis[1].log),
