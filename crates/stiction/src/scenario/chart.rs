@@ -351,19 +351,20 @@ impl Chart {
 
     /// The initial velocity at grid values `(x, y)`: an axis, or `classify.v0`.
     pub fn v0(&self, x: f64, y: f64) -> f64 {
-        match (self.x.name.as_str(), self.y.name.as_str()) {
-            ("v0", _) => x,
-            (_, "v0") => y,
-            _ => self.spec.classify.v0,
-        }
+        self.on_axis("v0", (x, y)).unwrap_or(self.spec.classify.v0)
     }
 
     /// The initial amplitude at grid values `(x, y)`: an axis, or `classify.x0`.
     pub fn x0(&self, x: f64, y: f64) -> f64 {
-        match (self.x.name.as_str(), self.y.name.as_str()) {
-            ("x0", _) => x,
-            (_, "x0") => y,
-            _ => self.spec.classify.x0,
+        self.on_axis("x0", (x, y)).unwrap_or(self.spec.classify.x0)
+    }
+
+    /// The grid value of parameter `name` at `(x, y)`, if it is an axis.
+    fn on_axis(&self, name: &str, (x, y): (f64, f64)) -> Option<f64> {
+        if self.x.name == name {
+            Some(x)
+        } else {
+            (self.y.name == name).then_some(y)
         }
     }
 
