@@ -189,41 +189,14 @@ impl Recorder for ParquetRecorder {
     }
 }
 
-/// Write a whole table of `f64` columns to a Parquet file (chart results).
+/// Write a whole table of `f64` columns to a Parquet file in one row group (small tables:
+/// test fixtures, data files; the sweeps stream instead).
 pub fn write_table(path: &Path, names: &[String], columns: Vec<Vec<f64>>) -> std::io::Result<()> {
-    write_columns(path, names, columns.into_iter().map(Col::F64).collect())
-}
-
-/// A column of a table: numbers or labels.
-pub enum Col {
-    /// Float64 values.
-    F64(Vec<f64>),
-    /// UTF-8 labels.
-    Text(Vec<String>),
-}
-
-/// Write a whole table of number and label columns to a Parquet file (study results).
-pub fn write_columns(path: &Path, names: &[String], columns: Vec<Col>) -> std::io::Result<()> {
     let schema = Arc::new(Schema::new(
-        names
-            .iter()
-            .zip(&columns)
-            .map(|(n, c)| {
-                Field::new(
-                    n.as_str(),
-                    if matches!(c, Col::F64(_)) { DataType::Float64 } else { DataType::Utf8 },
-                    true,
-                )
-            })
-            .collect::<Vec<_>>(),
+        names.iter().map(|n| Field::new(n.as_str(), DataType::Float64, true)).collect::<Vec<_>>(),
     ));
-    let arrays: Vec<ArrayRef> = columns
-        .into_iter()
-        .map(|c| match c {
-            Col::F64(v) => Arc::new(Float64Array::from(v)) as ArrayRef,
-            Col::Text(v) => Arc::new(arrow_array::StringArray::from(v)) as ArrayRef,
-        })
-        .collect();
+    let arrays: Vec<ArrayRef> =
+        columns.into_iter().map(|c| Arc::new(Float64Array::from(c)) as ArrayRef).collect();
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(io_err)?;
     let mut w = ArrowWriter::try_new(File::create(path)?, schema, None).map_err(io_err)?;
     w.write(&batch).map_err(io_err)?;
