@@ -69,6 +69,19 @@ impl Prediction {
     }
 }
 
+/// The curves of [`PidLoop::balance_picture`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalancePicture {
+    /// Frequencies of `g` [rad/s].
+    pub omegas: Vec<f64>,
+    /// `G(jω)` at each frequency [s/kg].
+    pub g: Vec<Gain>,
+    /// `−1/N(A)` [s/kg].
+    pub locus: Vec<Gain>,
+    /// Largest `|G(jω)|` [s/kg].
+    pub reach: f64,
+}
+
 impl PidLoop {
     /// `G(jω)`.
     pub fn g(&self, omega: f64) -> Gain {
@@ -77,6 +90,25 @@ impl PidLoop {
         let (re, im) = (self.ki - self.kd * w2, omega * (self.kp + self.k - self.m * w2));
         let d = re * re + im * im;
         Gain { re: -w2 * re / d, im: w2 * im / d }
+    }
+
+    /// The picture of the balance: `G(jω)` at 601 frequencies over `ω0/30 .. 30 ω0` (`ω0² =
+    /// (Kp + k)/m`, the phase crossover), and the locus `−1/N(A)` of a law's `n(A)` over
+    /// `A = a_mid·10⁻³ .. a_mid·10³` where `|−1/N|` stays within twice the curve's reach.
+    pub fn balance_picture(&self, n: impl Fn(f64) -> Gain, a_mid: f64) -> BalancePicture {
+        let w0 = ((self.kp + self.k) / self.m).sqrt();
+        let omegas: Vec<f64> = (0..=600).map(|k| w0 / 30.0 * 900f64.powf(k as f64 / 600.0)).collect();
+        let g: Vec<Gain> = omegas.iter().map(|&w| self.g(w)).collect();
+        let reach = g.iter().fold(0.0f64, |m, g| m.max(g.re.hypot(g.im)));
+        let locus = (0..=600)
+            .map(|k| {
+                let nv = n(a_mid * 1e-3 * 1e6f64.powf(k as f64 / 600.0));
+                let d = nv.re * nv.re + nv.im * nv.im;
+                Gain { re: -nv.re / d, im: nv.im / d }
+            })
+            .filter(|p| p.re.hypot(p.im) <= 2.0 * reach)
+            .collect();
+        BalancePicture { omegas, g, locus, reach }
     }
 
     /// Whether the loop without friction is asymptotically stable (Routh for the cubic

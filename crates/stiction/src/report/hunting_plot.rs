@@ -2,7 +2,7 @@
 //! and the locus `−1/N(A)` of the friction law's describing function in one complex plane,
 //! their intersection (the predicted cycle) marked — the textbook picture of the harmonic
 //! balance. A loop whose curve never meets the locus (a stable linear loop) shows why the
-//! prediction is empty.
+//! prediction is empty. The curves are `PidLoop::balance_picture`'s; this file only draws.
 
 use super::{plot, ReportError};
 use crate::analysis::nonlinearity_df::steady;
@@ -22,26 +22,13 @@ pub fn write(
     let (Ok(l), Ok(model)) = (pid_loop(&sc.spec), crate::scenario::build::friction(&sc.spec.friction)) else {
         return Ok(Vec::new());
     };
-    let w0 = ((l.kp + l.k) / l.m).sqrt();
-    let omegas: Vec<f64> = (0..=600).map(|k| w0 / 30.0 * 900f64.powf(k as f64 / 600.0)).collect();
-    let g: Vec<_> = omegas.iter().map(|&w| l.g(w)).collect();
-    let (gx, gy): (Vec<f64>, Vec<f64>) = g.iter().map(|g| (g.re, g.im)).unzip();
-    let reach = g.iter().fold(0.0f64, |m, g| m.max(g.re.hypot(g.im)));
-    // the locus over the amplitudes where |−1/N| stays within twice the curve's reach
     let a_mid = h.predicted.last().map_or(1.0, |p| p.velocity_amplitude);
-    let (mut lx, mut ly) = (Vec::new(), Vec::new());
-    for k in 0..=600 {
-        let a = a_mid * 1e-3 * 1e6f64.powf(k as f64 / 600.0);
-        let n = steady(model.as_ref(), a);
-        let d = n.re * n.re + n.im * n.im;
-        let (re, im) = (-n.re / d, n.im / d);
-        if re.hypot(im) <= 2.0 * reach {
-            lx.push(re);
-            ly.push(im);
-        }
-    }
+    let pic = l.balance_picture(|a| steady(model.as_ref(), a), a_mid);
+    let (gx, gy): (Vec<f64>, Vec<f64>) = pic.g.iter().map(|g| (g.re, g.im)).unzip();
+    let (lx, ly): (Vec<f64>, Vec<f64>) = pic.locus.iter().map(|g| (g.re, g.im)).unzip();
+    let omegas = &pic.omegas;
     // the predicted balance: a small cross
-    let s = 0.03 * reach;
+    let s = 0.03 * pic.reach;
     let mut marks: Vec<(Vec<f64>, Vec<f64>, String)> = Vec::new();
     for p in &h.predicted {
         let g = l.g(p.omega);
