@@ -65,6 +65,37 @@ fn the_critical_initial_conditions_chart_maps_a_bounded_basin_of_rest() {
 }
 
 #[test]
+fn the_asymmetric_friction_chart_is_the_symmetric_one_about_a_shifted_origin() {
+    use stiction::analysis::sampled_friction::critical_amplitude;
+    use stiction::analysis::sampled_map::SampledDrive;
+    let name = "asymmetric_friction";
+    let d = temp_dir("chart-asym");
+    sweep(name, &d, &[], None);
+    assert_png(&d, &format!("{name}-chart.png"));
+    let t = csv(&d, name);
+    let (fneg, x0, class, crit) = (t.col("f_neg"), t.col("x0"), t.col("class"), t.col("critical_amplitude"));
+    assert_eq!(class.len(), 41 * 60);
+    let (fp, kp) = (0.05, 10.0);
+    let mut columns = 0;
+    for i in 0..41 {
+        // F = h sgn v + δ: the symmetric drive of level h, its critical amplitude less δ/kp
+        let (h, delta) = (0.5 * (fp + fneg[i]), 0.5 * (fp - fneg[i]));
+        let sym = SampledDrive { m: 1.0, c: 0.1, f: h, f_neg: None, kp, kd: 0.0, ts: 0.05, delay: 0 };
+        let want = critical_amplitude(&sym, 1e-4, 2.0, 4000, 100.0, 40).unwrap() - delta / kp;
+        assert!((crit[i] - want).abs() < 1e-9, "F- = {}: {} vs {want}", fneg[i], crit[i]);
+        // and the classes of the column switch from settled to not settled there, once
+        let col: Vec<usize> = (0..class.len()).filter(|&k| fneg[k] == fneg[i]).collect();
+        for &j in &col {
+            assert_eq!(x0[j] < want, class[j] == 0.0, "F- = {}, x0 = {}: class {}", fneg[i], x0[j], class[j]);
+        }
+        columns += usize::from(col.iter().any(|&j| class[j] != 0.0));
+    }
+    assert!(columns > 30, "the boundary crosses the chart: {columns} columns");
+    // a larger backward level lets larger forward starts settle
+    assert!(crit[40] > crit[0] + 0.1, "{} vs {}", crit[40], crit[0]);
+}
+
+#[test]
 fn shards_merge_bit_identically_and_threads_do_not_change_results() {
     let name = "ts_kp_friction";
     let whole = temp_dir("whole");

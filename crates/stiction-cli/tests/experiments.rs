@@ -29,6 +29,7 @@ fn every_shipped_experiment_has_a_test() {
         "prandtl_free_motion",
         "reset_integral_coulomb",
         "reset_integral_vs_pid",
+        "sampled_p_asymmetric_coulomb",
         "sampled_p_coulomb",
         "smc_continuous",
         "solver_dependence",
@@ -533,25 +534,6 @@ fn first_order_drive_frf_is_first_order_without_friction_and_lower_with_it() {
     let p0 = json["analysis"]["frf"]["points"][0]["phase_rad"].as_f64().unwrap();
     assert!((p0 - sgn[0][3]).abs() <= 1e-12 * p0.abs().max(1.0), "{p0} vs {}", sgn[0][3]);
     assert_png(&d, "first_order_drive_frf-bode-compare.png");
-}
-
-#[test]
-fn sampled_p_coulomb_settles_where_the_exact_map_does_although_unstable_without_friction() {
-    let d = run_experiment("sampled_p_coulomb");
-    let s = summary(&d, "sampled_p_coulomb");
-    let m = &s["analysis"]["sampled_map"];
-    assert_eq!(m["class"], "settled", "{m}");
-    // kp ts / 2 = 0.25 > c = 0.1: the frictionless loop is unstable
-    assert!(
-        m["spectral_radius"].as_f64().unwrap() > 1.0 && m["effective_damping"].as_f64().unwrap() < 0.0,
-        "{m}"
-    );
-    let (rest, sim) = (m["rest_x"].as_f64().unwrap(), m["simulated_x"].as_f64().unwrap());
-    assert!(rest.abs() <= 0.05 / 10.0 + 1e-12, "inside the dead zone |x| <= F/kp: {rest}");
-    assert!((rest - sim).abs() < 1e-9, "map {rest} vs simulator {sim}");
-    let x = csv(&d, "sampled_p_coulomb").col("x");
-    assert!((x.last().unwrap() - sim).abs() < 1e-12);
-    assert_png(&d, "sampled_p_coulomb-timeseries.png");
 }
 
 /// `--no-plots` writes the data and the JSON and no figure (the file asks for PNGs); the

@@ -24,7 +24,7 @@ fn main() {
     // case "mixed": settles into the dead zone (many stuck intervals); "sliding": tiny
     // friction, slow decay, almost every interval slides and reverses.
     // "undamped": c = 0 (parabolic intervals, no exp/log), F 1e-3, kp 1.
-    let mut d = SampledDrive { m: 1.0, c: 0.1, f: 0.05, kp: 4.0, kd: 0.0, ts: 0.05, delay: 0 };
+    let mut d = SampledDrive { m: 1.0, c: 0.1, f: 0.05, f_neg: None, kp: 4.0, kd: 0.0, ts: 0.05, delay: 0 };
     match args.get(3).map(String::as_str) {
         Some("sliding") => d.f = 1e-4,
         Some("undamped") => (d.c, d.f, d.kp) = (0.0, 1e-3, 1.0),

@@ -12,7 +12,7 @@ use stiction::sim::{Options, Sampling, Simulator, Status};
 use stiction::solve::Tolerance;
 
 fn drive(m: f64, c: f64, f: f64, kp: f64, kd: f64, ts: f64, delay: u8) -> SampledDrive {
-    SampledDrive { m, c, f, kp, kd, ts, delay }
+    SampledDrive { m, c, f, f_neg: None, kp, kd, ts, delay }
 }
 
 /// The same loop through the general simulator: mass, Coulomb + viscous friction with
@@ -179,7 +179,7 @@ mod friction {
 
     /// Linearly unstable (c − kp ts/2 < 0) sampled P loop with dry friction.
     fn unstable() -> SampledDrive {
-        SampledDrive { m: 1.0, c: 0.1, f: 0.05, kp: 10.0, kd: 0.0, ts: 0.05, delay: 0 }
+        SampledDrive { m: 1.0, c: 0.1, f: 0.05, f_neg: None, kp: 10.0, kd: 0.0, ts: 0.05, delay: 0 }
     }
 
     #[test]

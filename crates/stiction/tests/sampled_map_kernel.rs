@@ -76,7 +76,7 @@ fn drives() -> impl Strategy<Value = (SampledDrive, f64, f64)> {
         prop_oneof![Just(0.0), -1.0f64..1.0],
     )
         .prop_map(|(m, c, f, kp, kd, ts, delay, x0, v0)| {
-            (SampledDrive { m, c, f, kp, kd, ts, delay }, x0, v0)
+            (SampledDrive { m, c, f, f_neg: None, kp, kd, ts, delay }, x0, v0)
         })
 }
 
@@ -136,7 +136,7 @@ proptest! {
 #[test]
 fn a_zero_just_inside_the_interval_is_not_missed() {
     for c in [0.0, 0.3] {
-        let d = SampledDrive { m: 2.0, c, f: 0.5, kp: 0.0, kd: 0.0, ts: 0.01, delay: 0 };
+        let d = SampledDrive { m: 2.0, c, f: 0.5, f_neg: None, kp: 0.0, kd: 0.0, ts: 0.01, delay: 0 };
         // u = 0: deceleration by F (+ c v); pick v0 so that the zero lands at ts (1 − δ)
         for delta in [1e-6, 1e-10, 1e-13, 0.0, -1e-13, -1e-10] {
             let t = d.ts * (1.0 - delta);
@@ -154,7 +154,7 @@ fn a_zero_just_inside_the_interval_is_not_missed() {
 /// Stepping one sample at a time and the hoisted loop give bit-identical states.
 #[test]
 fn step_and_iterate_are_bit_identical() {
-    let d = SampledDrive { m: 1.3, c: 0.2, f: 0.07, kp: 9.0, kd: 0.4, ts: 0.03, delay: 1 };
+    let d = SampledDrive { m: 1.3, c: 0.2, f: 0.07, f_neg: None, kp: 9.0, kd: 0.4, ts: 0.03, delay: 1 };
     let mut a = MapState { x: 0.8, v: -0.1, pending: 0.0 };
     let mut b = a;
     let mut seen = Vec::new();
@@ -178,7 +178,7 @@ fn light_damping_keeps_every_digit() {
     for lam_t in [1e-9, 1e-6, 1e-3, 0.05, 0.099, 0.101, 0.5, 1.0] {
         let (m, ts, u) = (0.7, 0.01, 1.3);
         let c = lam_t / ts * m;
-        let d = SampledDrive { m, c, f: 0.0, kp: 0.0, kd: 0.0, ts, delay: 0 };
+        let d = SampledDrive { m, c, f: 0.0, f_neg: None, kp: 0.0, kd: 0.0, ts, delay: 0 };
         let (x, v, _) = d.interval(0.0, 0.0, u);
         // v = (a/m) t Σ_{k≥1} (−λt)^{k−1}/k!
         let (mut term, mut vs, mut k): (f64, f64, f64) = (u / m * ts, 0.0, 1.0);

@@ -12,6 +12,15 @@
 //! the interval if `|u_j| ≤ F` (static = kinetic level, as in the dissertation), else it
 //! slips in the direction of `u_j`. The map is exact to rounding; it is cross-checked
 //! against the general simulator in `tests/sampled_map.rs`.
+//!
+//! Asymmetric dry friction (the dissertation's Fig. 4.1): with `f_neg = Some(F⁻)` the level
+//! is `F⁺ = f` while sliding forwards and `F⁻` backwards, `m ẍ + c ẋ + F⁺` for `ẋ > 0`,
+//! `m ẍ + c ẋ − F⁻` for `ẋ < 0`, and the contact sticks while `−F⁻ ≤ u_j ≤ F⁺` (static =
+//! kinetic levels again); the rest set is `−F⁺/kp ≤ x ≤ F⁻/kp`. Writing the law as
+//! `h sgn ẋ + δ`, `h = (F⁺ + F⁻)/2`, `δ = (F⁺ − F⁻)/2`, the stick condition is `|u − δ| ≤ h`:
+//! under P/PD control the constant `δ` only moves the origin to `x* = −δ/kp`, so the loop is
+//! the symmetric loop of level `h` about `x*` (tested sample for sample), and the critical
+//! amplitudes from rest in the two directions differ by `(F⁺ − F⁻)/kp`.
 
 use crate::core::ParamError;
 
@@ -22,8 +31,10 @@ pub struct SampledDrive {
     pub m: f64,
     /// Viscous damping `c` [N·s/m].
     pub c: f64,
-    /// Dry friction level `F` [N].
+    /// Dry friction level `F` [N] (`F⁺`, forwards, when `f_neg` is given).
     pub f: f64,
+    /// Dry friction level for backward sliding `F⁻` [N]; `None`: the same as `f`.
+    pub f_neg: Option<f64>,
     /// Proportional gain `kp` [N/m].
     pub kp: f64,
     /// Derivative gain `kd` [N·s/m] (0: P control).
@@ -72,6 +83,9 @@ impl SampledDrive {
         check("m", self.m, true)?;
         check("c", self.c, false)?;
         check("f", self.f, false)?;
+        if let Some(n) = self.f_neg {
+            check("f_neg", n, false)?;
+        }
         check("kp", self.kp, false)?;
         check("kd", self.kd, false)?;
         check("ts", self.ts, true)?;
@@ -90,11 +104,35 @@ impl SampledDrive {
     #[inline]
     pub fn interval(&self, x: f64, v: f64, u: f64) -> (f64, f64, Interval) {
         let k = Consts::of(self);
-        if self.c > 0.0 {
-            k.interval::<true>(x, v, u)
-        } else {
-            k.interval::<false>(x, v, u)
+        match (self.c > 0.0, self.asymmetric()) {
+            (true, false) => k.interval::<true, false>(x, v, u),
+            (true, true) => k.interval::<true, true>(x, v, u),
+            (false, false) => k.interval::<false, false>(x, v, u),
+            (false, true) => k.interval::<false, true>(x, v, u),
         }
+    }
+
+    /// The backward level `F⁻` [N] (`f` when symmetric).
+    #[inline]
+    pub fn f_backward(&self) -> f64 {
+        self.f_neg.unwrap_or(self.f)
+    }
+
+    /// Whether the two levels differ.
+    #[inline]
+    pub fn asymmetric(&self) -> bool {
+        self.f_backward() != self.f
+    }
+
+    /// Whether a held force `u` [N] keeps the contact stuck: `−F⁻ ≤ u ≤ F⁺`.
+    #[inline]
+    pub fn holds(&self, u: f64) -> bool {
+        u <= self.f && u >= -self.f_backward()
+    }
+
+    /// The rest set `[−F⁺/kp, F⁻/kp]` [m] of the P loop (infinite for `kp = 0`).
+    pub fn rest_band(&self) -> (f64, f64) {
+        (-self.f / self.kp, self.f_backward() / self.kp)
     }
 
     /// Control force computed from a sample.
@@ -130,15 +168,10 @@ impl SampledDrive {
         visit: impl FnMut(usize, MapState, Interval) -> bool,
     ) -> usize {
         let k = Consts::of(self);
-        match (self.c > 0.0, self.delay != 0, self.kd != 0.0) {
-            (true, false, false) => k.run::<true, false, false>(s, n, visit),
-            (true, false, true) => k.run::<true, false, true>(s, n, visit),
-            (true, true, false) => k.run::<true, true, false>(s, n, visit),
-            (true, true, true) => k.run::<true, true, true>(s, n, visit),
-            (false, false, false) => k.run::<false, false, false>(s, n, visit),
-            (false, false, true) => k.run::<false, false, true>(s, n, visit),
-            (false, true, false) => k.run::<false, true, false>(s, n, visit),
-            (false, true, true) => k.run::<false, true, true>(s, n, visit),
+        if self.asymmetric() {
+            k.dispatch::<true>(self, s, n, visit)
+        } else {
+            k.dispatch::<false>(self, s, n, visit)
         }
     }
 
@@ -146,7 +179,7 @@ impl SampledDrive {
     /// inside the friction bound (the position no longer changes, so neither do they).
     #[inline]
     pub fn settled(&self, s: &MapState) -> bool {
-        s.v == 0.0 && self.control(s.x, 0.0).abs() <= self.f && (self.delay == 0 || s.pending.abs() <= self.f)
+        s.v == 0.0 && self.holds(self.control(s.x, 0.0)) && (self.delay == 0 || self.holds(s.pending))
     }
 
     /// States at the first `n + 1` sample instants from `(x0, v0)`.
@@ -191,6 +224,8 @@ struct Consts {
     m: f64,
     c: f64,
     f: f64,
+    /// The backward level `F⁻` (equal to `f` when symmetric).
+    f_neg: f64,
     kp: f64,
     kd: f64,
     ts: f64,
@@ -237,6 +272,7 @@ impl Consts {
             m: d.m,
             c: d.c,
             f: d.f,
+            f_neg: d.f_backward(),
             kp: d.kp,
             kd: d.kd,
             ts: d.ts,
@@ -314,11 +350,16 @@ impl Consts {
     /// force `F sgn(v)` is `F.copysign(v)`: branch-free (the sign flips at every reversal,
     /// where a branch mispredicts) and one bit operation on the chain instead of a multiply.
     #[inline(always)]
-    fn interval<const DAMPED: bool>(&self, mut x: f64, v: f64, u: f64) -> (f64, f64, Interval) {
+    fn interval<const DAMPED: bool, const ASYM: bool>(
+        &self,
+        mut x: f64,
+        v: f64,
+        u: f64,
+    ) -> (f64, f64, Interval) {
         let mut rem = self.ts;
         let mut info = Interval { u, ..Interval::default() };
         if v != 0.0 {
-            let a = u - self.f.copysign(v);
+            let a = u - self.dry::<ASYM>(v);
             match self.zero_within_ts::<DAMPED>(v, a) {
                 Some(tz) if tz < rem => {
                     x = self.advance::<DAMPED>(x, v, a, &self.span(tz)).0;
@@ -331,18 +372,55 @@ impl Consts {
                 }
             }
         }
-        if u.abs() <= self.f {
+        let holds = if ASYM { u <= self.f && u >= -self.f_neg } else { u.abs() <= self.f };
+        if holds {
             info.stuck = true;
             return (x, 0.0, info);
         }
         let rest = if info.zeros == 0 { self.full } else { self.span(rem) };
-        let (xn, vn) = self.advance::<DAMPED>(x, 0.0, u - self.f.copysign(u), &rest);
+        let (xn, vn) = self.advance::<DAMPED>(x, 0.0, u - self.dry::<ASYM>(u), &rest);
         (xn, vn, info)
+    }
+
+    /// The kinetic friction force for motion in the direction of `s` (`s ≠ 0`): `F sgn s`,
+    /// or with `ASYM` `F⁺` forwards and `−F⁻` backwards (a select, not a branch).
+    #[inline(always)]
+    fn dry<const ASYM: bool>(&self, s: f64) -> f64 {
+        if ASYM {
+            if s > 0.0 {
+                self.f
+            } else {
+                -self.f_neg
+            }
+        } else {
+            self.f.copysign(s)
+        }
+    }
+
+    /// [`SampledDrive::iterate`]'s choice of loop for one friction law.
+    #[inline(always)]
+    fn dispatch<const ASYM: bool>(
+        &self,
+        d: &SampledDrive,
+        s: &mut MapState,
+        n: usize,
+        visit: impl FnMut(usize, MapState, Interval) -> bool,
+    ) -> usize {
+        match (d.c > 0.0, d.delay != 0, d.kd != 0.0) {
+            (true, false, false) => self.run::<true, false, false, ASYM>(s, n, visit),
+            (true, false, true) => self.run::<true, false, true, ASYM>(s, n, visit),
+            (true, true, false) => self.run::<true, true, false, ASYM>(s, n, visit),
+            (true, true, true) => self.run::<true, true, true, ASYM>(s, n, visit),
+            (false, false, false) => self.run::<false, false, false, ASYM>(s, n, visit),
+            (false, false, true) => self.run::<false, false, true, ASYM>(s, n, visit),
+            (false, true, false) => self.run::<false, true, false, ASYM>(s, n, visit),
+            (false, true, true) => self.run::<false, true, true, ASYM>(s, n, visit),
+        }
     }
 
     /// The sample loop of one case of [`SampledDrive::iterate`].
     #[inline(always)]
-    fn run<const DAMPED: bool, const DELAY: bool, const KD: bool>(
+    fn run<const DAMPED: bool, const DELAY: bool, const KD: bool, const ASYM: bool>(
         &self,
         s: &mut MapState,
         n: usize,
@@ -353,7 +431,7 @@ impl Consts {
         for k in 0..n {
             let now = if KD { -self.kp * st.x - self.kd * st.v } else { -self.kp * st.x };
             let u = if DELAY { std::mem::replace(&mut st.pending, now) } else { now };
-            let (x, v, info) = self.interval::<DAMPED>(st.x, st.v, u);
+            let (x, v, info) = self.interval::<DAMPED, ASYM>(st.x, st.v, u);
             st.x = x;
             st.v = v;
             if !visit(k, st, info) {

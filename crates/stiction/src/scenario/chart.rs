@@ -11,7 +11,8 @@
 //! f = 0.05                     # dry friction [N]
 //! kp = 10.0                    # [N/m]
 //! ts = 0.05                    # [s]
-//! [grid]                       # params: ts kp kd c f m theta P x0 v0 (theta = c ts/m, P = kp m/c^2)
+//! f_neg = 0.03                 # optional: backward level [N] (asymmetric Coulomb)
+//! [grid]                       # params: ts kp kd c f f_neg m theta P x0 v0 (theta = c ts/m, P = kp m/c^2)
 //! x = { param = "ts", from = 0.001, to = 0.1, n = 100 }
 //! y = { param = "kp", from = 0.1, to = 50, n = 100, log = true }
 //! [classify]
@@ -89,9 +90,12 @@ pub struct DriveSpec {
     /// Viscous damping [N·s/m].
     #[serde(default)]
     pub c: f64,
-    /// Dry friction [N].
+    /// Dry friction [N] (the forward level `F⁺` when `f_neg` is given).
     #[serde(default)]
     pub f: f64,
+    /// Dry friction for backward sliding `F⁻` [N] (asymmetric Coulomb); absent: `f`.
+    #[serde(default)]
+    pub f_neg: Option<f64>,
     /// Proportional gain [N/m].
     #[serde(default = "one")]
     pub kp: f64,
@@ -124,8 +128,8 @@ pub struct GridSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisSpec {
-    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `m`, `theta`, `P`, `x0` or `v0` (the initial
-    /// amplitude and velocity of a `friction` chart).
+    /// Parameter: `ts`, `kp`, `kd`, `c`, `f`, `f_neg`, `m`, `theta`, `P`, `x0` or `v0` (the
+    /// initial amplitude and velocity of a `friction` chart).
     pub param: String,
     /// First value.
     pub from: f64,
@@ -200,7 +204,7 @@ pub struct ChartOutput {
     pub formats: Vec<super::spec::DataFormat>,
 }
 
-const PARAMS: [&str; 10] = ["ts", "kp", "kd", "c", "f", "m", "theta", "P", "x0", "v0"];
+const PARAMS: [&str; 11] = ["ts", "kp", "kd", "c", "f", "f_neg", "m", "theta", "P", "x0", "v0"];
 
 /// The unit of a chart parameter or result column (`-`: dimensionless or a count/code).
 pub fn unit(name: &str) -> &'static str {
@@ -208,7 +212,7 @@ pub fn unit(name: &str) -> &'static str {
         "ts" => "s",
         "kp" => "N/m",
         "kd" | "c" | "effective_damping" => "N*s/m",
-        "f" => "N",
+        "f" | "f_neg" => "N",
         "m" => "kg",
         // the rest position or the bounded amplitude, and the critical initial amplitude
         "x0" | "final" | "critical_amplitude" => "m",
@@ -325,7 +329,16 @@ impl Chart {
     /// The drive at grid values `(x, y)`.
     pub fn drive(&self, x: f64, y: f64) -> SampledDrive {
         let s = &self.spec.drive;
-        let mut d = SampledDrive { m: s.m, c: s.c, f: s.f, kp: s.kp, kd: s.kd, ts: s.ts, delay: s.delay };
+        let mut d = SampledDrive {
+            m: s.m,
+            c: s.c,
+            f: s.f,
+            f_neg: s.f_neg,
+            kp: s.kp,
+            kd: s.kd,
+            ts: s.ts,
+            delay: s.delay,
+        };
         let mut dimless = Vec::new();
         for (name, v) in [(&self.x.name, x), (&self.y.name, y)] {
             match name.as_str() {
@@ -334,6 +347,7 @@ impl Chart {
                 "kd" => d.kd = v,
                 "c" => d.c = v,
                 "f" => d.f = v,
+                "f_neg" => d.f_neg = Some(v),
                 "m" => d.m = v,
                 "x0" | "v0" => {}
                 _ => dimless.push((name.clone(), v)),
@@ -472,7 +486,8 @@ impl Chart {
                 Outcome::Bounded { amplitude } => (c.samples as f64, amplitude),
             };
             let crit = if c.critical && v0 == 0.0 {
-                let lo = (d.f / d.kp.max(f64::MIN_POSITIVE)).min(x0) * 0.999;
+                // a start at x0 > 0 rests where −kp x0 ≥ −F⁻
+                let lo = (d.f_backward() / d.kp.max(f64::MIN_POSITIVE)).min(x0) * 0.999;
                 critical_amplitude(&d, lo.max(1e-12), c.critical_hi, c.samples, c.blowup, 40)
                     .unwrap_or(f64::NAN)
             } else {

@@ -1,6 +1,6 @@
 //! `[analysis.sampled_map]`: the chart kinds of `charts/` for one experiment. Where the run is
-//! the dissertation's drive — a free mass (`m`), Coulomb friction with `Fs = Fc` and viscous
-//! damping, digital P/PD control with zero-order hold and 0 or 1 sample of delay, a constant
+//! the dissertation's drive — a free mass (`m`), Coulomb friction with `Fs = Fc` (symmetric,
+//! or asymmetric with `fs_pos = fc_pos`, `fs_neg = fc_neg`) and viscous damping, digital P/PD control with zero-order hold and 0 or 1 sample of delay, a constant
 //! reference, no encoder or actuator limits — the exact piecewise-analytic map
 //! (`analysis::sampled_map`, independent of the simulator) gives the frictionless stability
 //! of the loop (spectral radius, dominant eigenvalue, damping) and the dry-friction outcome
@@ -82,12 +82,19 @@ fn drive(spec: &ScenarioSpec, params: &[(String, f64, &'static str)]) -> Result<
         PlantSpec::Mass(p) if p.k == 0.0 => p.m,
         _ => return Err("needs a free mass (plant type \"mass\", k = 0)".into()),
     };
-    let (f, c) = match spec.friction.model.as_str() {
+    let (f, f_neg, c) = match spec.friction.model.as_str() {
         "coulomb" | "coulomb_viscous" if p("fs") == p("fc") => {
-            (p("fc").unwrap_or(0.0), p("sigma2").unwrap_or(0.0))
+            (p("fc").unwrap_or(0.0), None, p("sigma2").unwrap_or(0.0))
         }
-        "viscous" => (0.0, p("sigma2").unwrap_or(0.0)),
-        _ => return Err("needs Coulomb (fs = fc), Coulomb + viscous (fs = fc) or viscous friction".into()),
+        "coulomb_asymmetric" if p("fs_pos") == p("fc_pos") && p("fs_neg") == p("fc_neg") => {
+            (p("fc_pos").unwrap_or(0.0), p("fc_neg"), 0.0)
+        }
+        "viscous" => (0.0, None, p("sigma2").unwrap_or(0.0)),
+        _ => {
+            return Err("needs Coulomb (fs = fc), Coulomb + viscous (fs = fc), asymmetric Coulomb \
+                        (fs_pos = fc_pos, fs_neg = fc_neg) or viscous friction"
+                .into())
+        }
     };
     let Some(ControllerSpec::Pid(pid)) = &spec.controller else {
         return Err("needs a P/PD controller (type \"pid\", ki = 0)".into());
@@ -108,7 +115,7 @@ fn drive(spec: &ScenarioSpec, params: &[(String, f64, &'static str)]) -> Result<
     if !free || !plain || !matches!(spec.treatment, TreatmentSpec::Exact) {
         return Err("needs no disturbance input, compensation or actuator limits, and exact stick".into());
     }
-    let d = SampledDrive { m, c, f, kp: pid.kp, kd: pid.kd, ts: s.ts, delay: s.delay as u8 };
+    let d = SampledDrive { m, c, f, f_neg, kp: pid.kp, kd: pid.kd, ts: s.ts, delay: s.delay as u8 };
     d.validate().map_err(|e| e.to_string())?;
     Ok((d, r))
 }
