@@ -18,6 +18,14 @@ fn sampled_p_coulomb_settles_where_the_exact_map_does_although_unstable_without_
     let (rest, sim) = (m["rest_x"].as_f64().unwrap(), m["simulated_x"].as_f64().unwrap());
     assert!(rest.abs() <= 0.05 / 10.0 + 1e-12, "inside the dead zone |x| <= F/kp: {rest}");
     assert!((rest - sim).abs() < 1e-9, "map {rest} vs simulator {sim}");
+    // the start lies below the critical amplitude; the peak-to-peak map's X* is the exact one
+    let crit = m["critical_amplitude"].as_f64().unwrap();
+    let pm = &m["peak_map"];
+    let (quasi, exact_tv) =
+        (pm["at_ts"]["critical"].as_f64().unwrap(), pm["virtual_ts"]["critical"].as_f64().unwrap());
+    assert!(0.1 < crit && (crit - quasi).abs() < 1e-4 * crit, "{crit} vs {quasi}");
+    assert_eq!(pm["virtual_ts"]["half_steps"], 20.0);
+    assert!((exact_tv - quasi).abs() < 0.02 * quasi, "tv {exact_tv} vs ts {quasi}");
     let x = csv(&d, "sampled_p_coulomb").col("x");
     assert!((x.last().unwrap() - sim).abs() < 1e-12);
     assert_png(&d, "sampled_p_coulomb-timeseries.png");

@@ -6,6 +6,7 @@ pub mod describing;
 pub mod frf;
 pub mod hunting;
 pub mod nonlinearity_df;
+pub mod peak_map;
 pub mod period;
 pub mod sampled_energy;
 pub mod sampled_friction;

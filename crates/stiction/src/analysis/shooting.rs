@@ -19,6 +19,12 @@
 //! `2 (n − 1)` extra runs per Newton step. On the LuGre hunting cycle the leading multiplier
 //! (6.1458e-3) agrees to 1.5e-5 relative over difference steps 1e-6 to 1e-4 (forward
 //! differences moved it by 1e-2 over the same range).
+//!
+//! A sampled-data loop is not autonomous (the sample clock's phase is a state of its own),
+//! so a crossing section does not give a map of the state. Its section is stroboscopic
+//! instead, [`Stroboscopic`]: the state after a whole number of sample periods, from a start
+//! on a sample instant; the fixed point of that map is a periodic orbit of the loop (used for
+//! the unstable cycle of sampled P control with dry friction, `analysis::peak_map`).
 
 use crate::core::{EventAction, OdeSystem};
 use crate::sim::{NullRecorder, Options, Sampling, Simulator, Status};
@@ -75,6 +81,12 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Section<'_, S> {
     }
 }
 
+/// A map of a section onto itself: `map(y)` is the image of `y` and the time it took.
+pub trait Poincare {
+    /// `P(y)` and the return time, or why there is none.
+    fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String>;
+}
+
 /// A return map: a fresh system per evaluation (so discrete modes settle from the state),
 /// the sectioned state and level, the longest return, and the solver options.
 pub struct ReturnMap<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> {
@@ -99,9 +111,10 @@ impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> ReturnMap<F> {
         x.insert(self.index, self.level);
         x
     }
+}
 
-    /// `P(y)` and the return time, or why there is none.
-    pub fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String> {
+impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> Poincare for ReturnMap<F> {
+    fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String> {
         let mut sys = (self.make)()?;
         let mut sec = Section { inner: sys.as_mut(), index: self.index, level: self.level, above: true };
         let opts = Options { sampling: Sampling::None, ..self.options.clone() };
@@ -116,6 +129,32 @@ impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> ReturnMap<F> {
             }
             Status::Success => Err(format!("no return to the section within {} s", self.max_time)),
             s => Err(format!("the return run failed: {}", s.name())),
+        }
+    }
+}
+
+/// The stroboscopic map: a fresh system from the full state `y` at `t0` run for `period`
+/// (a whole number of sample periods of its clock, which starts at `t0`), the state there.
+pub struct Stroboscopic<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> {
+    /// Makes the system.
+    pub make: F,
+    /// The time between section points [s].
+    pub period: f64,
+    /// Solver options of the runs (sampling is ignored).
+    pub options: Options,
+    /// Start time of every run [s].
+    pub t0: f64,
+}
+
+impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> Poincare for Stroboscopic<F> {
+    fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String> {
+        let mut sys = (self.make)()?;
+        let opts = Options { sampling: Sampling::None, ..self.options.clone() };
+        let rep =
+            Simulator::new(opts).run_with(sys.as_mut(), self.t0, y, self.t0 + self.period, &mut NullRecorder);
+        match rep.status {
+            Status::Success => Ok((rep.x, self.period)),
+            s => Err(format!("the stroboscopic run failed: {}", s.name())),
         }
     }
 }
@@ -156,11 +195,7 @@ fn scaled_max(r: &[f64], s: &[f64]) -> f64 {
 
 /// Shoot from `y0`: Newton on `P(y) − y` with a finite-difference `DP` and a halving line
 /// search; the multipliers are the eigenvalues of `DP` at the last point.
-pub fn shoot<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>>(
-    pm: &ReturnMap<F>,
-    y0: &[f64],
-    o: ShootingOptions,
-) -> Result<Cycle, String> {
+pub fn shoot(pm: &impl Poincare, y0: &[f64], o: ShootingOptions) -> Result<Cycle, String> {
     let n = y0.len();
     let big = y0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     // per-coordinate scale: a state near zero (a bristle deflection) still has its own size

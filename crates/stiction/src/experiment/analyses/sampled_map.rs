@@ -12,8 +12,9 @@
 
 use super::{Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
+use crate::analysis::peak_map::{peak_map, virtual_sampling, PeakMap};
 use crate::analysis::sampled_energy::{zoh_energy, ZohEnergy};
-use crate::analysis::sampled_friction::{classify_from, Outcome};
+use crate::analysis::sampled_friction::{classify_from, critical_amplitude, Outcome};
 use crate::analysis::sampled_map::SampledDrive;
 use crate::analysis::sampled_stability::{
     dominant_damping_ratio, dominant_eigenvalue, effective_damping, spectral_radius,
@@ -36,6 +37,9 @@ pub struct SampledMapConfig {
     /// Divergence when `|x − r| > blowup·|x0 − r|`.
     #[serde(default = "blowup")]
     pub blowup: f64,
+    /// Also bisect the exact map's critical amplitude from rest (beside the peak map's).
+    #[serde(default)]
+    pub critical: bool,
 }
 
 fn samples() -> usize {
@@ -73,6 +77,21 @@ pub struct SampledMapResult {
     /// The energy the zero-order hold injects and friction dissipates over the run's samples
     /// (P control; `null` for PD): [`crate::analysis::sampled_energy`].
     pub zoh_energy: Option<ZohEnergy>,
+    /// The dissertation's peak-to-peak map at `ts` and at the virtual sampling time
+    /// ([`crate::analysis::peak_map`]; `null` with a delay, asymmetric friction or no vibration).
+    pub peak_map: Option<PeakMaps>,
+    /// The exact map's critical amplitude from rest `|x0 − r|` [m], by bisection about the peak
+    /// map's (`critical = true`; `null` otherwise or without a bracket).
+    pub critical_amplitude: Option<f64>,
+}
+
+/// The peak-to-peak map at the drive's `ts` (quasi-analytic) and at the virtual `tv` (exact).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeakMaps {
+    /// At `ts`: `q = ρ^{π/ϑ}`.
+    pub at_ts: PeakMap,
+    /// At `tv` (its `ts`), `n = π/ϑ` a whole number.
+    pub virtual_ts: PeakMap,
 }
 
 /// The drive of `spec`, or why the run is not one.
@@ -158,6 +177,11 @@ impl Analysis for SampledMap {
             Outcome::Diverged { samples } => (samples, None, None),
             Outcome::Bounded { amplitude } => (cfg.samples, None, Some(amplitude)),
         };
+        let peaks =
+            peak_map(&d).and_then(|at_ts| Ok(PeakMaps { at_ts, virtual_ts: virtual_sampling(&d)?.1 })).ok();
+        let crit = peaks.as_ref().and_then(|p| p.at_ts.critical).filter(|_| cfg.critical);
+        let critical_amplitude =
+            crit.and_then(|x| critical_amplitude(&d, 0.25 * x, 4.0 * x, cfg.samples, cfg.blowup, 50));
         Ok(SampledMapResult {
             spectral_radius: spectral_radius(&d),
             damping_ratio: dominant_damping_ratio(&d),
@@ -171,6 +195,8 @@ impl Analysis for SampledMap {
             settles_within_run: rest_x.is_some() && (samples as f64) * d.ts < sc.t_end - sc.t0,
             simulated_x: run.report.x[sc.position_index],
             zoh_energy: zoh_energy(&d, x0, v0, run_samples),
+            peak_map: peaks,
+            critical_amplitude,
         })
     }
 }
