@@ -146,3 +146,28 @@ fn lugre_is_a_spring_and_damper_at_tiny_amplitude_and_the_stribeck_curve_at_larg
     let exponent = (g[1].im / g[0].im).ln() / 0.25f64.ln();
     assert!((0.35..0.65).contains(&exponent), "lag ∝ ω^{exponent}: {:?} vs {:?}", g[1], g[0]);
 }
+
+#[test]
+fn undamped_lugre_lags_by_its_presliding_transient_in_closed_form() {
+    // σ1 = σ2 = 0, Fs = Fc: the square wave less a Gaussian after each reversal
+    let l = LuGre { sigma1: 0.0, sigma2: 0.0, fs: 1.0, ..LuGre::table1() };
+    for (a, w) in [(1.5269, 1.7317), (0.1, 1.7317), (0.1, 0.05)] {
+        let settings = FrfSettings {
+            amplitude: a,
+            settle: 40,
+            settle_time: 0.0,
+            settle_tol: 1e-7,
+            measure: 2,
+            samples_per_period: 4096,
+        };
+        let mut opts = Options::default();
+        opts.tol.rtol = 1e-9;
+        opts.tol.atol = 1e-14;
+        let p = df::dynamic(&l, a, &[w], &settings, &opts);
+        assert!(p[0].ok, "{p:?}");
+        let g = df::gain_of(&p[0]);
+        let c = df::lugre_undamped_sliding(l.fc, l.sigma0, a, w);
+        assert!((g.re - c.re).abs() < 1e-5 * c.re, "A {a}, ω {w}: {g:?} vs {c:?}");
+        assert!((g.im - c.im).abs() < 0.02 * c.im.abs(), "A {a}, ω {w}: {g:?} vs {c:?}");
+    }
+}

@@ -112,3 +112,46 @@ fn the_lugre_papers_stick_slip_hunting_is_outside_the_describing_function() {
     let s = h.simulated.unwrap();
     assert!((s.period_s - 24.437).abs() < 0.01, "{s:?}");
 }
+
+#[test]
+fn the_dynamic_balance_of_undamped_lugre_shifts_the_frequency_as_its_closed_form_lag_says() {
+    use stiction::analysis::frf::FrfSettings;
+    use stiction::model::friction::LuGre;
+    use stiction::sim::Options;
+    let l = LuGre { sigma1: 0.0, sigma2: 0.0, fs: 1.0, ..LuGre::table1() };
+    let n = |a: f64, w: f64| {
+        let settings = FrfSettings {
+            amplitude: a,
+            settle: 40,
+            settle_time: 0.0,
+            settle_tol: 1e-7,
+            measure: 2,
+            samples_per_period: 4096,
+        };
+        let mut opts = Options::default();
+        opts.tol.rtol = 1e-9;
+        opts.tol.atol = 1e-14;
+        let p = df::dynamic(&l, a, &[w], &settings, &opts);
+        p[0].ok.then(|| df::gain_of(&p[0]))
+    };
+    let s = LOOP.predict_static(|a| df::coulomb(l.fc, a).re, 1e-6, 1e3)[0];
+    let d = LOOP.predict_dynamic(n, (s.velocity_amplitude, s.omega), 1e-5, 1e-8, 40).unwrap();
+    // the balance in closed form: Re: N_r(A) = Ki/ω² − Kd; Im: m ω² + N_i ω − Kp = 0
+    let (mut a, mut w) = (s.velocity_amplitude, s.omega);
+    for _ in 0..50 {
+        let c = df::lugre_undamped_sliding(l.fc, l.sigma0, a, w);
+        w = (-c.im + (c.im * c.im + 4.0 * LOOP.m * LOOP.kp).sqrt()) / (2.0 * LOOP.m);
+        // N_r ∝ 1/A (its (ωτ)² correction held at the last A)
+        a *= c.re / (LOOP.ki / (w * w) - LOOP.kd);
+    }
+    let shift = d.omega / s.omega - 1.0;
+    // the lag raises the frequency by about 1e-3 (static: √3); closed form and simulated N agree
+    assert!(shift > 5e-4 && shift < 2e-3, "shift {shift}");
+    assert!(
+        (d.omega - w).abs() < 1e-2 * (w - s.omega),
+        "dynamic ω {} vs closed form {w} (static {})",
+        d.omega,
+        s.omega
+    );
+    assert!((d.velocity_amplitude - a).abs() < 1e-6 * a, "A {} vs {a}", d.velocity_amplitude);
+}

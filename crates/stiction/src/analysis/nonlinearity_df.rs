@@ -36,6 +36,24 @@ impl Gain {
     }
 }
 
+/// The LuGre law in gross sliding without damping and Stribeck bump (`σ1 = σ2 = 0`,
+/// `Fs = Fc`), in closed form to first order in its presliding transient. After each reversal
+/// the bristle deflection follows `dz/ds = 1 − σ0 z/Fc` from `−Fc/σ0` over the distance `s`
+/// slid since, so `F = Fc (1 − 2 e^{−σ0 s/Fc})`, and near the reversal `s ≈ A ω t²/2`: the
+/// Coulomb square wave less a Gaussian `2Fc e^{−t²/τ²}`, `τ = √(2Fc/(σ0 A ω))`, after each
+/// reversal. Its first harmonic (`cos ωt ≈ 1`, `sin ωt ≈ ωt` over the Gaussian) gives
+///
+/// `N = (4 Fc/(π A)) (1 − (ωτ)²/2) − j 2 Fc ω τ/(√π A)`,
+///
+/// a lag growing as `√ω` (valid for `ωτ ≪ 1`, next terms `O((ωτ)³)`).
+/// Damping `σ1` adds a lead during the bristle flip (`σ1 ż`, `ż ≈ 2v` there), which at high
+/// `Aω` outweighs this lag (Table I's `σ1`, A = 1.5 m/s, ω = 1.7 rad/s: `im = +9.7e-4`).
+pub fn lugre_undamped_sliding(fc: f64, sigma0: f64, a: f64, omega: f64) -> Gain {
+    let tau = (2.0 * fc / (sigma0 * a * omega)).sqrt();
+    let wt = omega * tau;
+    Gain { re: 4.0 * fc / (PI * a) * (1.0 - 0.5 * wt * wt), im: -2.0 * fc * wt / (PI.sqrt() * a) }
+}
+
 /// Coulomb friction `Fc sgn v`: `4 Fc/(π A)`.
 pub fn coulomb(fc: f64, a: f64) -> Gain {
     Gain::real(4.0 * fc / (PI * a))
