@@ -31,6 +31,7 @@ fn every_shipped_experiment_has_a_test() {
         "reset_integral_vs_pid",
         "sampled_p_asymmetric_coulomb",
         "sampled_p_coulomb",
+        "sampled_p_coulomb_cycle",
         "smc_continuous",
         "solver_dependence",
         "tsmc_time_optimal",

@@ -58,3 +58,28 @@ fn sampled_p_asymmetric_coulomb_rests_off_centre_where_the_exact_map_does() {
     }
     assert_png(&d, "sampled_p_asymmetric_coulomb-timeseries.png");
 }
+
+#[test]
+fn sampled_p_coulomb_cycle_is_the_peak_maps_fixed_point_found_by_stroboscopic_shooting() {
+    let d = run_experiment("sampled_p_coulomb_cycle");
+    let s = summary(&d, "sampled_p_coulomb_cycle");
+    let lc = &s["analysis"]["limit_cycle"];
+    assert_eq!(lc["section"], "stroboscopic");
+    assert_eq!(lc["converged"], true, "{lc}");
+    assert_eq!(lc["stability"], "unstable");
+    let pm = &s["analysis"]["sampled_map"]["peak_map"]["virtual_ts"];
+    assert_eq!(pm["half_steps"], 20.0);
+    let (xs, q) = (pm["critical"].as_f64().unwrap(), pm["q"].as_f64().unwrap());
+    // the shot fixed point of the general simulator is X* of the peak-to-peak map, at rest
+    let x = lc["state"][0][1].as_f64().unwrap();
+    assert!((x - xs).abs() < 1e-9 * xs, "{x} vs X* {xs}");
+    assert!(lc["state"][1][1].as_f64().unwrap().abs() < 1e-6, "{lc}");
+    // period: 40 samples; leading multiplier q² per period
+    let ts = 0.04978885409748254; // the file's [sampling] ts
+    assert!((lc["period_s"].as_f64().unwrap() - 40.0 * ts).abs() < 1e-12);
+    let m = lc["max_abs_multiplier"].as_f64().unwrap();
+    assert!((m - q * q).abs() < 1e-4 * q * q, "{m} vs q^2 = {}", q * q);
+    // started on the cycle, the exact map neither settles nor diverges within its budget
+    assert_eq!(s["analysis"]["sampled_map"]["class"], "bounded");
+    assert_png(&d, "sampled_p_coulomb_cycle-timeseries.png");
+}

@@ -67,9 +67,28 @@ fn the_cycle_does_not_depend_on_the_start_or_the_difference_step() {
 
 #[test]
 fn shooting_refuses_sampled_and_driven_systems_and_says_why() {
+    // a sampled loop is shot on the stroboscopic section, which needs `samples` and no
+    // discrete state besides the plant's: the PID's integral is one
     let sampled = hunting().with("sampling.ts", 0.01).unwrap();
     let e = sampled.run().unwrap_err();
-    assert!(e.path.contains("limit_cycle") && e.message.contains("continuous control"), "{e}");
+    assert!(e.path.ends_with("samples") && e.message.contains("stroboscopic"), "{e}");
+    let e = sampled.clone().with("analysis.limit_cycle.samples", 100i64).unwrap().run().unwrap_err();
+    assert!(e.path.ends_with("velocity") && e.message.contains("give `samples` only"), "{e}");
+    let strobe = sampled.with("analysis.limit_cycle", toml::toml! { samples = 100 }).unwrap();
+    let e = strobe.run().unwrap_err();
+    assert!(e.message.contains("P/PD loop (ki = 0") && e.message.contains("integral"), "{e}");
+    let e = strobe
+        .clone()
+        .with("controller.ki", 0.0)
+        .unwrap()
+        .with("experiment.t_end", 12.345)
+        .unwrap()
+        .run()
+        .unwrap_err();
+    assert!(e.message.contains("sample instant"), "{e}");
+    // and `samples` without sampling is refused
+    let e = hunting().with("analysis.limit_cycle.samples", 10i64).unwrap().run().unwrap_err();
+    assert!(e.path.ends_with("samples") && e.message.contains("[sampling]"), "{e}");
     let driven = hunting()
         .with(
             "reference",
