@@ -2,11 +2,11 @@
 //! at a given tolerance `repeat` times and prints, as JSON, the median wall time and the
 //! position sampled every 0.1 s.
 //!
-//! `cargo run --release --example lugre_rig_timing -- RTOL REPEAT [METHOD]`
+//! `cargo run --release --example lugre_rig_timing -- RTOL REPEAT [METHOD] [integral|pi]`
 
 use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::sim::{Options, Sampling, Simulator};
-use stiction::solve::{Method, Tolerance};
+use stiction::solve::{Method, StepControl, Tolerance};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -18,10 +18,15 @@ fn main() {
         Some("rodasp") => Method::Rodasp,
         _ => Method::Ros34pw2,
     };
+    let step_control = match args.get(4).map(String::as_str) {
+        Some("pi") => StepControl::Pi,
+        _ => StepControl::Integral,
+    };
     let opts = Options {
         method,
         tol: Tolerance { rtol, atol: rtol * 1e-2 },
         sampling: Sampling::Interval(0.1),
+        step_control,
         ..Options::default()
     };
     let sim = Simulator::new(opts);
@@ -39,11 +44,12 @@ fn main() {
     let sol = last.unwrap();
     let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.17e}")).collect::<Vec<_>>().join(",");
     println!(
-        "{{\"method\":\"{}\",\"rtol\":{rtol:e},\"status\":\"{}\",\"wall_median_s\":{:e},\"steps\":{},\"rhs_evals\":{},\"t\":[{}],\"x\":[{}]}}",
+        "{{\"method\":\"{}\",\"rtol\":{rtol:e},\"status\":\"{}\",\"wall_median_s\":{:e},\"steps\":{},\"rejected\":{},\"rhs_evals\":{},\"t\":[{}],\"x\":[{}]}}",
         method.name(),
         sol.status.name(),
         walls[walls.len() / 2],
         sol.stats.accepted,
+        sol.stats.rejected,
         sol.stats.rhs_evals,
         fmt(&sol.t),
         fmt(&sol.x[0])

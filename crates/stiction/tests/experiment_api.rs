@@ -382,3 +382,20 @@ fn a_study_point_with_a_bad_value_is_a_row_naming_the_field_and_unchecked_set_eq
     b2.set_unchecked("input.value", 0.5).unwrap();
     assert_eq!(a2.document(), b2.document());
 }
+
+#[test]
+fn solver_step_control_is_read_from_the_file_and_an_unknown_one_is_refused() {
+    let text = std::fs::read_to_string(shipped("lugre_stick_slip")).unwrap();
+    assert!(text.contains("[solver]"));
+    let pi = text.replace("[solver]", "[solver]\nstep_control = \"pi\"");
+    let a = Experiment::from_toml(&text).unwrap().run().unwrap();
+    let b = Experiment::from_toml(&pi).unwrap().run().unwrap();
+    assert_eq!(b.spec.solver.step_control, stiction::scenario::spec::StepControlSpec::Pi);
+    // the same trajectory to the run's tolerance, but another step sequence
+    let (xa, xb) = (a.final_state[0], b.final_state[0]);
+    assert!((xa - xb).abs() < 1e-6 * xa.abs().max(1e-3), "{xa} vs {xb}");
+    assert_ne!(a.column("t").unwrap().len(), 0);
+    let bad = text.replace("[solver]", "[solver]\nstep_control = \"pid\"");
+    let e = Experiment::from_toml(&bad).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("step_control") && e.contains("integral"), "{e}");
+}

@@ -6,7 +6,7 @@ use stiction::analysis::period::from_crossings;
 use stiction::model::friction::LuGre;
 use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::sim::{Options, Sampling, Simulator, Status};
-use stiction::solve::{Method, Tolerance};
+use stiction::solve::{Method, StepControl, Tolerance};
 
 /// (period, number of slip onsets, status)
 fn period(opts: Options) -> (f64, usize, Status) {
@@ -58,4 +58,32 @@ fn passivity_warning_matches_table_i() {
     // velocity-dependent damping removes it
     let fixed = LuGre { vd: 1e-3, ..LuGre::table1() };
     assert!(fixed.passivity_violations().is_empty());
+}
+
+/// The PI step-size controller (an option, not the default: on this rig it halves the
+/// rejections but takes ~25 % more accepted steps, docs/PERFORMANCE.md) lands on the same
+/// stick-slip: period to the run's tolerance, the same four slip onsets, fewer rejections.
+#[test]
+fn pi_step_control_gives_the_same_stick_slip_with_fewer_rejections() {
+    let run = |step_control| {
+        let mut sys = lugre_stick_slip_rig();
+        let x0 = sys.initial_state(&[0.0, 0.0]);
+        let opts = Options { sampling: Sampling::None, step_control, ..tol(1e-8) };
+        Simulator::new(opts).run(&mut sys, 0.0, &x0, 30.0)
+    };
+    let (i, p) = (run(StepControl::Integral), run(StepControl::Pi));
+    assert_eq!((i.status, p.status), (Status::Success, Status::Success));
+    assert!(
+        p.stats.rejected * 3 < i.stats.rejected * 2,
+        "rejections {} vs {}",
+        p.stats.rejected,
+        i.stats.rejected
+    );
+    let (xi, xp) = (i.x[0].last().unwrap(), p.x[0].last().unwrap());
+    assert!((xi - xp).abs() < 1e-7 * xi.abs(), "x(30) {xi} vs {xp}");
+    let opts = Options { step_control: StepControl::Pi, ..tol(1e-8) };
+    let (pp, n, s) = period(opts);
+    let (pi_, _, _) = period(tol(1e-10));
+    assert_eq!((n, s), (4, Status::Success));
+    assert!((pp - pi_).abs() < 1e-6 * pi_, "period {pp} vs {pi_}");
 }

@@ -312,6 +312,10 @@ fn options(s: &SolverSpec, o: &OutputSpec, t0: f64, span: f64) -> Result<Options
         max_steps: s.max_steps,
         max_wall_s: s.max_wall_s.map(|w| positive("solver.max_wall_s", w)).transpose()?,
         sampling,
+        step_control: match s.step_control {
+            crate::scenario::spec::StepControlSpec::Integral => crate::solve::StepControl::Integral,
+            crate::scenario::spec::StepControlSpec::Pi => crate::solve::StepControl::Pi,
+        },
     })
 }
 

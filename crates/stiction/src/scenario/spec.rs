@@ -264,6 +264,20 @@ pub struct SolverSpec {
     /// Wall-clock budget [s]: the run ends with status `wall_time` when it is spent.
     #[serde(default)]
     pub max_wall_s: Option<f64>,
+    /// Step-size controller of adaptive methods: `integral` (default) or `pi`.
+    #[serde(default)]
+    pub step_control: StepControlSpec,
+}
+
+/// `solver.step_control`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepControlSpec {
+    /// The elementary controller.
+    #[default]
+    Integral,
+    /// Gustafsson's PI controller.
+    Pi,
 }
 
 fn default_method() -> String {
@@ -290,6 +304,7 @@ impl Default for SolverSpec {
             h_max: None,
             max_steps: default_max_steps(),
             max_wall_s: None,
+            step_control: StepControlSpec::Integral,
         }
     }
 }

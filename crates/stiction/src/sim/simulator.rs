@@ -5,7 +5,7 @@
 use super::recorder::{Flow, MemoryRecorder, Recorder, Sampling};
 use super::solution::{Event, Solution, Status};
 use crate::core::{EventAction, OdeSystem};
-use crate::solve::control::step_factor;
+use crate::solve::control::{pi_factor, step_factor, StepControl};
 use crate::solve::erk::Erk;
 use crate::solve::rosenbrock::{Rosenbrock, RODASP, ROS34PW2};
 use crate::solve::{root, tableau, Method, Stats, Stepper, Tolerance};
@@ -30,6 +30,8 @@ pub struct Options {
     pub max_wall_s: Option<f64>,
     /// What to push to the recorder.
     pub sampling: Sampling,
+    /// Step-size controller of adaptive methods.
+    pub step_control: StepControl,
 }
 
 impl Default for Options {
@@ -43,6 +45,7 @@ impl Default for Options {
             max_steps: 50_000_000,
             max_wall_s: None,
             sampling: Sampling::EverySteps,
+            step_control: StepControl::Integral,
         }
     }
 }
@@ -199,6 +202,8 @@ impl Simulator {
         .min(o.h_max);
         let h_hint = sys.max_step();
         let mut after_reject = false;
+        // the last accepted step's error, for the PI controller (none after a restart)
+        let mut err_prev: Option<f64> = None;
         let mut steps = 0u64;
         let wall = std::time::Instant::now();
 
@@ -248,7 +253,11 @@ impl Simulator {
                     }
                     continue;
                 }
-                let next = h * step_factor(err, q, after_reject);
+                let next = h * match (o.step_control, err_prev) {
+                    (StepControl::Pi, Some(ep)) if !after_reject => pi_factor(err, ep, q),
+                    _ => step_factor(err, q, after_reject),
+                };
+                err_prev = Some(err);
                 // a landing step may be short; do not let it shrink the nominal step
                 h_nom = if lands { h_nom.max(next) } else { next };
                 after_reject = false;
@@ -365,6 +374,7 @@ impl Simulator {
                     break;
                 }
                 st.restart(sys, t, &x, &mut stats);
+                err_prev = None;
                 continue;
             }
             t = t_new;
@@ -377,6 +387,7 @@ impl Simulator {
                     break;
                 }
                 st.restart(sys, t, &x, &mut stats);
+                err_prev = None;
             }
         }
         if !matches!(o.sampling, Sampling::EverySteps | Sampling::At(_)) && status == Status::Success {

@@ -28,16 +28,58 @@ impl Tolerance {
     }
 }
 
+const SAFETY: f64 = 0.9;
+const FAC_MIN: f64 = 0.2;
+const FAC_MAX: f64 = 5.0;
+
+/// How an adaptive method chooses its next step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum StepControl {
+    /// The elementary (integral) controller `0.9 err^{−1/(q+1)}`.
+    #[default]
+    Integral,
+    /// The PI controller of Gustafsson (Hairer–Nørsett–Wanner I, IV.2): after an accepted
+    /// step, `0.9 err^{−0.7/(q+1)} err_prev^{0.4/(q+1)}` — smoother step sequences where the
+    /// error estimate oscillates; after a rejection the integral one.
+    Pi,
+}
+
+/// The PI factor from this accepted step's error `err` and the previous accepted step's
+/// `err_prev` (both floored at 1e-4, as Hairer's codes do), clamped as [`step_factor`].
+pub fn pi_factor(err: f64, err_prev: f64, q: u32) -> f64 {
+    if !err.is_finite() {
+        return 0.25;
+    }
+    let k = q as f64 + 1.0;
+    (SAFETY * err.max(1e-4).powf(-0.7 / k) * err_prev.max(1e-4).powf(0.4 / k)).clamp(FAC_MIN, FAC_MAX)
+}
+
 /// Factor for the next step size from a scaled error norm `err` (≤ 1 accepted), the error
 /// order `q` and whether the last attempt was a rejection (then no growth).
 pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
-    const SAFETY: f64 = 0.9;
-    const FAC_MIN: f64 = 0.2;
-    const FAC_MAX: f64 = 5.0;
     if !err.is_finite() {
         return 0.25;
     }
     let f = if err == 0.0 { FAC_MAX } else { SAFETY * err.powf(-1.0 / (q as f64 + 1.0)) };
     let max = if after_reject { 1.0 } else { FAC_MAX };
     f.clamp(FAC_MIN, max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pi_factor_follows_gustafssons_formula_and_its_limits() {
+        let (e, ep, q) = (0.3_f64, 0.05_f64, 3);
+        let want = 0.9 * e.powf(-0.7 / 4.0) * ep.powf(0.4 / 4.0);
+        assert!((pi_factor(e, ep, q) - want).abs() < 1e-15);
+        // a falling error lets the step grow more than a rising one
+        assert!(pi_factor(0.1, 0.5, q) > pi_factor(0.1, 0.01, q));
+        // floors and clamps
+        assert_eq!(pi_factor(0.0, 0.0, q), pi_factor(1e-4, 1e-4, q));
+        assert_eq!(pi_factor(1e-30, 1.0, q), pi_factor(1e-4, 1.0, q));
+        assert_eq!(pi_factor(1e8, 1e-4, q), FAC_MIN);
+        assert_eq!(pi_factor(f64::NAN, 1.0, q), 0.25);
+    }
 }

@@ -2,7 +2,7 @@
 //! Rosenbrock-W method for stiff friction ([`rosenbrock`]), error norms and step-size
 //! control ([`control`]), root finding for events ([`root`]). Knows nothing of friction.
 
-pub(crate) mod control;
+pub mod control;
 pub(crate) mod erk;
 pub(crate) mod linalg;
 pub(crate) mod root;
@@ -10,7 +10,7 @@ pub(crate) mod rosenbrock;
 pub(crate) mod tableau;
 
 use crate::core::OdeSystem;
-pub use control::Tolerance;
+pub use control::{StepControl, Tolerance};
 
 /// Counters of one run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
