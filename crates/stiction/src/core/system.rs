@@ -26,6 +26,13 @@ pub trait OdeSystem {
     /// Right-hand side `dx = f(t, x)` for the current discrete mode.
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]);
 
+    /// Analytic Jacobian `∂f/∂x` at `(t, x)` for the current discrete mode, row-major into
+    /// `jac` (`dim() × dim()`). Returns `false` (the default) where the system has none; the
+    /// implicit steppers then difference `rhs` column by column (`dim()` extra calls).
+    fn jacobian(&self, _t: f64, _x: &[f64], _jac: &mut [f64]) -> bool {
+        false
+    }
+
     /// Number of guard functions (constant over a run; a guard that no longer applies
     /// returns a positive value).
     fn n_events(&self) -> usize {
@@ -80,6 +87,9 @@ impl<T: OdeSystem + ?Sized> OdeSystem for Box<T> {
     }
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         (**self).rhs(t, x, dx)
+    }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        (**self).jacobian(t, x, jac)
     }
     fn n_events(&self) -> usize {
         (**self).n_events()

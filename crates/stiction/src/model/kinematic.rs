@@ -38,6 +38,22 @@ impl OdeSystem for KinematicDrive {
         dx[0] = c.v;
         self.friction.derivatives(&c, &x[1..], &mut dx[1..]);
     }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        // ẋ = v(t): a zero row; ż's rows are the model's ∂ż/∂x and ∂ż/∂z (v is no state)
+        let nz = self.friction.n_states();
+        let (n, cols) = (1 + nz, 2 + nz);
+        let mut p = vec![0.0; super::friction::partials::len(nz)];
+        if !self.friction.partials(&self.contact(t, x), &x[1..], &mut p) {
+            return false;
+        }
+        jac[..n].fill(0.0);
+        for r in 0..nz {
+            let row = &p[(1 + r) * cols..(2 + r) * cols];
+            jac[(1 + r) * n] = row[0];
+            jac[(1 + r) * n + 1..(2 + r) * n].copy_from_slice(&row[2..]);
+        }
+        jac[..n * n].iter().all(|v| v.is_finite())
+    }
     fn n_events(&self) -> usize {
         self.friction.n_switches()
     }

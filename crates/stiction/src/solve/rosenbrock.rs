@@ -134,7 +134,8 @@ pub struct Rosenbrock {
     jac: Vec<f64>,
     w: Vec<f64>,
     piv: Vec<usize>,
-    k: Vec<Vec<f64>>,
+    /// Stage increments, stage-major (`stages × n`).
+    k: Vec<f64>,
     f0: Vec<f64>,
     f1: Vec<f64>,
     ft: Vec<f64>,
@@ -165,7 +166,7 @@ impl Rosenbrock {
             jac: vec![0.0; n * n],
             w: vec![0.0; n * n],
             piv: vec![0; n],
-            k: vec![vec![0.0; n]; tab.stages],
+            k: vec![0.0; n * tab.stages],
             f0: vec![0.0; n],
             f1: vec![0.0; n],
             ft: vec![0.0; n],
@@ -180,7 +181,8 @@ impl Rosenbrock {
         }
     }
 
-    /// Forward-difference Jacobian `∂f/∂x` (column by column) and time derivative `∂f/∂t`.
+    /// Jacobian `∂f/∂x` (the system's analytic one where it has it, else forward differences
+    /// column by column) and the time derivative `∂f/∂t` (a forward difference).
     fn jacobian<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &S,
@@ -191,8 +193,9 @@ impl Rosenbrock {
     ) {
         let n = self.n;
         let sq = f64::EPSILON.sqrt();
+        let analytic = sys.jacobian(t, x, &mut self.jac);
         self.tmp.copy_from_slice(x);
-        for j in 0..n {
+        for j in (0..n).filter(|_| !analytic) {
             let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
             let d = sq * scale;
             self.tmp[j] = x[j] + d;
@@ -208,8 +211,108 @@ impl Rosenbrock {
         for i in 0..n {
             self.ft[i] = (self.tmp2[i] - self.f0[i]) / dt;
         }
-        stats.rhs_evals += n as u64 + 1;
+        stats.rhs_evals += if analytic { 1 } else { n as u64 + 1 };
         stats.jacobians += 1;
+    }
+}
+
+impl Rosenbrock {
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn attempt_body<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        x_new: &mut [f64],
+        tol: &Tolerance,
+        stats: &mut Stats,
+        n: usize,
+        s: usize,
+    ) -> f64 {
+        let tab = self.tab;
+        let (x, x_new) = (&x[..n], &mut x_new[..n]);
+        let retry = std::mem::replace(&mut self.pending, true);
+        let max_age = if tab.w_method { JACOBIAN_MAX_AGE } else { 0 };
+        let stale = self.jac_age.map_or(true, |age| age > max_age);
+        if stale || (retry && !self.jac_here) {
+            self.jacobian(sys, t, x, tol, stats);
+            self.jac_age = Some(0);
+            self.jac_here = true;
+        }
+        // the buffers as slices of their exact lengths (no bounds checks in the loops)
+        let (alpha, gamma_ij) = (&tab.alpha[..s * s], &tab.gamma_ij[..s * s]);
+        let (b, b_hat) = (&tab.b[..s], &tab.b_hat[..s]);
+        let (jac, w, piv, k) =
+            (&self.jac[..n * n], &mut self.w[..n * n], &mut self.piv[..n], &mut self.k[..s * n]);
+        let (f0, ft) = (&self.f0[..n], &self.ft[..n]);
+        let (tmp, tmp2) = (&mut self.tmp[..n], &mut self.tmp2[..n]);
+        for i in 0..n {
+            for j in 0..n {
+                w[i * n + j] = -h * tab.gamma * jac[i * n + j];
+            }
+            w[i * n + i] += 1.0;
+        }
+        stats.factorizations += 1;
+        if !lu_factor(w, n, piv) {
+            return f64::INFINITY;
+        }
+        for i in 0..s {
+            // stage point and its f
+            let mut alpha_i = 0.0;
+            let mut gamma_i = tab.gamma;
+            for j in 0..i {
+                alpha_i += alpha[i * s + j];
+                gamma_i += gamma_ij[i * s + j];
+            }
+            if i == 0 {
+                tmp.copy_from_slice(f0);
+            } else {
+                for m in 0..n {
+                    let mut acc = 0.0;
+                    for j in 0..i {
+                        acc += alpha[i * s + j] * k[j * n + m];
+                    }
+                    tmp2[m] = x[m] + acc;
+                }
+                sys.rhs(t + alpha_i * h, tmp2, tmp);
+                stats.rhs_evals += 1;
+            }
+            // Σ γ_ij k_j, then J times it
+            for m in 0..n {
+                let mut acc = 0.0;
+                for j in 0..i {
+                    acc += gamma_ij[i * s + j] * k[j * n + m];
+                }
+                tmp2[m] = acc;
+            }
+            let ki = &mut k[i * n..(i + 1) * n];
+            for r in 0..n {
+                let mut jg = 0.0;
+                if i > 0 {
+                    for c in 0..n {
+                        jg += jac[r * n + c] * tmp2[c];
+                    }
+                }
+                ki[r] = h * tmp[r] + h * jg + h * h * gamma_i * ft[r];
+            }
+            lu_solve(w, n, piv, ki);
+        }
+        for m in 0..n {
+            let mut acc = 0.0;
+            let mut e = 0.0;
+            for i in 0..s {
+                acc += b[i] * k[i * n + m];
+                e += (b[i] - b_hat[i]) * k[i * n + m];
+            }
+            x_new[m] = x[m] + acc;
+            tmp[m] = e;
+        }
+        self.h = h;
+        self.x0.copy_from_slice(x);
+        self.x1.copy_from_slice(x_new);
+        tol.norm(&self.tmp, x, x_new)
     }
 }
 
@@ -236,81 +339,18 @@ impl Stepper for Rosenbrock {
         tol: &Tolerance,
         stats: &mut Stats,
     ) -> f64 {
-        let (n, tab) = (self.n, self.tab);
-        let s = tab.stages;
-        let retry = std::mem::replace(&mut self.pending, true);
-        let max_age = if tab.w_method { JACOBIAN_MAX_AGE } else { 0 };
-        let stale = self.jac_age.map_or(true, |age| age > max_age);
-        if stale || (retry && !self.jac_here) {
-            self.jacobian(sys, t, x, tol, stats);
-            self.jac_age = Some(0);
-            self.jac_here = true;
+        // The same body with the sizes as constants for the small systems that dominate
+        // (plant of 2, one friction state; the two shipped tableaus): the loops unroll and
+        // lose their bounds checks, ~1/3 of the instructions of a LuGre rig run.
+        match (self.n, self.tab.stages) {
+            (2, 4) => self.attempt_body(sys, t, x, h, x_new, tol, stats, 2, 4),
+            (3, 4) => self.attempt_body(sys, t, x, h, x_new, tol, stats, 3, 4),
+            (4, 4) => self.attempt_body(sys, t, x, h, x_new, tol, stats, 4, 4),
+            (2, 6) => self.attempt_body(sys, t, x, h, x_new, tol, stats, 2, 6),
+            (3, 6) => self.attempt_body(sys, t, x, h, x_new, tol, stats, 3, 6),
+            (4, 6) => self.attempt_body(sys, t, x, h, x_new, tol, stats, 4, 6),
+            (n, st) => self.attempt_body(sys, t, x, h, x_new, tol, stats, n, st),
         }
-        for i in 0..n {
-            for j in 0..n {
-                self.w[i * n + j] = -h * tab.gamma * self.jac[i * n + j];
-            }
-            self.w[i * n + i] += 1.0;
-        }
-        stats.factorizations += 1;
-        if !lu_factor(&mut self.w, n, &mut self.piv) {
-            return f64::INFINITY;
-        }
-        for i in 0..s {
-            // stage point and its f
-            let mut alpha_i = 0.0;
-            let mut gamma_i = tab.gamma;
-            for j in 0..i {
-                alpha_i += tab.alpha[i * s + j];
-                gamma_i += tab.gamma_ij[i * s + j];
-            }
-            if i == 0 {
-                self.tmp.copy_from_slice(&self.f0);
-            } else {
-                for m in 0..n {
-                    let mut acc = 0.0;
-                    for j in 0..i {
-                        acc += tab.alpha[i * s + j] * self.k[j][m];
-                    }
-                    self.tmp2[m] = x[m] + acc;
-                }
-                sys.rhs(t + alpha_i * h, &self.tmp2, &mut self.tmp);
-                stats.rhs_evals += 1;
-            }
-            // Σ γ_ij k_j, then J times it
-            for m in 0..n {
-                let mut acc = 0.0;
-                for j in 0..i {
-                    acc += tab.gamma_ij[i * s + j] * self.k[j][m];
-                }
-                self.tmp2[m] = acc;
-            }
-            let ki = &mut self.k[i];
-            for r in 0..n {
-                let mut jg = 0.0;
-                if i > 0 {
-                    for c in 0..n {
-                        jg += self.jac[r * n + c] * self.tmp2[c];
-                    }
-                }
-                ki[r] = h * self.tmp[r] + h * jg + h * h * gamma_i * self.ft[r];
-            }
-            lu_solve(&self.w, n, &self.piv, ki);
-        }
-        for m in 0..n {
-            let mut acc = 0.0;
-            let mut e = 0.0;
-            for i in 0..s {
-                acc += tab.b[i] * self.k[i][m];
-                e += (tab.b[i] - tab.b_hat[i]) * self.k[i][m];
-            }
-            x_new[m] = x[m] + acc;
-            self.tmp[m] = e;
-        }
-        self.h = h;
-        self.x0.copy_from_slice(x);
-        self.x1.copy_from_slice(x_new);
-        tol.norm(&self.tmp, x, x_new)
     }
 
     fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {

@@ -57,6 +57,10 @@ impl FrictionModel for CoulombAsymmetric {
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
         self.steady_force(c.v)
     }
+    fn partials(&self, _c: &Contact, _z: &[f64], p: &mut [f64]) -> bool {
+        p[..2].copy_from_slice(&[0.0, 0.0]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         if v > 0.0 {
             self.fc_pos

@@ -50,6 +50,10 @@ impl FrictionModel for CoulombViscous {
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
         self.steady_force(c.v)
     }
+    fn partials(&self, _c: &Contact, _z: &[f64], p: &mut [f64]) -> bool {
+        p[..2].copy_from_slice(&[0.0, self.sigma2]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         self.fc * sgn(v) + self.sigma2 * v
     }

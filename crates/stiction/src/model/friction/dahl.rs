@@ -64,6 +64,14 @@ impl FrictionModel for Dahl {
         let r = 1.0 - z[0] / self.fc * sgn(c.v);
         dz[0] = self.sigma * c.v * r.abs().powf(self.i) * sgn(r);
     }
+    fn partials(&self, c: &Contact, z: &[f64], p: &mut [f64]) -> bool {
+        // ż = σ v |r|^i sgn r, r = 1 − (z/Fc) sgn v; F = z. d(|r|^i sgn r)/dr = i |r|^(i−1)
+        let r = 1.0 - z[0] / self.fc * sgn(c.v);
+        let zd_v = self.sigma * r.abs().powf(self.i) * sgn(r);
+        let zd_z = self.sigma * c.v * self.i * r.abs().powf(self.i - 1.0) * (-sgn(c.v) / self.fc);
+        p[..6].copy_from_slice(&[0.0, 0.0, 1.0, 0.0, zd_v, if c.v == 0.0 { 0.0 } else { zd_z }]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         self.fc * sgn(v)
     }

@@ -130,6 +130,44 @@ impl FrictionModel for ElastoPlastic {
     fn derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) {
         dz[0] = self.zdot(c.v, z[0]);
     }
+    fn partials(&self, c: &Contact, z: &[f64], p: &mut [f64]) -> bool {
+        // ż = v − α(z, v) |v| σ0 z / g(v) (v ≠ 0); in the transition band
+        // α = ½ sin(θ) + ½, θ = π (|z| − (Z + z_ba)/2)/(Z − z_ba), Z = g/σ0:
+        // ∂θ/∂|z| = π/(Z − z_ba), ∂θ/∂Z = π (z_ba − |z|)/(Z − z_ba)².
+        let (v, z) = (c.v, z[0]);
+        let (zd_v, zd_z) = if v == 0.0 {
+            (1.0, 0.0)
+        } else {
+            let g = stribeck_gauss(self.fc, self.fs, self.vs, v);
+            let r = v / self.vs;
+            let dg = (self.fs - self.fc) * (-r * r).exp() * (-2.0 * v / (self.vs * self.vs));
+            let alpha = self.alpha(z, v);
+            let big_z = g / self.sigma0;
+            let (a, b) = (z.abs(), self.z_ba);
+            let band = sgn(z) == sgn(v) && a > b && a < big_z;
+            let (da_z, da_v) = if band {
+                let d = big_z - b;
+                let theta = std::f64::consts::PI * (a - 0.5 * (big_z + b)) / d;
+                let k = 0.5 * theta.cos() * std::f64::consts::PI;
+                (k / d * sgn(z), k * (b - a) / (d * d) * dg / self.sigma0)
+            } else {
+                (0.0, 0.0)
+            };
+            let w = self.sigma0 * z / g;
+            let zd_z = -v.abs() * self.sigma0 / g * (alpha + z * da_z);
+            let zd_v = 1.0 - w * (da_v * v.abs() + alpha * (sgn(v) - v.abs() * dg / g));
+            (zd_v, zd_z)
+        };
+        p[..6].copy_from_slice(&[
+            0.0,
+            self.sigma1 * zd_v + self.sigma2,
+            self.sigma0 + self.sigma1 * zd_z,
+            0.0,
+            zd_v,
+            zd_z,
+        ]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         sgn(v) * stribeck_gauss(self.fc, self.fs, self.vs, v) + self.sigma2 * v
     }

@@ -53,6 +53,14 @@ impl FrictionModel for Lorentzian {
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
         self.steady_force(c.v)
     }
+    fn partials(&self, c: &Contact, _z: &[f64], p: &mut [f64]) -> bool {
+        // d/dv [sgn v (Fc + (Fs − Fc)/(1 + r²))] = −2 (Fs − Fc) |r| / (vs (1 + r²)²), r = v/vs
+        let r = c.v / self.vs;
+        let q = 1.0 + r * r;
+        p[..2]
+            .copy_from_slice(&[0.0, -2.0 * (self.fs - self.fc) * r.abs() / (self.vs * q * q) + self.sigma2]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         let r = v / self.vs;
         sgn(v) * (self.fc + (self.fs - self.fc) / (1.0 + r * r)) + self.sigma2 * v

@@ -150,6 +150,26 @@ impl FrictionModel for LuGre {
         dz[0] = zd;
         self.sigma0 * z[0] + self.sigma1_at(c.v) * zd + self.sigma2 * c.v
     }
+    fn partials(&self, c: &Contact, z: &[f64], p: &mut [f64]) -> bool {
+        // ż = v − σ0 |v| z / g,  F = σ0 z + σ1(v) ż + σ2 v; layout [F; ż] × [x, v, z]
+        let (v, z) = (c.v, z[0]);
+        let (g, r) = (self.g(v), v / self.vs);
+        let dg = (self.fs - self.fc) * (-r * r).exp() * (-2.0 * v / (self.vs * self.vs));
+        let zd = self.zdot(v, z);
+        let zd_z = -self.sigma0 * v.abs() / g;
+        let zd_v = 1.0 - self.sigma0 * z * (super::sgn(v) * g - v.abs() * dg) / (g * g);
+        let s1 = self.sigma1_at(v);
+        let ds1 = if self.vd > 0.0 { s1 * (-2.0 * v / (self.vd * self.vd)) } else { 0.0 };
+        p[..6].copy_from_slice(&[
+            0.0,
+            ds1 * zd + s1 * zd_v + self.sigma2,
+            self.sigma0 + s1 * zd_z,
+            0.0,
+            zd_v,
+            zd_z,
+        ]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         super::sgn(v) * self.g(v) + self.sigma2 * v
     }

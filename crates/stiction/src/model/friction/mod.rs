@@ -29,6 +29,7 @@ pub(crate) mod karnopp;
 mod lorentzian;
 mod lugre;
 mod maxwell_slip;
+pub mod partials;
 mod rational;
 pub mod registry;
 mod shapes;
@@ -102,6 +103,16 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
     fn force_and_derivatives(&self, c: &Contact, z: &[f64], dz: &mut [f64]) -> f64 {
         self.derivatives(c, z, dz);
         self.force(c, z)
+    }
+
+    /// Analytic partial derivatives of the force and the internal-state rates with respect to
+    /// the contact position, the velocity and the internal states, written into `p` in the
+    /// layout of [`partials`] (`(1 + nz) × (2 + nz)`, rows `[F, ż…]`, columns `[x, v, z…]`).
+    /// Returns `false` (the default) where the model has no analytic form; the simulator then
+    /// differences the whole system. Where `|v|` or `sgn v` has a kink (`v = 0`) the value is
+    /// the one `sgn(0) = 0` gives.
+    fn partials(&self, _c: &Contact, _z: &[f64], _p: &mut [f64]) -> bool {
+        false
     }
 
     /// Steady-state (constant-velocity sliding) friction force `F_ss(v)` [N].

@@ -57,6 +57,14 @@ impl FrictionModel for Rational {
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
         self.steady_force(c.v)
     }
+    fn partials(&self, c: &Contact, _z: &[f64], p: &mut [f64]) -> bool {
+        // d/dv [sgn v (a1 + a2/(1 + ρ))] = −a2 α ρ / (|v| (1 + ρ)²), ρ = (|v|/vs)^α
+        let a = c.v.abs();
+        let rho = (a / self.vs).powf(self.alpha);
+        let d = if a > 0.0 { -self.a2 * self.alpha * rho / (a * (1.0 + rho) * (1.0 + rho)) } else { 0.0 };
+        p[..2].copy_from_slice(&[0.0, d + self.sigma2]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         let m = self.a1 + self.a2 / (1.0 + (v.abs() / self.vs).powf(self.alpha));
         sgn(v) * m + self.sigma2 * v

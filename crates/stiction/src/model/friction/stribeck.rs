@@ -69,6 +69,14 @@ impl FrictionModel for Stribeck {
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
         self.steady_force(c.v)
     }
+    fn partials(&self, c: &Contact, _z: &[f64], p: &mut [f64]) -> bool {
+        // d/dv [sgn v (Fc + (Fs − Fc) e^{−(|v|/vs)^δ})] = −(Fs − Fc) e^{−ρ} δ ρ / |v|, ρ = (|v|/vs)^δ
+        let a = c.v.abs();
+        let rho = (a / self.vs).powf(self.delta);
+        let d = if a > 0.0 { -(self.fs - self.fc) * (-rho).exp() * self.delta * rho / a } else { 0.0 };
+        p[..2].copy_from_slice(&[0.0, d + self.sigma2]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         sgn(v) * stribeck(self.fc, self.fs, self.vs, self.delta, v) + self.sigma2 * v
     }

@@ -39,6 +39,10 @@ impl FrictionModel for Viscous {
     fn force(&self, c: &Contact, _z: &[f64]) -> f64 {
         self.steady_force(c.v)
     }
+    fn partials(&self, _c: &Contact, _z: &[f64], p: &mut [f64]) -> bool {
+        p[..2].copy_from_slice(&[0.0, self.sigma2]);
+        true
+    }
     fn steady_force(&self, v: f64) -> f64 {
         self.sigma2 * v
     }

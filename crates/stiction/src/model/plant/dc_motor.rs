@@ -82,6 +82,37 @@ impl Plant for DcMotor {
             dx[2] = (u - self.r * x[2] - self.km * x[1]) / self.l;
         }
     }
+    fn jacobian(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        jx: &mut [f64],
+        du: &mut [f64],
+        df: &mut [f64],
+        dpos: &mut [f64],
+    ) -> bool {
+        let n = self.dim();
+        jx[..n * n].fill(0.0);
+        du[..n].fill(0.0);
+        df[..n].fill(0.0);
+        dpos[..n].fill(0.0);
+        dpos[0] = 1.0;
+        jx[1] = 1.0; // ẋ = v
+        df[1] = -1.0 / self.j;
+        if self.l > 0.0 {
+            // J v̇ = km i − b v − F,  L i̇ = u − R i − km v
+            jx[n + 1] = -self.b / self.j;
+            jx[n + 2] = self.km / self.j;
+            jx[2 * n + 1] = -self.km / self.l;
+            jx[2 * n + 2] = -self.r / self.l;
+            du[2] = 1.0 / self.l;
+        } else {
+            // i = (u − km v)/R
+            jx[n + 1] = -(self.km * self.km / self.r + self.b) / self.j;
+            du[1] = self.km / (self.r * self.j);
+        }
+        true
+    }
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }

@@ -25,6 +25,20 @@ pub trait Plant: Send + Sync + std::fmt::Debug {
     /// (opposing positive velocity). Must be affine in `friction` with a negative
     /// coefficient on the velocity row (friction decelerates).
     fn rhs(&self, t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]);
+    /// Analytic partials of `rhs` at `(t, x)`: `jx = ∂rhs/∂x` (row-major `dim × dim`),
+    /// `du = ∂rhs/∂u` and `df = ∂rhs/∂friction` (length `dim` each), and `∂/∂(position)` of
+    /// the contact position in `dpos` (length `dim`). `false` where the plant has none.
+    fn jacobian(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _jx: &mut [f64],
+        _du: &mut [f64],
+        _df: &mut [f64],
+        _dpos: &mut [f64],
+    ) -> bool {
+        false
+    }
     /// Clone into a box.
     fn clone_box(&self) -> Box<dyn Plant>;
 }

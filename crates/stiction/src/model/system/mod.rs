@@ -7,6 +7,7 @@
 //! friction force, `v̇ = α − β F` with `β > 0`, so `f_app = α/β` from two evaluations. This
 //! keeps the mode machine independent of the plant's equations.
 
+mod jacobian;
 mod relay;
 
 use super::control::{Actuation, RelayMode};
@@ -227,6 +228,10 @@ impl OdeSystem for FrictionSystem {
             let a = dx[self.plant.velocity_index()];
             self.act.derivatives(t, c.x, c.v, a, &x[np + nz..], &mut dx[np + nz..]);
         }
+    }
+
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        self.analytic_jacobian(t, x, jac)
     }
 
     fn n_events(&self) -> usize {

@@ -1,0 +1,80 @@
+//! The analytic Jacobian of a [`FrictionSystem`], assembled by the chain rule from the
+//! plant's partials (`Plant::jacobian`) and the friction model's (`FrictionModel::partials`):
+//!
+//! `∂ẋp/∂xp = J_p + b_u ∂u/∂xp + b_F (∂F/∂pos · ∂pos/∂xp + ∂F/∂v · e_v)`,
+//! `∂ẋp/∂z = b_F ∂F/∂z`, `∂ż/∂xp = ∂ż/∂pos · ∂pos/∂xp + ∂ż/∂v · e_v`, `∂ż/∂z` the model's.
+//!
+//! Offered where every part has its form and nothing is set-valued: a single-valued law
+//! (dynamic models, viscous) without an applied-force law (Karnopp), no relay (sliding-mode)
+//! law and no continuous controller states. A continuous stateless feedback law enters by
+//! central differences of `u(pos, v)` (two evaluations of the law, not of the system).
+//! Everything else answers `false` and is differenced by the stepper as before.
+
+use super::FrictionSystem;
+use crate::model::control::Actuation;
+use crate::model::friction::{partials, Contact};
+
+/// Largest plant and internal-state sizes assembled on the stack.
+const MAX_P: usize = 4;
+const MAX_Z: usize = 8;
+
+impl FrictionSystem {
+    /// `∂f/∂x` into `jac` (row-major), or `false` where it is not offered (module docs).
+    pub(super) fn analytic_jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        let (np, nz) = (self.plant.dim(), self.friction.n_states());
+        if self.fs.is_some() || self.needs_f_app || self.relay.is_some() || self.act.n_states() > 0 {
+            return false;
+        }
+        if np > MAX_P || nz > MAX_Z {
+            return false;
+        }
+        let n = np + nz;
+        let (mut jx, mut du, mut df, mut dpos) =
+            ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
+        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df, &mut dpos) {
+            return false;
+        }
+        let (pos, v) = self.kinematics(x);
+        let c = Contact::moving(pos, v);
+        let z = &x[np..n];
+        let mut p = [0.0; (1 + MAX_Z) * (2 + MAX_Z)];
+        if !self.friction.partials(&c, z, &mut p[..partials::len(nz)]) {
+            return false;
+        }
+        // ∂u/∂pos, ∂u/∂v: zero for a prescribed input and a sampled (held) law
+        let (u_pos, u_v) = match &self.act {
+            Actuation::Feedback(f) if f.sampler.is_none() => {
+                let d = |a: f64| f64::EPSILON.cbrt() * a.abs().max(1e-3);
+                let (hp, hv) = (d(pos), d(v));
+                (
+                    (self.act.u(t, pos + hp, v, &[]) - self.act.u(t, pos - hp, v, &[])) / (2.0 * hp),
+                    (self.act.u(t, pos, v + hv, &[]) - self.act.u(t, pos, v - hv, &[])) / (2.0 * hv),
+                )
+            }
+            _ => (0.0, 0.0),
+        };
+        let cols = 2 + nz;
+        let iv = self.plant.velocity_index();
+        // d(pos)/dxp_j, d(v)/dxp_j
+        let dk = |j: usize| (dpos[j], if j == iv { 1.0 } else { 0.0 });
+        for i in 0..np {
+            for j in 0..np {
+                let (dp, dv) = dk(j);
+                jac[i * n + j] =
+                    jx[i * np + j] + du[i] * (u_pos * dp + u_v * dv) + df[i] * (p[0] * dp + p[1] * dv);
+            }
+            for k in 0..nz {
+                jac[i * n + np + k] = df[i] * p[2 + k];
+            }
+        }
+        for r in 0..nz {
+            let row = &p[(1 + r) * cols..(2 + r) * cols];
+            for j in 0..np {
+                let (dp, dv) = dk(j);
+                jac[(np + r) * n + j] = row[0] * dp + row[1] * dv;
+            }
+            jac[(np + r) * n + np..(np + r + 1) * n].copy_from_slice(&row[2..]);
+        }
+        jac[..n * n].iter().all(|v| v.is_finite())
+    }
+}
