@@ -21,7 +21,7 @@ const MAX_Z: usize = 8;
 impl FrictionSystem {
     /// `∂f/∂x` into `jac` (row-major), or `false` where it is not offered (module docs).
     pub(super) fn analytic_jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
-        let (np, nz) = (self.plant.dim(), self.friction.n_states());
+        let (np, nz) = (self.np, self.nz);
         if self.fs.is_some() || self.needs_f_app || self.relay.is_some() || self.act.n_states() > 0 {
             return false;
         }
@@ -54,7 +54,7 @@ impl FrictionSystem {
             _ => (0.0, 0.0),
         };
         let cols = 2 + nz;
-        let iv = self.plant.velocity_index();
+        let iv = self.iv;
         // d(pos)/dxp_j, d(v)/dxp_j
         let dk = |j: usize| (dpos[j], if j == iv { 1.0 } else { 0.0 });
         for i in 0..np {

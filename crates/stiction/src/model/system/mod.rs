@@ -33,6 +33,11 @@ pub struct FrictionSystem {
     breakpoints: Vec<f64>,
     /// A continuous relay law's mode (exact Filippov treatment, `relay.rs`).
     relay: Option<RelayState>,
+    /// Plant dimension, internal friction states and the plant's velocity index, read once
+    /// (the rhs asks for them several times per call; through `dyn` that was measurable).
+    np: usize,
+    nz: usize,
+    iv: usize,
 }
 
 impl FrictionSystem {
@@ -65,6 +70,9 @@ impl FrictionSystem {
             last_switch: f64::NEG_INFINITY,
         });
         FrictionSystem {
+            np: plant.dim(),
+            nz: friction.n_states(),
+            iv: plant.velocity_index(),
             plant,
             friction,
             treatment,
@@ -79,7 +87,7 @@ impl FrictionSystem {
 
     /// Dimension of the plant part of the state.
     pub fn plant_dim(&self) -> usize {
-        self.plant.dim()
+        self.np
     }
     /// The friction model.
     pub fn friction(&self) -> &dyn FrictionModel {
@@ -125,7 +133,7 @@ impl FrictionSystem {
 
     /// Contact position and velocity.
     fn kinematics(&self, x: &[f64]) -> (f64, f64) {
-        (self.plant.contact_position(&x[..self.plant.dim()]), x[self.plant.velocity_index()])
+        (self.plant.contact_position(&x[..self.np]), x[self.iv])
     }
 
     /// Actuator force at `(t, x)`.
@@ -134,7 +142,7 @@ impl FrictionSystem {
             return self.act.apply(t, self.relay_control(t, x, &r));
         }
         let (pos, v) = self.kinematics(x);
-        self.act.u(t, pos, v, &x[self.plant.dim() + self.friction.n_states()..])
+        self.act.u(t, pos, v, &x[self.np + self.nz..])
     }
 
     /// Mode of a continuous relay law (sliding-mode control), if there is one.
@@ -162,17 +170,17 @@ impl FrictionSystem {
 
     /// Contact kinematics with the applied force `f_app = α/β` (see the module docs).
     fn contact_with_f_app(&self, t: f64, x: &[f64]) -> (Contact, f64) {
-        let np = self.plant.dim();
+        let np = self.np;
         let u = self.u(t, x);
         let a = self.plant_vdot(t, x, u, 0.0);
         let beta = a - self.plant_vdot(t, x, u, 1.0);
         let f_app = a / beta;
-        (Contact { x: self.plant.contact_position(&x[..np]), v: x[self.plant.velocity_index()], f_app }, u)
+        (Contact { x: self.plant.contact_position(&x[..np]), v: x[self.iv], f_app }, u)
     }
 
     /// Velocity rate of the plant for plant input `u` and friction force `f`.
     fn plant_vdot(&self, t: f64, x: &[f64], u: f64, f: f64) -> f64 {
-        let np = self.plant.dim();
+        let np = self.np;
         let mut d = [0.0; 16];
         let mut buf;
         let dx: &mut [f64] = if np <= 16 {
@@ -182,7 +190,7 @@ impl FrictionSystem {
             &mut buf
         };
         self.plant.rhs(t, &x[..np], u, f, dx);
-        dx[self.plant.velocity_index()]
+        dx[self.iv]
     }
 
     /// The plant's acceleration at `(t, x)` under input `u` (0 while held by exact friction).
@@ -190,8 +198,8 @@ impl FrictionSystem {
         if self.exact().is_some() && self.mode == Mode::Stuck {
             return 0.0;
         }
-        let np = self.plant.dim();
-        let f = self.force(c, &x[np..np + self.friction.n_states()]);
+        let np = self.np;
+        let f = self.force(c, &x[np..np + self.nz]);
         self.plant_vdot(t, x, u, f)
     }
 
@@ -205,11 +213,11 @@ impl FrictionSystem {
 
 impl OdeSystem for FrictionSystem {
     fn dim(&self) -> usize {
-        self.plant.dim() + self.friction.n_states() + self.act.n_states()
+        self.np + self.nz + self.act.n_states()
     }
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        let (np, nz) = (self.plant.dim(), self.friction.n_states());
+        let (np, nz) = (self.np, self.nz);
         let (c, u) = self.contact(t, x);
         let z = &x[np..np + nz];
         let (dp, dz) = dx.split_at_mut(np);
@@ -222,10 +230,10 @@ impl OdeSystem for FrictionSystem {
         };
         self.plant.rhs(t, &x[..np], u, f, dp);
         if self.exact().is_some() && self.mode == Mode::Stuck {
-            dx[self.plant.velocity_index()] = 0.0;
+            dx[self.iv] = 0.0;
         }
         if self.act.n_states() > 0 {
-            let a = dx[self.plant.velocity_index()];
+            let a = dx[self.iv];
             self.act.derivatives(t, c.x, c.v, a, &x[np + nz..], &mut dx[np + nz..]);
         }
     }
@@ -242,14 +250,14 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
-        let np = self.plant.dim();
+        let np = self.np;
         let (c, u) = self.contact(t, x);
         let mut k = 0;
         if let Some(fs) = self.exact() {
             g[0] = guard(self.mode, c.v, c.f_app, fs);
             k = 1;
         }
-        let (nz, ns) = (self.friction.n_states(), self.friction.n_switches());
+        let (nz, ns) = (self.nz, self.friction.n_switches());
         self.friction.switches(&c, &x[np..np + nz], &mut g[k..k + ns]);
         let nc = self.act.n_guards();
         if nc > 0 {
@@ -262,12 +270,12 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn on_event(&mut self, t: f64, x: &mut [f64], index: usize) -> (EventAction, &'static str) {
-        let np = self.plant.dim();
+        let np = self.np;
         let mut index = index;
         if let Some(fs) = self.exact() {
             if index == 0 {
                 if self.mode != Mode::Stuck {
-                    x[self.plant.velocity_index()] = 0.0;
+                    x[self.iv] = 0.0;
                 }
                 let (c, _) = self.contact(t, x);
                 let (mode, label) = transition(self.mode, c.f_app, fs);
@@ -277,7 +285,7 @@ impl OdeSystem for FrictionSystem {
             index -= 1;
         }
         let (c, u) = self.contact(t, x);
-        let (nz, ns, nc) = (self.friction.n_states(), self.friction.n_switches(), self.act.n_guards());
+        let (nz, ns, nc) = (self.nz, self.friction.n_switches(), self.act.n_guards());
         if index >= ns + nc {
             return (EventAction::Continue, self.relay_event(t, x, index - ns - nc));
         }
@@ -291,7 +299,7 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn init(&mut self, t: f64, x: &mut [f64]) {
-        let (np, nz) = (self.plant.dim(), self.friction.n_states());
+        let (np, nz) = (self.np, self.nz);
         let (pos, v) = self.kinematics(x);
         self.act.on_instant(t, pos, v); // a sample due at the start time
         let (c, _) = self.contact(t, x);
@@ -336,10 +344,10 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
-        let np = self.plant.dim();
+        let np = self.np;
         let (c, u) = self.contact_with_f_app(t, x);
         y[0] = u;
-        y[1] = self.force(&c, &x[np..np + self.friction.n_states()]);
+        y[1] = self.force(&c, &x[np..np + self.nz]);
         y[2] = c.f_app;
         y[3] = if self.exact().is_some() { self.mode.direction() } else { super::friction::sgn(c.v) };
         if y.len() > 4 {

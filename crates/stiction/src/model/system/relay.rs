@@ -27,7 +27,7 @@ impl FrictionSystem {
     pub(super) fn relay_law(&self, t: f64, x: &[f64]) -> Option<Relay> {
         let st = self.relay?;
         let (pos, v) = self.kinematics(x);
-        let r = self.act.relay(t, pos, v, &x[self.plant.dim() + self.friction.n_states()..])?;
+        let r = self.act.relay(t, pos, v, &x[self.np + self.nz..])?;
         Some(if st.mode == RelayMode::Sliding { r.on_branch(st.dir) } else { r })
     }
 
@@ -48,7 +48,7 @@ impl FrictionSystem {
 
     /// What the relay needs of the plant at `(t, x)`.
     pub(super) fn plant_view(&self, t: f64, x: &[f64], r: &Relay) -> PlantView {
-        let (np, nz) = (self.plant.dim(), self.friction.n_states());
+        let (np, nz) = (self.np, self.nz);
         let (pos, v) = self.kinematics(x);
         let exact = self.exact().is_some();
         let at_rest = exact && (self.mode == Mode::Stuck || v == 0.0);
@@ -86,7 +86,7 @@ impl FrictionSystem {
                  would depend on the friction's own applied-force band",
             );
         }
-        let x = vec![0.0; self.plant.dim()];
+        let x = vec![0.0; self.np];
         if self.vdot(0.0, &x, 1.0, 0.0) == self.vdot(0.0, &x, 0.0, 0.0) {
             return Some(
                 "continuous sliding-mode control needs the input to act on the acceleration directly; \
