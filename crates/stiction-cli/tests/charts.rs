@@ -487,3 +487,40 @@ fn the_lugre_rig_map_shows_stick_slip_beside_linearly_stable_sliding() {
     assert!(both >= 30, "{both} points of coexistence");
     assert_png(&d, "lugre_rig_k_vp-analysis-sliding_stability-stable.png");
 }
+
+#[test]
+fn the_lugre_rig_over_mass_and_pull_matches_the_closed_form_damping_of_sliding() {
+    let d = temp_dir("m-vp");
+    let f = format!("{}/../../studies/lugre_rig_m_vp.toml", env!("CARGO_MANIFEST_DIR"));
+    stiction_ok(&["sweep", &f, "--out", d.to_str().unwrap(), "--quiet"]);
+    let text = std::fs::read_to_string(d.join("lugre_rig_m_vp.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| -> Vec<f64> {
+        let i = head.iter().position(|h| header_is(h, name)).unwrap();
+        text.lines().skip(1).map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
+    };
+    let (m, vp) = (col("plant.m"), col("plant.vp"));
+    let (period, re) = (col("analysis.period.period_s"), col("analysis.sliding_stability.max_real"));
+    assert_eq!(m.len(), 9 * 12);
+    // Table I: sliding at vp is the spring-mass mode damped by σ2 + F_ss'(vp) (the bristle
+    // mode is ~1e5 times faster): Re λ = −(σ2 + F_ss'(vp))/(2m) while it is underdamped
+    let (s2, fc, fs, vs) = (0.4, 1.0, 1.5, 1e-3);
+    for k in 0..m.len() {
+        let r = vp[k] / vs;
+        let slope = (fs - fc) * (-r * r).exp() * (-2.0 * vp[k] / (vs * vs));
+        let c = s2 + slope;
+        if c > 0.0 && c * c < 4.0 * 2.0 * m[k] {
+            let want = -c / (2.0 * m[k]);
+            assert!((re[k] - want).abs() < 1e-3 * want.abs(), "m {} vp {}: {} vs {want}", m[k], vp[k], re[k]);
+        } else if c < 0.0 {
+            assert!(re[k] > 0.0, "m {} vp {}: unstable on the Stribeck slope, got {}", m[k], vp[k], re[k]);
+        }
+    }
+    // stick-slip at moderate pull for every mass, slower for a heavier mass
+    for v in vp.iter().filter(|v| **v > 8e-3 && **v < 0.1) {
+        let row: Vec<(f64, f64)> = (0..m.len()).filter(|k| vp[*k] == *v).map(|k| (m[k], period[k])).collect();
+        assert!(row.iter().all(|(_, p)| p.is_finite()), "vp {v}: {row:?}");
+        assert!(row.windows(2).all(|w| w[1].1 > w[0].1), "period rises with m at vp {v}: {row:?}");
+    }
+    assert_png(&d, "lugre_rig_m_vp-analysis-period-period_s.png");
+}
