@@ -134,6 +134,25 @@ fn rhs_differences(sys: &dyn OdeSystem, t: f64, x: &[f64], typical: &[f64]) -> V
     jac
 }
 
+/// `∂f/∂t` against the central difference in `t` (or the forward one: the analytic value is
+/// the one from `t` on, where `t` is an input's breakpoint), each row to 1e-6 of its scale
+/// `max(|∂f/∂t|, |f| / T)` with `T` the run's time scale.
+fn time_derivative_agrees(sys: &dyn OdeSystem, t: f64, x: &[f64], ft: &[f64], typical: &[f64], name: &str) {
+    let n = x.len();
+    let h = f64::EPSILON.cbrt() * t.abs().max(1.0);
+    let (mut fp, mut fm, mut f0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    sys.rhs(t + h, x, &mut fp);
+    sys.rhs(t - h, x, &mut fm);
+    sys.rhs(t, x, &mut f0);
+    for i in 0..n {
+        let central = (fp[i] - fm[i]) / (2.0 * h);
+        let forward = (fp[i] - f0[i]) / h;
+        let scale = central.abs().max(f0[i].abs()).max(1e-9 * typical[i]);
+        let ok = (ft[i] - central).abs() <= 1e-6 * scale || (ft[i] - forward).abs() <= 1e-5 * scale;
+        assert!(ok, "{name} at t = {t}: ∂f{i}/∂t analytic {} vs differences {central} / {forward}", ft[i]);
+    }
+}
+
 #[test]
 fn the_system_jacobian_of_every_shipped_experiment_that_offers_one_agrees_with_differences() {
     let dir = format!("{}/../../experiments", env!("CARGO_MANIFEST_DIR"));
@@ -161,6 +180,9 @@ fn the_system_jacobian_of_every_shipped_experiment_that_offers_one_agrees_with_d
             any = true;
             let fd = rhs_differences(sc.system.as_ref(), sol.t[k], &x, &typical);
             agree(&jac, &fd, n, &typical, 1e-6, &format!("{name} at t = {}", sol.t[k]));
+            let mut ft = vec![0.0; n];
+            assert!(sc.system.time_derivative(sol.t[k], &x, &mut ft), "{name}: a Jacobian but no ∂f/∂t");
+            time_derivative_agrees(sc.system.as_ref(), sol.t[k], &x, &ft, &typical, &name);
         }
         if any {
             offered.push(name);

@@ -33,6 +33,13 @@ pub trait OdeSystem {
         false
     }
 
+    /// Analytic `∂f/∂t` at `(t, x)` into `ft` (length `dim()`), asked for only where
+    /// [`OdeSystem::jacobian`] answered: `false` (the default) and the stepper differences
+    /// `rhs` in `t` (one extra call).
+    fn time_derivative(&self, _t: f64, _x: &[f64], _ft: &mut [f64]) -> bool {
+        false
+    }
+
     /// Number of guard functions (constant over a run; a guard that no longer applies
     /// returns a positive value).
     fn n_events(&self) -> usize {
@@ -90,6 +97,9 @@ impl<T: OdeSystem + ?Sized> OdeSystem for Box<T> {
     }
     fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         (**self).jacobian(t, x, jac)
+    }
+    fn time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
+        (**self).time_derivative(t, x, ft)
     }
     fn n_events(&self) -> usize {
         (**self).n_events()

@@ -168,9 +168,17 @@ impl Input {
         }
     }
 
-    /// `u(t)`.
+    /// `u(t)` (the periodic inputs without their derivatives' extra `sin`/`cos`; the same
+    /// expressions as [`Input::eval`], so the same bits).
     pub fn value(&self, t: f64) -> f64 {
-        self.eval(t).0
+        match self {
+            Input::Constant(v) => *v,
+            Input::Sine { offset, amplitude, omega, phase } => offset + amplitude * (omega * t + phase).sin(),
+            Input::Multisine { offset, terms } => {
+                terms.iter().fold(*offset, |u, &(a, w, p)| u + a * (w * t + p).sin())
+            }
+            _ => self.eval(t).0,
+        }
     }
 
     /// `(u, u̇, ü)` at `t` (one-sided at breakpoints: the values from `t` on).

@@ -54,6 +54,21 @@ impl OdeSystem for KinematicDrive {
         }
         jac[..n * n].iter().all(|v| v.is_finite())
     }
+    fn time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
+        // ∂/∂t through v(t) only: ẋ row v̇(t), ż rows ∂ż/∂v · v̇(t)
+        let nz = self.friction.n_states();
+        let cols = 2 + nz;
+        let mut p = vec![0.0; super::friction::partials::len(nz)];
+        if !self.friction.partials(&self.contact(t, x), &x[1..], &mut p) {
+            return false;
+        }
+        let a = self.velocity.eval(t).1;
+        ft[0] = a;
+        for r in 0..nz {
+            ft[1 + r] = p[(1 + r) * cols + 1] * a;
+        }
+        ft[..1 + nz].iter().all(|v| v.is_finite())
+    }
     fn n_events(&self) -> usize {
         self.friction.n_switches()
     }

@@ -181,8 +181,8 @@ impl Rosenbrock {
         }
     }
 
-    /// Jacobian `∂f/∂x` (the system's analytic one where it has it, else forward differences
-    /// column by column) and the time derivative `∂f/∂t` (a forward difference).
+    /// Jacobian `∂f/∂x` and time derivative `∂f/∂t`: the system's analytic ones where it
+    /// has them, else forward differences (column by column; in `t`).
     fn jacobian<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &S,
@@ -206,12 +206,15 @@ impl Rosenbrock {
             }
             self.tmp[j] = x[j];
         }
-        let dt = sq * t.abs().max(1.0);
-        sys.rhs(t + dt, x, &mut self.tmp2);
-        for i in 0..n {
-            self.ft[i] = (self.tmp2[i] - self.f0[i]) / dt;
+        let analytic_t = analytic && sys.time_derivative(t, x, &mut self.ft);
+        if !analytic_t {
+            let dt = sq * t.abs().max(1.0);
+            sys.rhs(t + dt, x, &mut self.tmp2);
+            for i in 0..n {
+                self.ft[i] = (self.tmp2[i] - self.f0[i]) / dt;
+            }
         }
-        stats.rhs_evals += if analytic { 1 } else { n as u64 + 1 };
+        stats.rhs_evals += if analytic { u64::from(!analytic_t) } else { n as u64 + 1 };
         stats.jacobians += 1;
     }
 }

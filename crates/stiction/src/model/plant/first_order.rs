@@ -47,6 +47,13 @@ impl Plant for FirstOrderDrive {
     fn contact_position(&self, x: &[f64]) -> f64 {
         x[0]
     }
+    fn time_partial(&self, _t: f64, _x: &[f64], dt: &mut [f64]) -> bool {
+        dt[..self.dim()].fill(0.0); // autonomous
+        true
+    }
+    fn position_index(&self) -> Option<usize> {
+        Some(0)
+    }
     fn rhs(&self, _t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]) {
         dx[0] = x[1];
         dx[1] = (u - self.d * x[1] - friction) / self.j;

@@ -19,6 +19,16 @@ pub trait Plant: Send + Sync + std::fmt::Debug {
     fn state_names(&self) -> Vec<String>;
     /// Index of the state that is the contact's relative velocity.
     fn velocity_index(&self) -> usize;
+    /// `∂rhs/∂t` at fixed `x`, `u` and friction into `dt` (length `dim`): the explicit time
+    /// dependence of the plant itself (the rig's moving spring end). `false` where not given.
+    fn time_partial(&self, _t: f64, _x: &[f64], _dt: &mut [f64]) -> bool {
+        false
+    }
+    /// The state that is the contact position, if it is one state (then
+    /// `contact_position(x) = x[i]` and the system reads it directly).
+    fn position_index(&self) -> Option<usize> {
+        None
+    }
     /// Contact relative position from the state.
     fn contact_position(&self, x: &[f64]) -> f64;
     /// `dx = f(t, x)` given the actuator input `u` and the friction force `friction`

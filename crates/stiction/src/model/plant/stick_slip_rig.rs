@@ -61,6 +61,14 @@ impl Plant for StickSlipRig {
     fn contact_position(&self, x: &[f64]) -> f64 {
         x[0]
     }
+    fn time_partial(&self, _t: f64, _x: &[f64], dt: &mut [f64]) -> bool {
+        // v̇ = (k (y0 + vp t − x) + u − F)/m
+        dt[..2].copy_from_slice(&[0.0, self.k * self.vp / self.m]);
+        true
+    }
+    fn position_index(&self) -> Option<usize> {
+        Some(0)
+    }
     fn rhs(&self, t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]) {
         dx[0] = x[1];
         dx[1] = (self.k * (self.y(t) - x[0]) + u - friction) / self.m;

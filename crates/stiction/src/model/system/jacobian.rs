@@ -19,15 +19,63 @@ const MAX_P: usize = 4;
 const MAX_Z: usize = 8;
 
 impl FrictionSystem {
+    /// Whether the analytic forms apply (module docs).
+    fn offers_jacobian(&self) -> bool {
+        self.fs.is_none()
+            && !self.needs_f_app
+            && self.relay.is_none()
+            && self.act.n_states() == 0
+            && self.np <= MAX_P
+            && self.nz <= MAX_Z
+    }
+
+    /// `∂f/∂t` into `ft`: the plant's explicit time dependence plus `∂rhs/∂u · u̇(t)` (the
+    /// input's derivative; a sampled law's held value does not move, its disturbance may; a
+    /// continuous stateless law by a central difference in `t`). Friction rows are zero.
+    pub(super) fn analytic_time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
+        let (np, n) = (self.np, self.np + self.nz);
+        if !self.offers_jacobian() {
+            return false;
+        }
+        let (mut jx, mut du, mut df, mut dpos) =
+            ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
+        let mut dt = [0.0; MAX_P];
+        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df, &mut dpos)
+            || !self.plant.time_partial(t, &x[..np], &mut dt)
+        {
+            return false;
+        }
+        let u_dot = match &self.act {
+            Actuation::Open(i) => i.eval(t).1,
+            Actuation::Feedback(f) if f.sampler.is_some() => f.disturbance.eval(t).1,
+            Actuation::Feedback(_) => {
+                let (pos, v) = self.kinematics(x);
+                let h = f64::EPSILON.cbrt() * t.abs().max(1.0);
+                (self.act.u(t + h, pos, v, &[]) - self.act.u(t - h, pos, v, &[])) / (2.0 * h)
+            }
+        };
+        for i in 0..np {
+            ft[i] = dt[i] + du[i] * u_dot;
+        }
+        ft[np..n].fill(0.0);
+        ft[..n].iter().all(|v| v.is_finite())
+    }
+
     /// `∂f/∂x` into `jac` (row-major), or `false` where it is not offered (module docs).
     pub(super) fn analytic_jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
-        let (np, nz) = (self.np, self.nz);
-        if self.fs.is_some() || self.needs_f_app || self.relay.is_some() || self.act.n_states() > 0 {
+        if !self.offers_jacobian() {
             return false;
         }
-        if np > MAX_P || nz > MAX_Z {
-            return false;
+        // one body, the common sizes as constants (as the Rosenbrock stepper does)
+        match (self.np, self.nz) {
+            (2, 1) => self.jacobian_body(t, x, jac, 2, 1),
+            (3, 1) => self.jacobian_body(t, x, jac, 3, 1),
+            (np, nz) => self.jacobian_body(t, x, jac, np, nz),
         }
+    }
+
+    #[inline(always)]
+    fn jacobian_body(&self, t: f64, x: &[f64], jac: &mut [f64], np: usize, nz: usize) -> bool {
         let n = np + nz;
         let (mut jx, mut du, mut df, mut dpos) =
             ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P], [0.0; MAX_P]);

@@ -38,6 +38,8 @@ pub struct FrictionSystem {
     np: usize,
     nz: usize,
     iv: usize,
+    /// The state that is the contact position, where the plant says it is one.
+    ip: Option<usize>,
 }
 
 impl FrictionSystem {
@@ -73,6 +75,7 @@ impl FrictionSystem {
             np: plant.dim(),
             nz: friction.n_states(),
             iv: plant.velocity_index(),
+            ip: plant.position_index(),
             plant,
             friction,
             treatment,
@@ -133,11 +136,18 @@ impl FrictionSystem {
 
     /// Contact position and velocity.
     fn kinematics(&self, x: &[f64]) -> (f64, f64) {
-        (self.plant.contact_position(&x[..self.np]), x[self.iv])
+        let pos = match self.ip {
+            Some(i) => x[i],
+            None => self.plant.contact_position(&x[..self.np]),
+        };
+        (pos, x[self.iv])
     }
 
     /// Actuator force at `(t, x)`.
     fn u(&self, t: f64, x: &[f64]) -> f64 {
+        if let (Actuation::Open(i), None) = (&self.act, &self.relay) {
+            return i.value(t);
+        }
         if let Some(r) = self.relay_law(t, x) {
             return self.act.apply(t, self.relay_control(t, x, &r));
         }
@@ -240,6 +250,10 @@ impl OdeSystem for FrictionSystem {
 
     fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         self.analytic_jacobian(t, x, jac)
+    }
+
+    fn time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
+        self.analytic_time_derivative(t, x, ft)
     }
 
     fn n_events(&self) -> usize {
