@@ -16,7 +16,7 @@ use crate::model::friction::{partials, Contact};
 
 /// Largest plant and internal-state sizes assembled on the stack.
 const MAX_P: usize = 4;
-const MAX_Z: usize = 8;
+const MAX_Z: usize = 2;
 
 impl FrictionSystem {
     /// Whether the analytic forms apply (module docs).
