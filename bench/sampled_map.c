@@ -1,7 +1,9 @@
 /* The exact sampled-data map with dry friction, in plain C, for the same-run comparison in
  * bench/sampled_map_vs_c.py (built there with gcc -O3). Same equations as crates/stiction/src/analysis/sampled_map.rs:
  * m x'' + c x' + F sgn(x') = u_j, u_j = -kp x_j (ZOH), closed form between velocity zeros,
- * stick test |u| <= F at a zero. Prints steps/s (median of 5) and a checksum. */
+ * stick test |u| <= F at a zero. Prints steps/s (median of 5) and a checksum. The undamped
+ * parabola is x + v t + a t^2/2m here, its fastest form for gcc (stiction writes
+ * x + t (v + a t/2m), which is faster for LLVM and 1.4x slower for gcc). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
