@@ -46,6 +46,13 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Section<'_, S> {
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.inner.rhs(t, x, dx)
     }
+    // the same states: the inner system's analytic Jacobian holds (the probes are guards)
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        self.inner.jacobian(t, x, jac)
+    }
+    fn time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
+        self.inner.time_derivative(t, x, ft)
+    }
     fn n_events(&self) -> usize {
         self.inner.n_events() + 1
     }
