@@ -89,21 +89,11 @@ impl Plant for DcMotor {
             dx[2] = (u - self.r * x[2] - self.km * x[1]) / self.l;
         }
     }
-    fn jacobian(
-        &self,
-        _t: f64,
-        _x: &[f64],
-        jx: &mut [f64],
-        du: &mut [f64],
-        df: &mut [f64],
-        dpos: &mut [f64],
-    ) -> bool {
+    fn jacobian(&self, _t: f64, _x: &[f64], jx: &mut [f64], du: &mut [f64], df: &mut [f64]) -> bool {
         let n = self.dim();
         jx[..n * n].fill(0.0);
         du[..n].fill(0.0);
         df[..n].fill(0.0);
-        dpos[..n].fill(0.0);
-        dpos[0] = 1.0;
         jx[1] = 1.0; // ẋ = v
         df[1] = -1.0 / self.j;
         if self.l > 0.0 {

@@ -58,19 +58,8 @@ impl Plant for FirstOrderDrive {
         dx[0] = x[1];
         dx[1] = (u - self.d * x[1] - friction) / self.j;
     }
-    fn jacobian(
-        &self,
-        _t: f64,
-        _x: &[f64],
-        jx: &mut [f64],
-        du: &mut [f64],
-        df: &mut [f64],
-        dpos: &mut [f64],
-    ) -> bool {
-        jx[..4].copy_from_slice(&[0.0, 1.0, 0.0, -self.d / self.j]);
-        du[..2].copy_from_slice(&[0.0, 1.0 / self.j]);
-        df[..2].copy_from_slice(&[0.0, -1.0 / self.j]);
-        dpos[..2].copy_from_slice(&[1.0, 0.0]);
+    fn jacobian(&self, _t: f64, _x: &[f64], jx: &mut [f64], du: &mut [f64], df: &mut [f64]) -> bool {
+        super::second_order_jacobian(self.j, 0.0, self.d, jx, du, df);
         true
     }
     fn clone_box(&self) -> Box<dyn Plant> {

@@ -36,21 +36,21 @@ pub trait Plant: Send + Sync + std::fmt::Debug {
     /// coefficient on the velocity row (friction decelerates).
     fn rhs(&self, t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]);
     /// Analytic partials of `rhs` at `(t, x)`: `jx = ∂rhs/∂x` (row-major `dim × dim`),
-    /// `du = ∂rhs/∂u` and `df = ∂rhs/∂friction` (length `dim` each), and `∂/∂(position)` of
-    /// the contact position in `dpos` (length `dim`). `false` where the plant has none.
-    fn jacobian(
-        &self,
-        _t: f64,
-        _x: &[f64],
-        _jx: &mut [f64],
-        _du: &mut [f64],
-        _df: &mut [f64],
-        _dpos: &mut [f64],
-    ) -> bool {
+    /// `du = ∂rhs/∂u` and `df = ∂rhs/∂friction` (length `dim` each). `false` where the plant
+    /// has none. (The contact position's partials follow from [`Plant::position_index`].)
+    fn jacobian(&self, _t: f64, _x: &[f64], _jx: &mut [f64], _du: &mut [f64], _df: &mut [f64]) -> bool {
         false
     }
     /// Clone into a box.
     fn clone_box(&self) -> Box<dyn Plant>;
+}
+
+/// Partials of the two-state plants `[x, v]` with `inertia · v̇ = gain_u u − F − k x − d v`
+/// (mass, stick-slip rig, first-order drive), in the layout of [`Plant::jacobian`].
+fn second_order_jacobian(inertia: f64, k: f64, d: f64, jx: &mut [f64], du: &mut [f64], df: &mut [f64]) {
+    jx[..4].copy_from_slice(&[0.0, 1.0, -k / inertia, -d / inertia]);
+    du[..2].copy_from_slice(&[0.0, 1.0 / inertia]);
+    df[..2].copy_from_slice(&[0.0, -1.0 / inertia]);
 }
 
 impl Clone for Box<dyn Plant> {

@@ -73,19 +73,8 @@ impl Plant for StickSlipRig {
         dx[0] = x[1];
         dx[1] = (self.k * (self.y(t) - x[0]) + u - friction) / self.m;
     }
-    fn jacobian(
-        &self,
-        _t: f64,
-        _x: &[f64],
-        jx: &mut [f64],
-        du: &mut [f64],
-        df: &mut [f64],
-        dpos: &mut [f64],
-    ) -> bool {
-        jx[..4].copy_from_slice(&[0.0, 1.0, -self.k / self.m, 0.0]);
-        du[..2].copy_from_slice(&[0.0, 1.0 / self.m]);
-        df[..2].copy_from_slice(&[0.0, -1.0 / self.m]);
-        dpos[..2].copy_from_slice(&[1.0, 0.0]);
+    fn jacobian(&self, _t: f64, _x: &[f64], jx: &mut [f64], du: &mut [f64], df: &mut [f64]) -> bool {
+        super::second_order_jacobian(self.m, self.k, 0.0, jx, du, df);
         true
     }
     fn clone_box(&self) -> Box<dyn Plant> {

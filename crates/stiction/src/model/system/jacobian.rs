@@ -4,7 +4,8 @@
 //! `∂ẋp/∂xp = J_p + b_u ∂u/∂xp + b_F (∂F/∂pos · ∂pos/∂xp + ∂F/∂v · e_v)`,
 //! `∂ẋp/∂z = b_F ∂F/∂z`, `∂ż/∂xp = ∂ż/∂pos · ∂pos/∂xp + ∂ż/∂v · e_v`, `∂ż/∂z` the model's.
 //!
-//! Offered where every part has its form and nothing is set-valued: a single-valued law
+//! Offered where every part has its form (the contact position one state, `Plant::position_index`)
+//! and nothing is set-valued: a single-valued law
 //! (dynamic models, viscous) without an applied-force law (Karnopp), no relay (sliding-mode)
 //! law and no continuous controller states. A continuous stateless feedback law enters by
 //! central differences of `u(pos, v)` (two evaluations of the law, not of the system).
@@ -25,6 +26,7 @@ impl FrictionSystem {
             && !self.needs_f_app
             && self.relay.is_none()
             && self.act.n_states() == 0
+            && self.ip.is_some()
             && self.np <= MAX_P
             && self.nz <= MAX_Z
     }
@@ -37,10 +39,9 @@ impl FrictionSystem {
         if !self.offers_jacobian() {
             return false;
         }
-        let (mut jx, mut du, mut df, mut dpos) =
-            ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
+        let (mut jx, mut du, mut df) = ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
         let mut dt = [0.0; MAX_P];
-        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df, &mut dpos)
+        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df)
             || !self.plant.time_partial(t, &x[..np], &mut dt)
         {
             return false;
@@ -77,11 +78,11 @@ impl FrictionSystem {
     #[inline(always)]
     fn jacobian_body(&self, t: f64, x: &[f64], jac: &mut [f64], np: usize, nz: usize) -> bool {
         let n = np + nz;
-        let (mut jx, mut du, mut df, mut dpos) =
-            ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
-        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df, &mut dpos) {
+        let (mut jx, mut du, mut df) = ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
+        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df) {
             return false;
         }
+        let Some(ip) = self.ip else { return false };
         let (pos, v) = self.kinematics(x);
         let c = Contact::moving(pos, v);
         let z = &x[np..n];
@@ -103,8 +104,9 @@ impl FrictionSystem {
         };
         let cols = 2 + nz;
         let iv = self.iv;
-        // d(pos)/dxp_j, d(v)/dxp_j
-        let dk = |j: usize| (dpos[j], if j == iv { 1.0 } else { 0.0 });
+        // d(pos)/dxp_j, d(v)/dxp_j: the contact position and velocity are states
+        let unit = |j: usize, i: usize| if j == i { 1.0 } else { 0.0 };
+        let dk = |j: usize| (unit(j, ip), unit(j, iv));
         for i in 0..np {
             for j in 0..np {
                 let (dp, dv) = dk(j);
