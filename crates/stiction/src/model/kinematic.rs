@@ -23,6 +23,11 @@ impl KinematicDrive {
     fn contact(&self, t: f64, x: &[f64]) -> Contact {
         Contact::moving(x[0], self.velocity.value(t))
     }
+    /// The model's analytic partials at `(t, x)` (layout of `friction::partials`), if it has them.
+    fn partials(&self, t: f64, x: &[f64]) -> Option<Vec<f64>> {
+        let mut p = vec![0.0; super::friction::partials::len(self.friction.n_states())];
+        self.friction.partials(&self.contact(t, x), &x[1..], &mut p).then_some(p)
+    }
     /// Friction force at `(t, x)`.
     pub fn force(&self, t: f64, x: &[f64]) -> f64 {
         self.friction.force(&self.contact(t, x), &x[1..])
@@ -40,12 +45,9 @@ impl OdeSystem for KinematicDrive {
     }
     fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         // ẋ = v(t): a zero row; ż's rows are the model's ∂ż/∂x and ∂ż/∂z (v is no state)
+        let Some(p) = self.partials(t, x) else { return false };
         let nz = self.friction.n_states();
         let (n, cols) = (1 + nz, 2 + nz);
-        let mut p = vec![0.0; super::friction::partials::len(nz)];
-        if !self.friction.partials(&self.contact(t, x), &x[1..], &mut p) {
-            return false;
-        }
         jac[..n].fill(0.0);
         for r in 0..nz {
             let row = &p[(1 + r) * cols..(2 + r) * cols];
@@ -56,12 +58,9 @@ impl OdeSystem for KinematicDrive {
     }
     fn time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
         // ∂/∂t through v(t) only: ẋ row v̇(t), ż rows ∂ż/∂v · v̇(t)
+        let Some(p) = self.partials(t, x) else { return false };
         let nz = self.friction.n_states();
         let cols = 2 + nz;
-        let mut p = vec![0.0; super::friction::partials::len(nz)];
-        if !self.friction.partials(&self.contact(t, x), &x[1..], &mut p) {
-            return false;
-        }
         let a = self.velocity.eval(t).1;
         ft[0] = a;
         for r in 0..nz {

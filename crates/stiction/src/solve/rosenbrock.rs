@@ -194,17 +194,19 @@ impl Rosenbrock {
         let n = self.n;
         let sq = f64::EPSILON.sqrt();
         let analytic = sys.jacobian(t, x, &mut self.jac);
-        self.tmp.copy_from_slice(x);
-        for j in (0..n).filter(|_| !analytic) {
-            let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
-            let d = sq * scale;
-            self.tmp[j] = x[j] + d;
-            let d = self.tmp[j] - x[j];
-            sys.rhs(t, &self.tmp, &mut self.tmp2);
-            for i in 0..n {
-                self.jac[i * n + j] = (self.tmp2[i] - self.f0[i]) / d;
+        if !analytic {
+            self.tmp.copy_from_slice(x);
+            for j in 0..n {
+                let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
+                let d = sq * scale;
+                self.tmp[j] = x[j] + d;
+                let d = self.tmp[j] - x[j];
+                sys.rhs(t, &self.tmp, &mut self.tmp2);
+                for i in 0..n {
+                    self.jac[i * n + j] = (self.tmp2[i] - self.f0[i]) / d;
+                }
+                self.tmp[j] = x[j];
             }
-            self.tmp[j] = x[j];
         }
         let analytic_t = analytic && sys.time_derivative(t, x, &mut self.ft);
         if !analytic_t {

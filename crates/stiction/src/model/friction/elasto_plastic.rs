@@ -10,7 +10,7 @@
 //! Below the break-away displacement `z_ba` the contact is purely elastic: no drift under
 //! small oscillating forces, where LuGre drifts.
 
-use super::shapes::stribeck_gauss;
+use super::shapes::{stribeck_gauss, stribeck_gauss_slope};
 use super::{sgn, Contact, FrictionModel, ParamError, ParamSpec};
 use crate::core::params::validate;
 
@@ -139,8 +139,7 @@ impl FrictionModel for ElastoPlastic {
             (1.0, 0.0)
         } else {
             let g = stribeck_gauss(self.fc, self.fs, self.vs, v);
-            let r = v / self.vs;
-            let dg = (self.fs - self.fc) * (-r * r).exp() * (-2.0 * v / (self.vs * self.vs));
+            let dg = stribeck_gauss_slope(self.fc, self.fs, self.vs, v);
             let alpha = self.alpha(z, v);
             let big_z = g / self.sigma0;
             let (a, b) = (z.abs(), self.z_ba);

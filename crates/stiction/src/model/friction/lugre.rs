@@ -11,7 +11,7 @@
 //! Properties: `|z(0)| ≤ Fs/σ0 ⇒ |z(t)| ≤ Fs/σ0`; with constant `σ1` the map `v → F` is
 //! passive only where `σ1 ≤ 4 g(v)/|v|` (reported by [`FrictionModel::warnings`]).
 
-use super::shapes::stribeck_gauss;
+use super::shapes::{stribeck_gauss, stribeck_gauss_slope};
 use super::{Contact, FrictionModel, ParamError, ParamSpec, ParamWarning};
 use crate::core::params::validate;
 
@@ -153,8 +153,7 @@ impl FrictionModel for LuGre {
     fn partials(&self, c: &Contact, z: &[f64], p: &mut [f64]) -> bool {
         // ż = v − σ0 |v| z / g,  F = σ0 z + σ1(v) ż + σ2 v; layout [F; ż] × [x, v, z]
         let (v, z) = (c.v, z[0]);
-        let (g, r) = (self.g(v), v / self.vs);
-        let dg = (self.fs - self.fc) * (-r * r).exp() * (-2.0 * v / (self.vs * self.vs));
+        let (g, dg) = (self.g(v), stribeck_gauss_slope(self.fc, self.fs, self.vs, v));
         let zd = self.zdot(v, z);
         let zd_z = -self.sigma0 * v.abs() / g;
         let zd_v = 1.0 - self.sigma0 * z * (super::sgn(v) * g - v.abs() * dg) / (g * g);

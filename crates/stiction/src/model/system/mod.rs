@@ -180,12 +180,11 @@ impl FrictionSystem {
 
     /// Contact kinematics with the applied force `f_app = α/β` (see the module docs).
     fn contact_with_f_app(&self, t: f64, x: &[f64]) -> (Contact, f64) {
-        let np = self.np;
         let u = self.u(t, x);
         let a = self.plant_vdot(t, x, u, 0.0);
         let beta = a - self.plant_vdot(t, x, u, 1.0);
-        let f_app = a / beta;
-        (Contact { x: self.plant.contact_position(&x[..np]), v: x[self.iv], f_app }, u)
+        let (pos, v) = self.kinematics(x);
+        (Contact { x: pos, v, f_app: a / beta }, u)
     }
 
     /// Velocity rate of the plant for plant input `u` and friction force `f`.
