@@ -4,6 +4,8 @@
 //! parameters from 30 % off. The residual error comes from the piecewise-linear velocity at
 //! the reversals (a reversal between samples is cut short by `V dt / 2`).
 
+mod common;
+
 use stiction::identify::Fit;
 
 const V: f64 = 1e-3; // stage speed [m/s]
@@ -26,13 +28,10 @@ fn motion() -> Vec<(f64, f64, f64)> {
 }
 
 fn fit(name: &str, f: &[f64], model: &str) -> stiction::identify::ModelFit {
-    let d = std::env::temp_dir().join(format!("stiction-prescribed-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    let mut csv = String::from("t,x,v,f\n");
-    for ((t, x, v), f) in motion().iter().zip(f) {
-        csv += &format!("{t},{x:e},{v:e},{f:e}\n");
-    }
-    std::fs::write(d.join("m.csv"), csv).unwrap();
+    let m = motion();
+    let (t, x, v): (Vec<f64>, Vec<f64>, Vec<f64>) =
+        (m.iter().map(|p| p.0).collect(), m.iter().map(|p| p.1).collect(), m.iter().map(|p| p.2).collect());
+    let d = common::csv_case(&format!("prescribed-{name}"), "m.csv", &["t", "x", "v", "f"], &[&t, &x, &v, f]);
     let src = format!(
         r#"
         [fit]

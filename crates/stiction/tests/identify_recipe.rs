@@ -4,6 +4,8 @@
 //! (The data comes from this simulator — a consistency test of the recipe's stages, not of
 //! the model; the closed-form checks of the modes are in identify_static/identify_prescribed.)
 
+mod common;
+
 use stiction::identify::Fit;
 use stiction::Experiment;
 
@@ -53,13 +55,7 @@ fn the_recipe_recovers_lugre_from_steady_segments_and_reversals() {
         r.column("v").unwrap(),
         r.column("friction").unwrap(),
     );
-    let d = std::env::temp_dir().join(format!("stiction-recipe-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    let mut csv = String::from("t,x,v,f\n");
-    for i in 0..tt.len() {
-        csv += &format!("{},{:e},{:e},{:e}\n", tt[i], x[i], v[i], f[i]);
-    }
-    std::fs::write(d.join("lugre.csv"), csv).unwrap();
+    let d = common::csv_case("recipe", "lugre.csv", &["t", "x", "v", "f"], &[&tt, &x, &v, &f]);
     let src = format!(
         r#"
         [fit]

@@ -1,6 +1,8 @@
 //! Static-mode identification against closed forms, the coverage of its confidence
 //! intervals, and refusal of malformed data files.
 
+mod common;
+
 use stiction::identify::Fit;
 
 /// A deterministic normal generator (SplitMix64 + Box–Muller).
@@ -27,12 +29,9 @@ fn dir(name: &str) -> std::path::PathBuf {
 
 /// Write `(t, v, f)` as CSV and fit `model_toml` to it in static mode.
 fn fit_static(name: &str, v: &[f64], f: &[f64], model_toml: &str) -> stiction::identify::FitReport {
-    let d = dir(name);
-    let mut csv = String::from("time,vel,force\n");
-    for (i, (v, f)) in v.iter().zip(f).enumerate() {
-        csv += &format!("{},{v:e},{f:e}\n", i as f64);
-    }
-    std::fs::write(d.join("pairs.csv"), csv).unwrap();
+    let t: Vec<f64> = (0..v.len()).map(|i| i as f64).collect();
+    let d =
+        common::csv_case(&format!("identify-{name}"), "pairs.csv", &["time", "vel", "force"], &[&t, v, f]);
     let src = format!(
         r#"
         [fit]

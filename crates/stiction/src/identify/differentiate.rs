@@ -76,6 +76,54 @@ fn solve_small(a: &mut [[f64; 5]; 5], b: &mut [f64; 5], m: usize) -> [f64; 5] {
     x
 }
 
+/// Derivatives by two local polynomials: the `long` window's where the motion is slow, the
+/// `short` one's elsewhere. Returns `(v, a, slow)`, `slow` the count of samples that took
+/// the long window.
+///
+/// A sample is slow when the short window's speed stays below `slow_below` at every sample
+/// within half a long window of it. Why: presliding and creep move at micrometres per
+/// second, where the short window's velocity noise (`σ_x/dt · w^{-3/2}`) is as large as the
+/// velocity itself, and a friction law that reads `|v|` (LuGre's `ż = v − σ0|v|z/g(v)`)
+/// turns that noise into a bias — `E|v + noise| > |v|` relaxes the bristle as if it slid.
+/// Slow motion changes slowly, so a long window there costs no resolution, while break-away
+/// and sticking keep the short one.
+pub fn two_window(
+    t: &[f64],
+    x: &[f64],
+    short: usize,
+    long: usize,
+    order: usize,
+    slow_below: f64,
+) -> (Vec<f64>, Vec<f64>, usize) {
+    let (mut v, mut a) = derivatives(t, x, short, order);
+    let (vl, al) = derivatives(t, x, long, order);
+    let n = t.len();
+    let reach = long / 2;
+    // fast[i]: a sample within `reach` of i moves at or above `slow_below`
+    let mut last_fast: Option<usize> = None;
+    let mut near_fast = vec![false; n];
+    for i in 0..n {
+        if v[i].abs() >= slow_below {
+            last_fast = Some(i);
+        }
+        near_fast[i] = last_fast.is_some_and(|j| i - j <= reach);
+    }
+    let mut next_fast: Option<usize> = None;
+    let mut slow = 0;
+    for i in (0..n).rev() {
+        if v[i].abs() >= slow_below {
+            next_fast = Some(i);
+        }
+        let fast = near_fast[i] || next_fast.is_some_and(|j| j - i <= reach);
+        if !fast {
+            v[i] = vl[i];
+            a[i] = al[i];
+            slow += 1;
+        }
+    }
+    (v, a, slow)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,5 +150,19 @@ mod tests {
         let v = local_polynomial(&t, &x, 21, 2);
         let worst = v.iter().map(|v| (v - 2e-4).abs()).fold(0.0, f64::max);
         assert!(worst < 2e-6, "worst {worst}");
+    }
+
+    #[test]
+    fn two_windows_take_the_long_one_only_far_from_fast_motion() {
+        // at rest, then a ramp at 1 m/s from t = 1 s: the long window is taken only more
+        // than half of it before the ramp starts
+        let t: Vec<f64> = (0..2001).map(|k| k as f64 * 1e-3).collect();
+        let x: Vec<f64> = t.iter().map(|&t| (t - 1.0).max(0.0)).collect();
+        let (v, _, slow) = two_window(&t, &x, 11, 201, 2, 0.1);
+        let first_fast = derivatives(&t, &x, 11, 2).0.iter().position(|v| v.abs() >= 0.1).unwrap();
+        assert!((995..=1000).contains(&first_fast), "{first_fast}");
+        assert_eq!(slow, first_fast - 100, "slow samples");
+        assert_eq!(v[0], 0.0);
+        assert!((v[1500] - 1.0).abs() < 1e-9, "{}", v[1500]);
     }
 }

@@ -10,7 +10,7 @@
 //! by prescribed motion (no plateau: the motion is given) and the simulation fit starts there.
 
 use super::data::Dataset;
-use super::differentiate::derivatives;
+use super::differentiate::{derivatives, two_window};
 use super::free::{friction_rows, resolve, Free};
 use super::lm;
 use super::prescribed::PrescribedProblem;
@@ -29,6 +29,7 @@ pub(super) fn start(
     free: &mut Free,
     spec: InverseSpec,
     rtol: f64,
+    frozen: bool,
     progress: &mut dyn FnMut(&lm::Progress),
 ) -> Result<Stage, SpecError> {
     let at = "fit.inverse_dynamics";
@@ -61,7 +62,34 @@ pub(super) fn start(
             format!("window {} is longer than the data ({} rows)", spec.window, data.t.len()),
         ));
     }
-    let (v, a) = derivatives(&data.t, x, spec.window, spec.order);
+    let (v, a, slow) = match (spec.slow_window, spec.slow_below) {
+        (None, None) => {
+            let (v, a) = derivatives(&data.t, x, spec.window, spec.order);
+            (v, a, 0)
+        }
+        (Some(long), Some(below)) => {
+            if long % 2 == 0 || long <= spec.window || long > data.t.len() {
+                return Err(SpecError::at(
+                    format!("{at}.slow_window"),
+                    format!(
+                        "value {long}: need an odd window longer than `window` ({}) and no longer than the data ({} rows)",
+                        spec.window,
+                        data.t.len()
+                    ),
+                ));
+            }
+            if !(below.is_finite() && below > 0.0) {
+                return Err(SpecError::at(
+                    format!("{at}.slow_below"),
+                    format!("value {below} is out of range: allowed (0, inf) m/s"),
+                ));
+            }
+            two_window(&data.t, x, spec.window, long, spec.order, below)
+        }
+        _ => {
+            return Err(SpecError::at(at, "`slow_window` and `slow_below` go together: give both or neither"))
+        }
+    };
     let w = data.fit.clone();
     let vi = plant.velocity_index();
     let f_hat: Vec<f64> = w
@@ -108,8 +136,8 @@ pub(super) fn start(
         rtol,
         steps_per_sample: super::prescribed::STEPS_PER_SAMPLE,
     };
-    let opts =
-        lm::Options { max_iter: 100, fd_step: rtol.sqrt().clamp(1e-7, 1e-3), ..lm::Options::default() };
+    let fd_step = if frozen { lm::FROZEN_FD_STEP } else { rtol.sqrt().clamp(1e-7, 1e-3) };
+    let opts = lm::Options { max_iter: 100, fd_step, frozen, ..lm::Options::default() };
     let o = lm::minimise(&problem, &sub.coords, &sub.start, &opts, progress)
         .map_err(|e| SpecError::at(at, format!("the equation-error fit failed: {e}")))?;
     let st = stats::statistics(&o.jacobian, &o.r, &o.p);
@@ -122,8 +150,14 @@ pub(super) fn start(
     use super::lm::Problem as _;
     Ok(Stage {
         name: format!(
-            "inverse dynamics: F = (alpha - a)/beta, v and a by a local polynomial (window {}, order {})",
-            spec.window, spec.order
+            "inverse dynamics: F = (alpha - a)/beta, v and a by a local polynomial (window {}, order {}{})",
+            spec.window,
+            spec.order,
+            match (spec.slow_window, spec.slow_below) {
+                (Some(long), Some(below)) =>
+                    format!("; window {long} at {slow} slow samples, |v| < {below} m/s"),
+                _ => String::new(),
+            }
         ),
         parameters,
         fit: Goodness::of(&o.r, problem.measured()),

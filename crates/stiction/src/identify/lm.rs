@@ -12,9 +12,18 @@
 //! free coordinates (a coordinate at a bound whose gradient pushes outwards is held), clips
 //! the trial point into the bounds and accepts it when the gain ratio
 //! `ρ = (C − C_trial)/(predicted decrease) > 1e-4`; λ follows Nielsen's update.
+//!
+//! Simulated residuals ([`Problem::replays`]) with [`Options::frozen`]: the Jacobian's
+//! difference quotients, its base point and the trial points are all simulated on the step
+//! grid of the current point's adaptive run ([`StepGrid`]), so every cost the gain ratio
+//! compares belongs to one smooth discrete model — near the optimum two adaptive runs differ
+//! by integration noise as large as a step's decrease. An accepted point is run adaptively
+//! again for its own grid.
 
+use super::differences::Differences;
+use crate::sim::StepGrid;
 use nalgebra::{DMatrix, DVector};
-use rayon::prelude::*;
+use std::sync::Arc;
 
 /// A least-squares problem: a model's prediction of a measurement at natural parameters.
 pub trait Problem: Sync {
@@ -28,6 +37,38 @@ pub trait Problem: Sync {
     fn residuals(&self, p: &[f64]) -> Result<Vec<f64>, String> {
         Ok(self.predict(p)?.iter().zip(self.measured()).map(|(m, y)| m - y).collect())
     }
+    /// Does the prediction come from a simulation whose steps [`Problem::predict_grid`] can
+    /// record and replay? Then the Jacobian differences one fixed discrete scheme (see
+    /// [`StepGrid`]) instead of two adaptive runs.
+    fn replays(&self) -> bool {
+        false
+    }
+    /// The prediction with the steps chosen as `grid` says.
+    fn predict_grid(&self, p: &[f64], grid: &StepGrid) -> Result<Gridded, String> {
+        let _ = grid;
+        Ok(Gridded { y: self.predict(p)?, steps: Vec::new(), over_tolerance: 0 })
+    }
+}
+
+/// A prediction on a step grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gridded {
+    /// The prediction (or, inside the optimiser, the residuals).
+    pub y: Vec<f64>,
+    /// The recorded step ends (empty unless the grid was [`StepGrid::Record`]).
+    pub steps: Vec<f64>,
+    /// Replayed steps whose error estimate exceeded the tolerance far
+    /// ([`Stats::over_tolerance`](crate::solve::Stats::over_tolerance)).
+    pub over_tolerance: u64,
+}
+
+/// Residuals of a prediction on a step grid.
+pub(super) fn residuals_on(problem: &dyn Problem, p: &[f64], grid: &StepGrid) -> Result<Gridded, String> {
+    let mut g = problem.predict_grid(p, grid)?;
+    for (m, y) in g.y.iter_mut().zip(problem.measured()) {
+        *m -= y;
+    }
+    Ok(g)
 }
 
 /// One free parameter as the optimiser sees it.
@@ -61,6 +102,11 @@ impl Coordinate {
     }
 }
 
+/// Difference step of frozen-grid Jacobians ([`Options::frozen`]; internal coordinates:
+/// relative for log parameters): truncation ~1e-6 of a column, round-off ~1e-10 of the
+/// residuals' scale.
+pub const FROZEN_FD_STEP: f64 = 1e-6;
+
 /// Optimiser settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
@@ -82,11 +128,23 @@ pub struct Options {
     /// `fd_step ≈ rtol^(1/3)` the integration noise weighs `rtol^(1/3)` less than with forward
     /// differences at `sqrt(rtol)`).
     pub central: bool,
+    /// Difference quotients on the step grid of the run at the current point (where the
+    /// problem [replays](Problem::replays)): the derivative of one discrete scheme, free of
+    /// the step-selection noise, so `fd_step` can be small ([`FROZEN_FD_STEP`]).
+    pub frozen: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { max_iter: 200, ftol: 1e-10, xtol: 1e-10, fd_step: 1e-6, max_step: 0.7, central: false }
+        Options {
+            max_iter: 200,
+            ftol: 1e-10,
+            xtol: 1e-10,
+            fd_step: 1e-6,
+            max_step: 0.7,
+            central: false,
+            frozen: false,
+        }
     }
 }
 
@@ -130,7 +188,7 @@ pub struct Outcome {
 }
 
 /// Natural parameters from internal coordinates.
-fn natural(q: &[f64], coords: &[Coordinate]) -> Vec<f64> {
+pub(super) fn natural(q: &[f64], coords: &[Coordinate]) -> Vec<f64> {
     q.iter().zip(coords).map(|(q, c)| c.to_p(*q)).collect()
 }
 
@@ -170,18 +228,32 @@ pub fn minimise(
         .collect();
     let mut evaluations = 1;
     let mut failed = 0;
-    let mut r =
-        problem.residuals(&to_p(&q)).map_err(|e| format!("the start point cannot be evaluated: {e}"))?;
-    let mut c = cost(&r);
+    let frozen = opts.frozen && problem.replays();
+    // an adaptive evaluation: its residuals and (frozen) its step grid
+    let evaluate = |q: &[f64]| -> Result<Point, String> {
+        if frozen {
+            residuals_on(problem, &to_p(q), &StepGrid::Record)
+                .map(|g| Point { r: g.y, grid: Some(g.steps.into()) })
+        } else {
+            problem.residuals(&to_p(q)).map(|r| Point { r, grid: None })
+        }
+    };
+    let mut cur = evaluate(&q).map_err(|e| format!("the start point cannot be evaluated: {e}"))?;
+    let mut c = cost(&cur.r);
     let (mut lambda, mut nu) = (1e-3, 2.0);
     let mut stop = "max_iter";
     let mut iterations = 0;
-    let (mut jac, mut unevaluated) =
-        jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
+    let jac_at = |q: &[f64], cur: &Point, evaluations: &mut usize| {
+        let d = Differences { problem, coords, bounds: &bounds, scale: &scale, opts };
+        d.jacobian(q, &cur.r, cur.grid.as_ref(), evaluations)
+    };
+    // `r_lin`: the residuals the Jacobian belongs to (on the grid, where frozen)
+    let (mut jac, mut unevaluated, mut r_lin) = jac_at(&q, &cur, &mut evaluations);
     for it in 1..=opts.max_iter {
         iterations = it;
         let jm = &jac;
-        let rv = DVector::from_column_slice(&r);
+        let rv = DVector::from_column_slice(&r_lin);
+        let c_lin = cost(&r_lin);
         let g = jm.transpose() * &rv;
         let free: Vec<usize> = (0..n)
             .filter(|&i| !((q[i] <= bounds[i].0 && g[i] > 0.0) || (q[i] >= bounds[i].1 && g[i] < 0.0)))
@@ -232,15 +304,48 @@ pub fn minimise(
             }
             let predicted = -(d.dot(&gf)) - 0.5 * d.dot(&(&a * &d));
             evaluations += 1;
-            match problem.residuals(&to_p(&qt)) {
-                Ok(rt) => {
-                    let ct = cost(&rt);
-                    let rho = if predicted > 0.0 { (c - ct) / predicted } else { -1.0 };
+            // the trial on the current grid, consistent with the Jacobian and `r_lin` (two
+            // adaptive runs' costs differ by integration noise that near the optimum is as
+            // large as one step's decrease), unless that grid does not suit it (more than one
+            // replayed step in REPLAY_OVER_TOLERANCE_SHARE far beyond the tolerance: a stick
+            // or slip that moved across it); then adaptive, against the current point's
+            // adaptive cost. An accepted trial is run adaptively for its residuals and grid.
+            let on_grid = |qt: &[f64]| {
+                cur.grid.as_ref().and_then(|g| {
+                    residuals_on(problem, &to_p(qt), &StepGrid::Replay(g.clone()))
+                        .ok()
+                        .filter(|run| run.over_tolerance as usize * REPLAY_OVER_TOLERANCE_SHARE <= g.len())
+                        .map(|run| run.y)
+                })
+            };
+            let trial = match on_grid(&qt) {
+                Some(rt) => Ok((cost(&rt), c_lin, Trial::Grid)),
+                None => evaluate(&qt).map(|pt| (cost(&pt.r), c, Trial::Run(pt))),
+            };
+            match trial {
+                Ok((ct, c_ref, tr)) => {
+                    let rho = if predicted > 0.0 { (c_ref - ct) / predicted } else { -1.0 };
                     if ct.is_finite() && rho > 1e-4 {
-                        let rel = (c - ct) / c.max(f64::MIN_POSITIVE);
+                        let point = match tr {
+                            // a replayed trial is run adaptively for its residuals and grid
+                            Trial::Grid => {
+                                evaluations += 1;
+                                match evaluate(&qt) {
+                                    Ok(pt) => pt,
+                                    Err(_) => {
+                                        failed += 1;
+                                        lambda *= nu;
+                                        nu *= 2.0;
+                                        continue;
+                                    }
+                                }
+                            }
+                            Trial::Run(pt) => pt,
+                        };
+                        let rel = (c_ref - ct) / c_ref.max(f64::MIN_POSITIVE);
                         q = qt;
-                        r = rt;
-                        c = ct;
+                        c = cost(&point.r);
+                        cur = point;
                         lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
                         nu = 2.0;
                         accepted = true;
@@ -264,7 +369,7 @@ pub fn minimise(
         }
         // an accepted step moved q: the Jacobian there (for the next step, or for the
         // statistics at the end); a rejected or empty step leaves it current
-        (jac, unevaluated) = jacobian(problem, &q, &r, coords, &bounds, &scale, opts, &mut evaluations);
+        (jac, unevaluated, r_lin) = jac_at(&q, &cur, &mut evaluations);
         if stop != "max_iter" {
             break;
         }
@@ -281,7 +386,7 @@ pub fn minimise(
     let at_bound = q.iter().zip(&bounds).map(|(q, (lo, hi))| q <= lo || q >= hi).collect();
     Ok(Outcome {
         p,
-        r,
+        r: cur.r,
         cost: c,
         jacobian: jn,
         iterations,
@@ -293,59 +398,21 @@ pub fn minimise(
     })
 }
 
-/// Finite-difference Jacobian in internal coordinates, columns in parallel: forward, or
-/// central with `opts.central`. The step is `fd_step` in `ln p` for log coordinates (a
-/// relative change of `p`) and `fd_step · max(|q|, scale)` for linear ones. A column whose
-/// point fails or leaves the bounds falls back to the other side (one-sided); one that fails
-/// both ways is reported as not evaluated.
-#[allow(clippy::too_many_arguments)]
-fn jacobian(
-    problem: &dyn Problem,
-    q: &[f64],
-    r: &[f64],
-    coords: &[Coordinate],
-    bounds: &[(f64, f64)],
-    scale: &[f64],
-    opts: &Options,
-    evaluations: &mut usize,
-) -> (DMatrix<f64>, Vec<bool>) {
-    let cols: Vec<(Option<Vec<f64>>, usize)> = (0..q.len())
-        .into_par_iter()
-        .map(|i| {
-            let h = opts.fd_step * if coords[i].log { 1.0 } else { q[i].abs().max(scale[i]) };
-            let mut used = 0;
-            let mut eval = |dir: f64| -> Option<Vec<f64>> {
-                let mut qt = q.to_vec();
-                qt[i] += dir * h;
-                if qt[i] > bounds[i].1 || qt[i] < bounds[i].0 {
-                    return None;
-                }
-                used += 1;
-                let p = natural(&qt, coords);
-                problem.residuals(&p).ok()
-            };
-            let plus = eval(1.0);
-            let col = match (opts.central, plus) {
-                (true, Some(rp)) => match eval(-1.0) {
-                    Some(rm) => Some(rp.iter().zip(&rm).map(|(a, b)| (a - b) / (2.0 * h)).collect()),
-                    None => Some(rp.iter().zip(r).map(|(a, b)| (a - b) / h).collect()),
-                },
-                (false, Some(rp)) => Some(rp.iter().zip(r).map(|(a, b)| (a - b) / h).collect()),
-                (_, None) => eval(-1.0).map(|rm| rm.iter().zip(r).map(|(a, b)| (b - a) / h).collect()),
-            };
-            (col, used)
-        })
-        .collect();
-    let mut j = DMatrix::zeros(r.len(), q.len());
-    let mut failed = vec![false; q.len()];
-    for (i, (col, used)) in cols.into_iter().enumerate() {
-        *evaluations += used;
-        match col {
-            Some(c) => j.set_column(i, &DVector::from_vec(c)),
-            None => failed[i] = true,
-        }
-    }
-    (j, failed)
+/// How a trial was evaluated: replayed on the current grid, or run adaptively.
+enum Trial {
+    Grid,
+    Run(Point),
+}
+
+/// A trial replayed on the current grid is trusted unless more than one step in this many
+/// exceeds the tolerance far (see `sim::StepGrid`): a stick or slip instant that moved by a
+/// step or two puts a few steps there, none of them wrong by more than a few tolerances.
+const REPLAY_OVER_TOLERANCE_SHARE: usize = 100;
+
+/// A point the optimiser stands on: its adaptive residuals and (frozen) its step grid.
+struct Point {
+    r: Vec<f64>,
+    grid: Option<Arc<[f64]>>,
 }
 
 #[cfg(test)]

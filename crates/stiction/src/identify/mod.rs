@@ -22,6 +22,7 @@
 //! ```
 
 pub mod data;
+mod differences;
 pub mod differentiate;
 pub mod free;
 pub mod inverse;

@@ -8,10 +8,10 @@
 //! zero and only the window is compared.
 
 use super::free::with_free;
-use super::lm::Problem;
+use super::lm::{Gridded, Problem};
 use crate::model::input::Input;
 use crate::model::kinematic::KinematicDrive;
-use crate::sim::{Options, Sampling, Simulator};
+use crate::sim::{Options, Sampling, Simulator, StepGrid};
 use crate::solve::Tolerance;
 use crate::FrictionModel;
 use std::sync::Arc;
@@ -51,6 +51,12 @@ impl Problem for PrescribedProblem {
         &self.f
     }
     fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
+        Ok(self.predict_grid(p, &StepGrid::Adaptive)?.y)
+    }
+    fn replays(&self) -> bool {
+        true
+    }
+    fn predict_grid(&self, p: &[f64], grid: &StepGrid) -> Result<Gridded, String> {
         let m = with_free(self.base.as_ref(), &self.values, &self.index, p)?;
         let nz = m.n_states();
         let mut sys = KinematicDrive::new(m, (*self.velocity).clone());
@@ -60,6 +66,7 @@ impl Problem for PrescribedProblem {
             // a trial point far off (a stiffness 1e4 times too high) must not grind on for
             // minutes: beyond this budget it is a failed, rejected evaluation
             max_steps: self.steps_per_sample * self.times.len() as u64 + 10_000,
+            grid: grid.clone(),
             ..Options::default()
         };
         let mut x0 = vec![self.x0];
@@ -73,6 +80,6 @@ impl Problem for PrescribedProblem {
         if f.len() != self.times.len() {
             return Err(format!("{} of {} samples recorded", f.len(), self.times.len()));
         }
-        Ok(f.to_vec())
+        Ok(Gridded { y: f.to_vec(), steps: sol.steps, over_tolerance: sol.stats.over_tolerance })
     }
 }

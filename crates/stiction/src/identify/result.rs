@@ -268,12 +268,19 @@ pub(super) fn finish(
 ) -> Result<ModelFit, SpecError> {
     let f = &fit.file.fit;
     let central = f.jacobian == super::spec::Jacobian::Central;
-    // the set-ups give the forward step sqrt(tol); the central one is tol^(1/3) = step^(2/3)
-    let fd_step = if central { s.fd_step.powf(2.0 / 3.0) } else { s.fd_step };
+    let frozen = f.jacobian == super::spec::Jacobian::Frozen && s.fit.replays();
+    // the set-ups give the forward step sqrt(tol); the central one is tol^(1/3) = step^(2/3);
+    // a frozen grid has no integration noise in its quotients, only truncation and round-off
+    let fd_step = match (central, frozen) {
+        (true, _) => s.fd_step.powf(2.0 / 3.0),
+        (false, true) => lm::FROZEN_FD_STEP,
+        (false, false) => s.fd_step,
+    };
     let opts = lm::Options {
         max_iter: f.max_iter,
         fd_step,
         central,
+        frozen,
         max_step: f.max_step,
         ..lm::Options::default()
     };
@@ -518,7 +525,8 @@ fn simulation_setup(
     let rtol = e.build_selected()?.scenario.options.tol.rtol;
     let mut stages = Vec::new();
     if let Some(inv) = fit.file.fit.inverse_dynamics {
-        stages.push(super::inverse::start(d, &e, &mut free, inv, rtol, progress)?);
+        let frozen = fit.file.fit.jacobian == super::spec::Jacobian::Frozen;
+        stages.push(super::inverse::start(d, &e, &mut free, inv, rtol, frozen, progress)?);
         for (path, v) in free.paths.iter().zip(&free.start) {
             e.set(path, *v)?;
         }

@@ -2,9 +2,9 @@
 //! by the exact simulator with the free parameters set by path ([`Experiment::with`]), and
 //! one of its columns is compared with the measurement at the sample times.
 
-use super::lm::Problem;
+use super::lm::{Gridded, Problem};
 use crate::experiment::Experiment;
-use crate::sim::{Sampling, Simulator};
+use crate::sim::{MemoryRecorder, Sampling, Simulator, StateRecorder, StepGrid};
 use std::sync::Arc;
 
 /// Residuals `y_model(t_i; p) − y_i` of one column of a simulated experiment.
@@ -44,6 +44,12 @@ impl Problem for SimulatedProblem {
         &self.y
     }
     fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
+        Ok(self.predict_grid(p, &StepGrid::Adaptive)?.y)
+    }
+    fn replays(&self) -> bool {
+        true
+    }
+    fn predict_grid(&self, p: &[f64], grid: &StepGrid) -> Result<Gridded, String> {
         let run = self.at(p)?.build_selected().map_err(|e| e.to_string())?;
         let mut sc = run.scenario;
         let t_end = *self.times.last().unwrap_or(&sc.t0);
@@ -56,17 +62,32 @@ impl Problem for SimulatedProblem {
         let mut opts = sc.options.clone();
         opts.sampling = Sampling::At(self.times.clone());
         opts.max_steps = opts.max_steps.min(self.steps_per_sample * self.times.len() as u64 + 10_000);
-        let sol = Simulator::new(opts).run(sc.system.as_mut(), sc.t0, &sc.x0, t_end);
-        if !sol.status.is_success() {
-            return Err(format!("the run ended with status {}", sol.status.name()));
+        opts.grid = grid.clone();
+        let sim = Simulator::new(opts);
+        // a state is recorded alone, without evaluating the outputs at every sample
+        let (y, rep) = match sc.system.state_names().iter().position(|n| *n == self.column) {
+            Some(index) => {
+                let mut rec = StateRecorder { index, values: Vec::with_capacity(self.times.len()) };
+                let rep = sim.run_with(sc.system.as_mut(), sc.t0, &sc.x0, t_end, &mut rec);
+                (Some(rec.values), rep)
+            }
+            None => {
+                let mut rec = MemoryRecorder::default();
+                let rep = sim.run_with(sc.system.as_mut(), sc.t0, &sc.x0, t_end, &mut rec);
+                (rec.sol.column(&self.column).map(<[f64]>::to_vec), rep)
+            }
+        };
+        if !rep.status.is_success() {
+            return Err(format!("the run ended with status {}", rep.status.name()));
         }
-        let y = sol.column(&self.column).ok_or_else(|| {
-            let names: Vec<String> = sol.state_names.iter().chain(&sol.output_names).cloned().collect();
+        let y = y.ok_or_else(|| {
+            let names: Vec<String> =
+                sc.system.state_names().into_iter().chain(sc.system.output_names()).collect();
             format!("the run has no column `{}`; its columns: {}", self.column, names.join(", "))
         })?;
         if y.len() != self.times.len() {
             return Err(format!("{} of {} samples recorded", y.len(), self.times.len()));
         }
-        Ok(y.to_vec())
+        Ok(Gridded { y, steps: rep.steps, over_tolerance: rep.stats.over_tolerance })
     }
 }

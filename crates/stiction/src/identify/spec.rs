@@ -82,7 +82,9 @@ pub struct FitSpec {
     #[serde(default = "rtol")]
     pub rtol: f64,
     /// Jacobian by `"forward"` (default) or `"central"` differences (twice the evaluations,
-    /// far less integration noise: for simulated fits with weakly visible parameters).
+    /// less integration noise), or `"frozen"`: forward differences that replay the current
+    /// run's steps (no integration noise at all; for simulated fits with weakly visible
+    /// parameters).
     #[serde(default)]
     pub jacobian: Jacobian,
     /// Static mode from a time series: how constant-velocity segments are found.
@@ -103,6 +105,14 @@ pub struct InverseSpec {
     /// Its order (2 to 4).
     #[serde(default = "three")]
     pub order: usize,
+    /// A longer window (odd, samples) for slow motion: taken wherever the `window`'s speed
+    /// stays below `slow_below` within half of it (presliding and creep; see
+    /// [`super::differentiate::two_window`]). Needs `slow_below`.
+    #[serde(default)]
+    pub slow_window: Option<usize>,
+    /// The speed below which motion counts as slow [m/s].
+    #[serde(default)]
+    pub slow_below: Option<f64>,
 }
 
 fn three() -> usize {
@@ -131,6 +141,11 @@ pub enum Jacobian {
     Forward,
     /// Central differences, step `rtol^(1/3)`.
     Central,
+    /// Forward differences with step 1e-6 on the step grid of the run at the current point
+    /// (simulation and prescribed modes; elsewhere plain forward differences): every
+    /// difference quotient replays the same steps, so the column is the derivative of one
+    /// discrete scheme, not the step-selection noise of two adaptive runs.
+    Frozen,
 }
 
 /// `[fit.segments]`: steady sliding from a time series.

@@ -316,6 +316,7 @@ fn options(s: &SolverSpec, o: &OutputSpec, t0: f64, span: f64) -> Result<Options
             crate::scenario::spec::StepControlSpec::Integral => crate::solve::StepControl::Integral,
             crate::scenario::spec::StepControlSpec::Pi => crate::solve::StepControl::Pi,
         },
+        grid: crate::sim::StepGrid::Adaptive,
     })
 }
 

@@ -42,6 +42,31 @@ pub trait Recorder {
     fn event(&mut self, _e: &Event) -> Flow {
         Flow::Continue
     }
+    /// Does `sample` read the outputs? A recorder that keeps states only says no, and the
+    /// simulator does not evaluate them (for a fit of a state at 20 001 instants the outputs —
+    /// the input, the friction force — cost as much as the integration).
+    fn wants_outputs(&self) -> bool {
+        true
+    }
+}
+
+/// Keeps one state's samples (and reads no outputs).
+#[derive(Debug, Clone, Default)]
+pub struct StateRecorder {
+    /// Index of the state kept.
+    pub index: usize,
+    /// Its samples.
+    pub values: Vec<f64>,
+}
+
+impl Recorder for StateRecorder {
+    fn sample(&mut self, _t: f64, x: &[f64], _y: &[f64]) -> Flow {
+        self.values.push(x[self.index]);
+        Flow::Continue
+    }
+    fn wants_outputs(&self) -> bool {
+        false
+    }
 }
 
 /// Keeps nothing.

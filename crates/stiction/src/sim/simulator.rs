@@ -32,6 +32,30 @@ pub struct Options {
     pub sampling: Sampling,
     /// Step-size controller of adaptive methods.
     pub step_control: StepControl,
+    /// Choose steps adaptively (default), record the step ends, or replay recorded ones.
+    pub grid: StepGrid,
+}
+
+/// Where the steps come from.
+///
+/// `Replay` makes a run a smooth function of the system's parameters: an adaptive run's
+/// step sequence changes with a parameter in jumps (one more step, one rejection less), so a
+/// finite-difference quotient of two adaptive runs carries an error of the order of the
+/// integration tolerance divided by the difference step. Replaying the steps of one run for
+/// every difference quotient differentiates one fixed discrete scheme instead ("internal
+/// numerical differentiation", Bock 1981), which is what the identification's Jacobians do.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum StepGrid {
+    /// Step sizes from the error estimate (or `h` for fixed-step runs).
+    #[default]
+    Adaptive,
+    /// Adaptive, and the end of every accepted step (or the event that cut it short) is
+    /// returned in [`Report::steps`] / [`Solution::steps`](super::Solution::steps).
+    Record,
+    /// Step to each listed time after the current one in turn (stop instants and located
+    /// events cut a step short as usual; past the list's end, one step to the end), with no
+    /// error control: the steps of a recorded run.
+    Replay(std::sync::Arc<[f64]>),
 }
 
 impl Default for Options {
@@ -46,6 +70,7 @@ impl Default for Options {
             max_wall_s: None,
             sampling: Sampling::EverySteps,
             step_control: StepControl::Integral,
+            grid: StepGrid::Adaptive,
         }
     }
 }
@@ -63,6 +88,8 @@ pub struct Report {
     pub x: Vec<f64>,
     /// Number of located events.
     pub n_events: u64,
+    /// Ends of the accepted steps (with [`StepGrid::Record`]; empty otherwise).
+    pub steps: Vec<f64>,
 }
 
 /// The simulator: options plus the loop.
@@ -71,6 +98,12 @@ pub struct Simulator {
     /// Solver options.
     pub opts: Options,
 }
+
+/// A replayed step counts as over the tolerance ([`Stats::over_tolerance`]) when its error
+/// estimate exceeds the tolerance this many times: a replay of a run at nearby parameters
+/// carries its Jacobians differently (no rejections refresh them), so steps the run accepted
+/// at an estimate just below 1 may replay just above it without being wrong.
+const REPLAY_ERROR_MARGIN: f64 = 10.0;
 
 /// Sub-intervals of each step in which guards are checked for a sign change.
 const EVENT_SCAN: usize = 4;
@@ -116,6 +149,7 @@ impl Simulator {
         let mut sol = rec.sol;
         sol.stats = rep.stats;
         sol.status = rep.status;
+        sol.steps = rep.steps;
         sol
     }
 
@@ -165,13 +199,16 @@ impl Simulator {
 
         sys.init(t, &mut x);
         let mut status = Status::Success;
+        let with_outputs = rec.wants_outputs();
         let push = |rec: &mut R, sys: &S, t: f64, x: &[f64], y: &mut [f64]| {
-            sys.outputs(t, x, y);
+            if with_outputs {
+                sys.outputs(t, x, y);
+            }
             rec.sample(t, x, y) == Flow::Continue
         };
         // Settle the start mode first, so the first sample is already a valid one.
         if let Err(s) = settle_guards(sys, t, &mut x, &mut g_prev, rec, &mut n_events) {
-            return Report { stats, status: s, t, x, n_events };
+            return Report { stats, status: s, t, x, n_events, steps: Vec::new() };
         }
         // `At`: the index of the next listed instant; otherwise the count of interval samples.
         let mut next_sample = match &o.sampling {
@@ -187,12 +224,26 @@ impl Simulator {
                 next_sample += 1;
             }
             if !push(rec, sys, t, &x, &mut y) {
-                return Report { stats, status: Status::StoppedByRecorder { t }, t, x, n_events };
+                return Report {
+                    stats,
+                    status: Status::StoppedByRecorder { t },
+                    t,
+                    x,
+                    n_events,
+                    steps: Vec::new(),
+                };
             }
         }
         st.restart(sys, t, &x, &mut stats);
 
-        let adaptive = if o.fixed_step { None } else { st.error_order() };
+        let replay = match &o.grid {
+            StepGrid::Replay(g) => Some(g.clone()),
+            _ => None,
+        };
+        let mut step_ends: Vec<f64> = Vec::new();
+        let record = o.grid == StepGrid::Record;
+        let mut grid_next = 0usize;
+        let adaptive = if o.fixed_step || replay.is_some() { None } else { st.error_order() };
         let span = t_end - t0;
         let mut h_nom = match (adaptive, o.h) {
             (_, Some(h)) => h,
@@ -223,6 +274,18 @@ impl Simulator {
             steps += 1;
             let t_target = sys.next_tstop(t).map_or(t_end, |s| s.min(t_end));
             let mut h = h_nom.min(o.h_max).min(h_hint);
+            // a replayed step ends exactly on its recorded time
+            let mut grid_end = None;
+            if let Some(g) = &replay {
+                // (a located event may have cut the run's step just short of a listed time)
+                let floor = t + 16.0 * f64::EPSILON * t.abs().max(1.0);
+                while grid_next < g.len() && g[grid_next] <= floor {
+                    grid_next += 1;
+                }
+                let tg = g.get(grid_next).copied().unwrap_or(t_end);
+                h = tg - t;
+                grid_end = Some(tg);
+            }
             let lands = t + h >= t_target - 1e-12 * h.abs().max(f64::MIN_POSITIVE);
             if lands {
                 h = t_target - t;
@@ -237,6 +300,9 @@ impl Simulator {
             if !finite && adaptive.is_none() {
                 status = Status::NonFinite { t };
                 break;
+            }
+            if replay.is_some() && err > REPLAY_ERROR_MARGIN {
+                stats.over_tolerance += 1;
             }
             if let Some(q) = adaptive {
                 if !finite || err > 1.0 {
@@ -263,7 +329,7 @@ impl Simulator {
                 after_reject = false;
             }
             stats.accepted += 1;
-            let t_new = if lands { t_target } else { t + h };
+            let t_new = if lands { t_target } else { grid_end.unwrap_or(t + h) };
             st.accept(sys, t_new, &x_new, &mut stats);
 
             // Event location on the dense output of this step, scanned in EVENT_SCAN
@@ -305,6 +371,9 @@ impl Simulator {
                 }
             }
             let seg_end = first.map_or(t_new, |(te, _)| te);
+            if record {
+                step_ends.push(seg_end);
+            }
             // Samples inside the (possibly truncated) step.
             match &o.sampling {
                 Sampling::Interval(_) | Sampling::At(_) => loop {
@@ -399,7 +468,7 @@ impl Simulator {
                 push(rec, sys, t, &x, &mut y);
             }
         }
-        Report { stats, status, t, x, n_events }
+        Report { stats, status, t, x, n_events, steps: step_ends }
     }
 }
 

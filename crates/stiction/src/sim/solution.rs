@@ -105,6 +105,8 @@ pub struct Solution {
     pub stats: Stats,
     /// How the run ended.
     pub status: Status,
+    /// Ends of the accepted steps (recorded with [`StepGrid::Record`](super::StepGrid::Record)).
+    pub steps: Vec<f64>,
 }
 
 impl Default for Status {

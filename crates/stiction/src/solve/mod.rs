@@ -25,6 +25,10 @@ pub struct Stats {
     pub jacobians: u64,
     /// LU factorisations (Rosenbrock only).
     pub factorizations: u64,
+    /// Replayed steps ([`StepGrid::Replay`](crate::sim::StepGrid::Replay)) whose error
+    /// estimate exceeded ten times the tolerance: steps an adaptive run would have rejected
+    /// by a wide margin, i.e. the replayed grid does not suit this system there.
+    pub over_tolerance: u64,
 }
 
 /// The integration methods offered (a closed set: the tableau or the stiff scheme).

@@ -1,4 +1,4 @@
-//! Helpers shared by the closed-loop test files.
+//! Helpers shared by the test files: a closed loop, a data file for a fit.
 
 use stiction::model::control::*;
 use stiction::model::friction::FrictionModel;
@@ -32,4 +32,20 @@ pub fn closed_loop(
     let opts = Options { tol: Tolerance { rtol: 1e-11, atol: 1e-13 }, sampling, ..Options::default() };
     let sol = Simulator::new(opts).run(&mut sys, 0.0, &x, t_end);
     (sol, sys)
+}
+
+/// Write `columns` (named by `header`, one row per sample) as the CSV file `name` in a fresh
+/// temporary folder for the test `tag`; returns the folder (fit files name the data relative
+/// to it).
+#[allow(dead_code)]
+pub fn csv_case(tag: &str, name: &str, header: &[&str], columns: &[&[f64]]) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("stiction-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let mut csv = header.join(",") + "\n";
+    for k in 0..columns[0].len() {
+        let row: Vec<String> = columns.iter().map(|c| format!("{:e}", c[k])).collect();
+        csv += &(row.join(",") + "\n");
+    }
+    std::fs::write(d.join(name), csv).unwrap();
+    d
 }
