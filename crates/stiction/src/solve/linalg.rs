@@ -2,8 +2,10 @@
 //! stepper. Our own rather than nalgebra's because it works in place on preallocated
 //! buffers: the hot loop allocates nothing, and the crate stays out of the compile.
 
-/// In-place LU factorisation of the row-major `n×n` matrix `a`; `piv` receives the row
-/// permutation. Returns `false` if the matrix is singular to working precision.
+/// In-place LU factorisation of the row-major `n×n` matrix `a`; `piv` (length `2n`)
+/// receives the row interchanges (`piv[k]`: the row swapped with row `k` at step `k`) and,
+/// in `piv[n..2n]`, the resulting order (row `i` of `PA` is row `piv[n + i]` of `A`).
+/// Returns `false` if the matrix is singular to working precision.
 ///
 /// Sizes 1–4 (every plant with a one-state friction model) run through the same body with
 /// `n` a constant, so the compiler unrolls the loops and drops the bounds checks: on the
@@ -20,7 +22,11 @@ pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
 
 #[inline(always)]
 fn lu_factor_body(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
-    let (a, piv) = (&mut a[..n * n], &mut piv[..n]);
+    let (a, piv) = (&mut a[..n * n], &mut piv[..2 * n]);
+    let (piv, order) = piv.split_at_mut(n);
+    for (i, o) in order.iter_mut().enumerate() {
+        *o = i;
+    }
     for k in 0..n {
         let mut p = k;
         let mut best = a[k * n + k].abs();
@@ -36,6 +42,7 @@ fn lu_factor_body(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
             return false;
         }
         if p != k {
+            order.swap(k, p);
             for j in 0..n {
                 a.swap(k * n + j, p * n + j);
             }
@@ -55,15 +62,44 @@ fn lu_factor_body(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
 }
 
 /// Solve `A x = b` in place given the factorisation from [`lu_factor`] (sizes 1–4
-/// specialised as there).
+/// specialised as there, in the same operations and order: results are bit-identical).
 pub fn lu_solve(a: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
     match n {
-        1 => lu_solve_body(a, 1, piv, b),
-        2 => lu_solve_body(a, 2, piv, b),
-        3 => lu_solve_body(a, 3, piv, b),
-        4 => lu_solve_body(a, 4, piv, b),
+        1 => lu_solve_small::<1>(a, piv, b),
+        2 => lu_solve_small::<2>(a, piv, b),
+        3 => lu_solve_small::<3>(a, piv, b),
+        4 => lu_solve_small::<4>(a, piv, b),
         _ => lu_solve_body(a, n, piv, b),
     }
+}
+
+/// The solve for a constant small `N` on a copy of `b` held in registers, gathered in the
+/// factorisation's row order. Why not the in-place body: its row swaps at run-time indices
+/// keep `b` in memory, and the unrolled substitution reads the single stored elements back
+/// as pairs, a store-to-load forwarding stall on every solve (perf annotate: ~3/4 of the
+/// solve's samples on those loads; the solves were 18 % of a LuGre rig run).
+#[inline(always)]
+fn lu_solve_small<const N: usize>(a: &[f64], piv: &[usize], b: &mut [f64]) {
+    let (a, order) = (&a[..N * N], &piv[N..2 * N]);
+    let mut y = [0.0; N];
+    for (i, yi) in y.iter_mut().enumerate() {
+        *yi = b[order[i]];
+    }
+    for i in 0..N {
+        let mut s = y[i];
+        for j in 0..i {
+            s -= a[i * N + j] * y[j];
+        }
+        y[i] = s;
+    }
+    for i in (0..N).rev() {
+        let mut s = y[i];
+        for j in i + 1..N {
+            s -= a[i * N + j] * y[j];
+        }
+        y[i] = s / a[i * N + i];
+    }
+    b[..N].copy_from_slice(&y);
 }
 
 #[inline(always)]
@@ -95,7 +131,7 @@ mod tests {
     fn solves_a_permuted_system() {
         let mut a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
         let orig = a.clone();
-        let mut piv = [0; 3];
+        let mut piv = [0; 6];
         assert!(lu_factor(&mut a, 3, &mut piv));
         let x = [1.0, -2.0, 0.5];
         let mut b: Vec<f64> = (0..3).map(|i| (0..3).map(|j| orig[i * 3 + j] * x[j]).sum()).collect();
@@ -104,6 +140,6 @@ mod tests {
             assert!((b[i] - x[i]).abs() < 1e-14);
         }
         let mut s = vec![1.0, 2.0, 2.0, 4.0];
-        assert!(!lu_factor(&mut s, 2, &mut [0; 2]));
+        assert!(!lu_factor(&mut s, 2, &mut [0; 4]));
     }
 }

@@ -165,7 +165,7 @@ impl Rosenbrock {
             n,
             jac: vec![0.0; n * n],
             w: vec![0.0; n * n],
-            piv: vec![0; n],
+            piv: vec![0; 2 * n],
             k: vec![0.0; n * tab.stages],
             f0: vec![0.0; n],
             f1: vec![0.0; n],
@@ -250,7 +250,7 @@ impl Rosenbrock {
         let (alpha, gamma_ij) = (&tab.alpha[..s * s], &tab.gamma_ij[..s * s]);
         let (b, b_hat) = (&tab.b[..s], &tab.b_hat[..s]);
         let (jac, w, piv, k) =
-            (&self.jac[..n * n], &mut self.w[..n * n], &mut self.piv[..n], &mut self.k[..s * n]);
+            (&self.jac[..n * n], &mut self.w[..n * n], &mut self.piv[..2 * n], &mut self.k[..s * n]);
         let (f0, ft) = (&self.f0[..n], &self.ft[..n]);
         let (tmp, tmp2) = (&mut self.tmp[..n], &mut self.tmp2[..n]);
         for i in 0..n {

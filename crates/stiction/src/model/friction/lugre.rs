@@ -71,7 +71,7 @@ impl LuGre {
     pub fn sigma1_at(&self, v: f64) -> f64 {
         if self.vd > 0.0 {
             let r = v / self.vd;
-            self.sigma1 * (-r * r).exp()
+            self.sigma1 * super::shapes::exp_neg(r * r)
         } else {
             self.sigma1
         }

@@ -1,10 +1,23 @@
 //! Velocity-weakening shapes shared by several models (written once).
 
+/// `e^{−a}`, returning the 0 that `exp` would return where it underflows (`a > 746`)
+/// without calling it. Why: in steady sliding `(v/vs)²` is 1e4 and more, and glibc's
+/// underflow path (errno, `xflow`) cost ~12 % of a LuGre rig run. Bit-identical to
+/// `(-a).exp()` for every `a`, NaN included.
+#[inline(always)]
+pub fn exp_neg(a: f64) -> f64 {
+    if a > 746.0 {
+        0.0
+    } else {
+        (-a).exp()
+    }
+}
+
 /// Stribeck curve magnitude `Fc + (Fs − Fc) exp(−(|v|/vs)^δ)` [N].
 #[inline]
 pub fn stribeck(fc: f64, fs: f64, vs: f64, delta: f64, v: f64) -> f64 {
     let r = (v.abs() / vs).powf(delta);
-    fc + (fs - fc) * (-r).exp()
+    fc + (fs - fc) * exp_neg(r)
 }
 
 /// `d/dv` of [`stribeck_gauss`]: `(Fs − Fc) e^{−(v/vs)²} (−2v/vs²)` [N·s/m] (analytic
@@ -12,12 +25,29 @@ pub fn stribeck(fc: f64, fs: f64, vs: f64, delta: f64, v: f64) -> f64 {
 #[inline]
 pub fn stribeck_gauss_slope(fc: f64, fs: f64, vs: f64, v: f64) -> f64 {
     let r = v / vs;
-    (fs - fc) * (-r * r).exp() * (-2.0 * v / (vs * vs))
+    (fs - fc) * exp_neg(r * r) * (-2.0 * v / (vs * vs))
 }
 
 /// Gaussian Stribeck magnitude (δ = 2), the LuGre paper's `σ0 g(v)` [N].
 #[inline]
 pub fn stribeck_gauss(fc: f64, fs: f64, vs: f64, v: f64) -> f64 {
     let r = v / vs;
-    fc + (fs - fc) * (-r * r).exp()
+    fc + (fs - fc) * exp_neg(r * r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exp_neg;
+
+    #[test]
+    fn exp_neg_is_bit_identical_to_exp_across_the_underflow() {
+        // every decade, the subnormal range and the thresholds
+        let mut a: Vec<f64> = (-300..=300).map(|k| 10f64.powf(k as f64 / 100.0)).collect();
+        a.extend((0..4000).map(|k| 700.0 + k as f64 * 0.0125));
+        a.extend([0.0, -0.0, -1.0, 745.1332191019411, 745.1332191019412, 746.0, f64::INFINITY]);
+        for &x in &a {
+            assert_eq!(exp_neg(x).to_bits(), (-x).exp().to_bits(), "a = {x:e}");
+        }
+        assert!(exp_neg(f64::NAN).is_nan());
+    }
 }

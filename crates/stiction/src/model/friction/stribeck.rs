@@ -73,7 +73,11 @@ impl FrictionModel for Stribeck {
         // d/dv [sgn v (Fc + (Fs − Fc) e^{−(|v|/vs)^δ})] = −(Fs − Fc) e^{−ρ} δ ρ / |v|, ρ = (|v|/vs)^δ
         let a = c.v.abs();
         let rho = (a / self.vs).powf(self.delta);
-        let d = if a > 0.0 { -(self.fs - self.fc) * (-rho).exp() * self.delta * rho / a } else { 0.0 };
+        let d = if a > 0.0 {
+            -(self.fs - self.fc) * super::shapes::exp_neg(rho) * self.delta * rho / a
+        } else {
+            0.0
+        };
         p[..2].copy_from_slice(&[0.0, d + self.sigma2]);
         true
     }

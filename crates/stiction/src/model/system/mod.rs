@@ -135,6 +135,7 @@ impl FrictionSystem {
     }
 
     /// Contact position and velocity.
+    #[inline(always)]
     fn kinematics(&self, x: &[f64]) -> (f64, f64) {
         let pos = match self.ip {
             Some(i) => x[i],
@@ -144,6 +145,7 @@ impl FrictionSystem {
     }
 
     /// Actuator force at `(t, x)`.
+    #[inline(always)]
     fn u(&self, t: f64, x: &[f64]) -> f64 {
         if let (Actuation::Open(i), None) = (&self.act, &self.relay) {
             return i.value(t);
@@ -169,6 +171,10 @@ impl FrictionSystem {
     }
 
     /// Contact kinematics (with the applied force where the law needs it) and the input.
+    /// Inlined, like the helpers it calls: returned through memory, the `(Contact, f64)`
+    /// was stored as scalars and reloaded as a pair, a store-forwarding stall that was ~80 %
+    /// of `rhs`'s own time on the LuGre rig (perf annotate).
+    #[inline(always)]
     fn contact(&self, t: f64, x: &[f64]) -> (Contact, f64) {
         if self.needs_f_app {
             self.contact_with_f_app(t, x)
@@ -179,6 +185,7 @@ impl FrictionSystem {
     }
 
     /// Contact kinematics with the applied force `f_app = α/β` (see the module docs).
+    #[inline(always)]
     fn contact_with_f_app(&self, t: f64, x: &[f64]) -> (Contact, f64) {
         let u = self.u(t, x);
         let a = self.plant_vdot(t, x, u, 0.0);
