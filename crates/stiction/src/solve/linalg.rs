@@ -5,6 +5,10 @@
 /// In-place LU factorisation of the row-major `n×n` matrix `a`; `piv` (length `2n`)
 /// receives the row interchanges (`piv[k]`: the row swapped with row `k` at step `k`) and,
 /// in `piv[n..2n]`, the resulting order (row `i` of `PA` is row `piv[n + i]` of `A`).
+/// The diagonal of `a` receives the reciprocals `1/u_kk` of `U`'s pivots. Why: the back
+/// substitution is one dependent chain, and with a division per row the divisions were
+/// most of a small solve's time (perf annotate on the LuGre rig); a multiplication by the
+/// stored reciprocal shortens the chain (results differ from dividing by ≤ 1 ulp per row).
 /// Returns `false` if the matrix is singular to working precision.
 ///
 /// Sizes 1–4 (every plant with a one-state friction model) run through the same body with
@@ -57,6 +61,7 @@ fn lu_factor_body(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
                 }
             }
         }
+        a[k * n + k] = 1.0 / d;
     }
     true
 }
@@ -97,7 +102,7 @@ fn lu_solve_small<const N: usize>(a: &[f64], piv: &[usize], b: &mut [f64]) {
         for j in i + 1..N {
             s -= a[i * N + j] * y[j];
         }
-        y[i] = s / a[i * N + i];
+        y[i] = s * a[i * N + i];
     }
     b[..N].copy_from_slice(&y);
 }
@@ -120,7 +125,7 @@ fn lu_solve_body(a: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
         for j in i + 1..n {
             s -= a[i * n + j] * b[j];
         }
-        b[i] = s / a[i * n + i];
+        b[i] = s * a[i * n + i];
     }
 }
 
@@ -141,5 +146,36 @@ mod tests {
         }
         let mut s = vec![1.0, 2.0, 2.0, 4.0];
         assert!(!lu_factor(&mut s, 2, &mut [0; 4]));
+    }
+
+    /// A well-conditioned but pivoting `n×n` matrix and a right-hand side for `x = (1, −2, …)`.
+    fn case(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let a: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                let base = ((i * 7 + j * 3) % 5) as f64 - 2.0;
+                base + if (i + 1) % n == j { 6.0 } else { 0.0 }
+            })
+            .collect();
+        let x: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 + i as f64 } else { -2.0 - i as f64 }).collect();
+        let b = (0..n).map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum()).collect();
+        (a, x, b)
+    }
+
+    #[test]
+    fn small_solves_equal_the_general_body_bit_for_bit_and_larger_ones_are_accurate() {
+        for n in 1..=7 {
+            let (mut a, x, b) = case(n);
+            let mut piv = vec![0; 2 * n];
+            assert!(lu_factor(&mut a, n, &mut piv), "n = {n}");
+            let mut fast = b.clone();
+            lu_solve(&a, n, &piv, &mut fast);
+            let mut general = b.clone();
+            lu_solve_body(&a, n, &piv, &mut general);
+            for i in 0..n {
+                assert_eq!(fast[i].to_bits(), general[i].to_bits(), "n = {n}, row {i}");
+                assert!((fast[i] - x[i]).abs() < 1e-12 * x[i].abs(), "n = {n}: {} vs {}", fast[i], x[i]);
+            }
+        }
     }
 }

@@ -143,6 +143,8 @@ pub struct Rosenbrock {
     x1: Vec<f64>,
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
+    /// `Σ_j γ_ij k_j` of the current stage (systems beyond [`LOCAL_DIM`]).
+    gk: Vec<f64>,
     h: f64,
     /// Accepted steps since the Jacobian was evaluated (`None`: no valid Jacobian).
     jac_age: Option<u32>,
@@ -156,6 +158,12 @@ pub struct Rosenbrock {
 /// keeps its order with any Jacobian approximation; a rejected step with a carried-over
 /// Jacobian always re-evaluates it at the current point.
 pub const JACOBIAN_MAX_AGE: u32 = 2;
+
+/// Dimension up to which a stage's `Σ γ_ij k_j` lives in a local array. Why: written as
+/// scalars into a heap buffer, it was read back as pairs by the vectorised `J·(Σ γ k)`, a
+/// store-to-load forwarding stall (~13 % of `attempt` on the LuGre rig, perf annotate); a
+/// local array of constant length stays in registers.
+const LOCAL_DIM: usize = 4;
 
 impl Rosenbrock {
     /// A stepper for systems of dimension `n`.
@@ -174,6 +182,7 @@ impl Rosenbrock {
             x1: vec![0.0; n],
             tmp: vec![0.0; n],
             tmp2: vec![0.0; n],
+            gk: vec![0.0; n],
             h: 0.0,
             jac_age: None,
             jac_here: false,
@@ -285,19 +294,21 @@ impl Rosenbrock {
                 stats.rhs_evals += 1;
             }
             // Σ γ_ij k_j, then J times it
+            let mut gk_local = [0.0; LOCAL_DIM];
+            let gk: &mut [f64] = if n <= LOCAL_DIM { &mut gk_local[..n] } else { &mut self.gk[..n] };
             for m in 0..n {
                 let mut acc = 0.0;
                 for j in 0..i {
                     acc += gamma_ij[i * s + j] * k[j * n + m];
                 }
-                tmp2[m] = acc;
+                gk[m] = acc;
             }
             let ki = &mut k[i * n..(i + 1) * n];
             for r in 0..n {
                 let mut jg = 0.0;
                 if i > 0 {
                     for c in 0..n {
-                        jg += jac[r * n + c] * tmp2[c];
+                        jg += jac[r * n + c] * gk[c];
                     }
                 }
                 ki[r] = h * tmp[r] + h * jg + h * h * gamma_i * ft[r];
