@@ -129,7 +129,7 @@ proptest! {
         let bound = m.fs / m.sigma0;
         let pts: Vec<(f64, f64)> = vs.iter().enumerate().map(|(k, v)| (k as f64 * 0.01, *v)).collect();
         let t_end = pts.last().unwrap().0 + 0.01;
-        let mut sys = KinematicDrive::new(Box::new(m), Input::Pwl(pts));
+        let mut sys = KinematicDrive::new(Box::new(m), Input::Pwl(pts.into()));
         let sol = Simulator::new(tight(Sampling::EverySteps)).run(&mut sys, 0.0, &[0.0, z0 * bound], t_end);
         prop_assert_eq!(&sol.status, &Status::Success);
         for z in sol.column("z").unwrap() {

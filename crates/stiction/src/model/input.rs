@@ -2,6 +2,7 @@
 //! (one type, `Reference` is an alias), with their first two derivatives (for feedforward)
 //! and their breakpoints (where the simulator must land).
 
+use super::samples::Samples;
 use crate::core::{ParamError, ParamTable, REQUIRED};
 
 // The tables of the signal types. Unit `u` is the signal's own: N (N·m, V) for an input,
@@ -90,9 +91,9 @@ pub enum Input {
     },
     /// `u_k` held from `t_k` until `t_{k+1}` (zero-order hold; times strictly increasing),
     /// `u_0` before the first sample.
-    Zoh(Vec<(f64, f64)>),
+    Zoh(Samples),
     /// Piecewise-linear through `(t_k, u_k)` (times strictly increasing), constant outside.
-    Pwl(Vec<(f64, f64)>),
+    Pwl(Samples),
     /// Smooth move from `from` to `to` over `[start, start + duration]` with the quintic
     /// `10τ³ − 15τ⁴ + 6τ⁵` (zero rate and acceleration at both ends).
     PointToPoint {
@@ -207,9 +208,9 @@ impl Input {
                     (u + a * s, du + a * w * c, ddu - a * w * w * s)
                 })
             }
-            Input::Zoh(pts) => (pts[pts.partition_point(|p| p.0 <= t).saturating_sub(1)].1, 0.0, 0.0),
+            Input::Zoh(pts) => (pts[pts.after(t).saturating_sub(1)].1, 0.0, 0.0),
             Input::Pwl(pts) => {
-                let k = pts.partition_point(|p| p.0 <= t);
+                let k = pts.after(t);
                 if k == 0 {
                     (pts[0].1, 0.0, 0.0)
                 } else if k == pts.len() {
@@ -270,7 +271,7 @@ impl Input {
     /// of 10^5 points is looked up once per step).
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
         match self {
-            Input::Pwl(pts) | Input::Zoh(pts) => pts.get(pts.partition_point(|p| p.0 <= t)).map(|p| p.0),
+            Input::Pwl(pts) | Input::Zoh(pts) => pts.get(pts.after(t)).map(|p| p.0),
             _ => self.breakpoints().into_iter().find(|&b| b > t),
         }
     }
@@ -296,7 +297,7 @@ mod tests {
             Input::Sine { offset: 0.3, amplitude: 2.0, omega: 3.0, phase: 0.4 },
             Input::PointToPoint { from: -1.0, to: 2.0, start: 0.5, duration: 2.0 },
             Input::Ramp { start: 0.2, offset: 1.0, rate: -0.7 },
-            Input::Pwl(vec![(0.0, 0.0), (1.0, 2.0), (3.0, -1.0)]),
+            Input::Pwl(vec![(0.0, 0.0), (1.0, 2.0), (3.0, -1.0)].into()),
             Input::Multisine { offset: 0.1, terms: vec![(1.2, 0.5, 0.0), (0.3, 3.1, 0.7)] },
         ];
         for s in &signals {

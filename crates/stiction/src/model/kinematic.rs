@@ -23,10 +23,20 @@ impl KinematicDrive {
     fn contact(&self, t: f64, x: &[f64]) -> Contact {
         Contact::moving(x[0], self.velocity.value(t))
     }
-    /// The model's analytic partials at `(t, x)` (layout of `friction::partials`), if it has them.
-    fn partials(&self, t: f64, x: &[f64]) -> Option<Vec<f64>> {
-        let mut p = vec![0.0; super::friction::partials::len(self.friction.n_states())];
-        self.friction.partials(&self.contact(t, x), &x[1..], &mut p).then_some(p)
+    /// `with(p)` on the model's analytic partials at `(t, x)` (layout of
+    /// `friction::partials`), if it has them; on the stack for models of up to four states
+    /// (a heap buffer per Jacobian was ~3 % of an inverse-dynamics fit).
+    fn with_partials<R>(&self, t: f64, x: &[f64], with: impl FnOnce(&[f64]) -> R) -> Option<R> {
+        let len = super::friction::partials::len(self.friction.n_states());
+        let mut local = [0.0; 30];
+        let mut heap;
+        let p: &mut [f64] = if len <= local.len() {
+            &mut local[..len]
+        } else {
+            heap = vec![0.0; len];
+            &mut heap
+        };
+        self.friction.partials(&self.contact(t, x), &x[1..], p).then(|| with(p))
     }
     /// Friction force at `(t, x)`.
     pub fn force(&self, t: f64, x: &[f64]) -> f64 {
@@ -45,28 +55,32 @@ impl OdeSystem for KinematicDrive {
     }
     fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         // ẋ = v(t): a zero row; ż's rows are the model's ∂ż/∂x and ∂ż/∂z (v is no state)
-        let Some(p) = self.partials(t, x) else { return false };
         let nz = self.friction.n_states();
         let (n, cols) = (1 + nz, 2 + nz);
-        jac[..n].fill(0.0);
-        for r in 0..nz {
-            let row = &p[(1 + r) * cols..(2 + r) * cols];
-            jac[(1 + r) * n] = row[0];
-            jac[(1 + r) * n + 1..(2 + r) * n].copy_from_slice(&row[2..]);
-        }
-        jac[..n * n].iter().all(|v| v.is_finite())
+        self.with_partials(t, x, |p| {
+            jac[..n].fill(0.0);
+            for r in 0..nz {
+                let row = &p[(1 + r) * cols..(2 + r) * cols];
+                jac[(1 + r) * n] = row[0];
+                jac[(1 + r) * n + 1..(2 + r) * n].copy_from_slice(&row[2..]);
+            }
+            jac[..n * n].iter().all(|v| v.is_finite())
+        })
+        .unwrap_or(false)
     }
     fn time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
         // ∂/∂t through v(t) only: ẋ row v̇(t), ż rows ∂ż/∂v · v̇(t)
-        let Some(p) = self.partials(t, x) else { return false };
         let nz = self.friction.n_states();
         let cols = 2 + nz;
         let a = self.velocity.eval(t).1;
-        ft[0] = a;
-        for r in 0..nz {
-            ft[1 + r] = p[(1 + r) * cols + 1] * a;
-        }
-        ft[..1 + nz].iter().all(|v| v.is_finite())
+        self.with_partials(t, x, |p| {
+            ft[0] = a;
+            for r in 0..nz {
+                ft[1 + r] = p[(1 + r) * cols + 1] * a;
+            }
+            ft[..1 + nz].iter().all(|v| v.is_finite())
+        })
+        .unwrap_or(false)
     }
     fn n_events(&self) -> usize {
         self.friction.n_switches()

@@ -6,5 +6,6 @@ pub mod input;
 pub mod kinematic;
 pub mod plant;
 pub mod presets;
+pub mod samples;
 pub mod stick_slip;
 pub mod system;

@@ -217,8 +217,8 @@ pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
             }
             let pts: Vec<(f64, f64)> = cols[0].iter().zip(&cols[1]).map(|(t, u)| (*t, u * scale)).collect();
             match interpolation {
-                super::spec::Interpolation::Linear => Input::Pwl(pts),
-                super::spec::Interpolation::Zoh => Input::Zoh(pts),
+                super::spec::Interpolation::Linear => Input::Pwl(pts.into()),
+                super::spec::Interpolation::Zoh => Input::Zoh(pts.into()),
             }
         }
         InputSpec::Multisine { amplitudes, omegas, phases, offset } => {
