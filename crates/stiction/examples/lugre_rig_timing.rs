@@ -2,7 +2,7 @@
 //! at a given tolerance `repeat` times and prints, as JSON, the median wall time and the
 //! position sampled every 0.1 s.
 //!
-//! `cargo run --release --example lugre_rig_timing -- RTOL REPEAT [METHOD] [integral|pi]`
+//! `cargo run --release --example lugre_rig_timing -- RTOL REPEAT [METHOD] [integral|pi|predictive]`
 
 use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::sim::{Options, Sampling, Simulator};
@@ -20,6 +20,7 @@ fn main() {
     };
     let step_control = match args.get(4).map(String::as_str) {
         Some("pi") => StepControl::Pi,
+        Some("predictive") => StepControl::Predictive,
         _ => StepControl::Integral,
     };
     let opts = Options {

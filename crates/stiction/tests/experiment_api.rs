@@ -395,7 +395,12 @@ fn solver_step_control_is_read_from_the_file_and_an_unknown_one_is_refused() {
     let (xa, xb) = (a.final_state[0], b.final_state[0]);
     assert!((xa - xb).abs() < 1e-6 * xa.abs().max(1e-3), "{xa} vs {xb}");
     assert_ne!(a.column("t").unwrap().len(), 0);
+    let predictive = text.replace("[solver]", "[solver]\nstep_control = \"predictive\"");
+    let c = Experiment::from_toml(&predictive).unwrap().run().unwrap();
+    assert_eq!(c.spec.solver.step_control, stiction::scenario::spec::StepControlSpec::Predictive);
+    let xc = c.final_state[0];
+    assert!((xa - xc).abs() < 1e-6 * xa.abs().max(1e-3), "{xa} vs {xc}");
     let bad = text.replace("[solver]", "[solver]\nstep_control = \"pid\"");
     let e = Experiment::from_toml(&bad).map(|_| ()).unwrap_err().to_string();
-    assert!(e.contains("step_control") && e.contains("integral"), "{e}");
+    assert!(e.contains("step_control") && e.contains("integral") && e.contains("predictive"), "{e}");
 }

@@ -60,30 +60,53 @@ fn passivity_warning_matches_table_i() {
     assert!(fixed.passivity_violations().is_empty());
 }
 
-/// The PI step-size controller (an option, not the default: on this rig it halves the
-/// rejections but takes ~25 % more accepted steps, docs/PERFORMANCE.md) lands on the same
-/// stick-slip: period to the run's tolerance, the same four slip onsets, fewer rejections.
-#[test]
-fn pi_step_control_gives_the_same_stick_slip_with_fewer_rejections() {
+/// Runs the rig with `control` and with the integral controller at `opts`: the same x(30)
+/// to `x_tol` (relative), rejections below `share` of the integral controller's, and the
+/// same four slip onsets and period (at rtol 1e-8) as a 1e-10 run. Returns both runs' stats.
+fn same_stick_slip_with_fewer_rejections(
+    control: StepControl,
+    opts: Options,
+    share: f64,
+    x_tol: f64,
+) -> (stiction::solve::Stats, stiction::solve::Stats) {
     let run = |step_control| {
         let mut sys = lugre_stick_slip_rig();
         let x0 = sys.initial_state(&[0.0, 0.0]);
-        let opts = Options { sampling: Sampling::None, step_control, ..tol(1e-8) };
-        Simulator::new(opts).run(&mut sys, 0.0, &x0, 30.0)
+        let o = Options { sampling: Sampling::None, step_control, ..opts.clone() };
+        Simulator::new(o).run(&mut sys, 0.0, &x0, 30.0)
     };
-    let (i, p) = (run(StepControl::Integral), run(StepControl::Pi));
+    let (i, p) = (run(StepControl::Integral), run(control));
     assert_eq!((i.status, p.status), (Status::Success, Status::Success));
     assert!(
-        p.stats.rejected * 3 < i.stats.rejected * 2,
+        (p.stats.rejected as f64) < share * i.stats.rejected as f64,
         "rejections {} vs {}",
         p.stats.rejected,
         i.stats.rejected
     );
     let (xi, xp) = (i.x[0].last().unwrap(), p.x[0].last().unwrap());
-    assert!((xi - xp).abs() < 1e-7 * xi.abs(), "x(30) {xi} vs {xp}");
-    let opts = Options { step_control: StepControl::Pi, ..tol(1e-8) };
-    let (pp, n, s) = period(opts);
+    assert!((xi - xp).abs() < x_tol * xi.abs(), "x(30) {xi} vs {xp}");
+    let o = Options { step_control: control, method: opts.method, ..tol(1e-8) };
+    let (pp, n, s) = period(o);
     let (pi_, _, _) = period(tol(1e-10));
     assert_eq!((n, s), (4, Status::Success));
     assert!((pp - pi_).abs() < 1e-6 * pi_, "period {pp} vs {pi_}");
+    (i.stats, p.stats)
+}
+
+/// The PI step-size controller (an option, not the default: on this rig it halves the
+/// rejections but takes ~25 % more accepted steps, docs/PERFORMANCE.md) lands on the same
+/// stick-slip: period to the run's tolerance, the same four slip onsets, fewer rejections.
+#[test]
+fn pi_step_control_gives_the_same_stick_slip_with_fewer_rejections() {
+    same_stick_slip_with_fewer_rejections(StepControl::Pi, tol(1e-8), 2.0 / 3.0, 1e-7);
+}
+
+/// Gustafsson's predictive controller on rodasp at rtol 1e-6, where the integral one has 40 %
+/// of its attempts rejected on the approach to each break-away (the error grows from step to
+/// step): well under half the rejections and fewer right-hand sides for the same stick-slip.
+#[test]
+fn predictive_step_control_avoids_the_rejections_before_break_away() {
+    let opts = Options { method: Method::Rodasp, ..tol(1e-6) };
+    let (i, p) = same_stick_slip_with_fewer_rejections(StepControl::Predictive, opts, 0.5, 5e-6);
+    assert!(p.rhs_evals < i.rhs_evals, "rhs calls {} vs {}", p.rhs_evals, i.rhs_evals);
 }

@@ -315,6 +315,7 @@ fn options(s: &SolverSpec, o: &OutputSpec, t0: f64, span: f64) -> Result<Options
         step_control: match s.step_control {
             crate::scenario::spec::StepControlSpec::Integral => crate::solve::StepControl::Integral,
             crate::scenario::spec::StepControlSpec::Pi => crate::solve::StepControl::Pi,
+            crate::scenario::spec::StepControlSpec::Predictive => crate::solve::StepControl::Predictive,
         },
         grid: crate::sim::StepGrid::Adaptive,
     })

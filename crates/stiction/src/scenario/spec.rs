@@ -278,6 +278,8 @@ pub enum StepControlSpec {
     Integral,
     /// Gustafsson's PI controller.
     Pi,
+    /// Gustafsson's predictive controller (as in RODAS).
+    Predictive,
 }
 
 fn default_method() -> String {

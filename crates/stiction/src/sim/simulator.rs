@@ -5,7 +5,7 @@
 use super::recorder::{Flow, MemoryRecorder, Recorder, Sampling};
 use super::solution::{Event, Solution, Status};
 use crate::core::{EventAction, OdeSystem};
-use crate::solve::control::{pi_factor, step_factor, StepControl};
+use crate::solve::control::{pi_factor, predictive_factor, step_factor, StepControl};
 use crate::solve::erk::Erk;
 use crate::solve::rosenbrock::{Rosenbrock, RODASP, ROS34PW2};
 use crate::solve::{root, tableau, Method, Stats, Stepper, Tolerance};
@@ -254,7 +254,8 @@ impl Simulator {
         let h_hint = sys.max_step();
         let mut after_reject = false;
         // the last accepted step's error, for the PI controller (none after a restart)
-        let mut err_prev: Option<f64> = None;
+        // the last accepted step since a restart: (h, err)
+        let mut err_prev: Option<(f64, f64)> = None;
         let mut steps = 0u64;
         let wall = std::time::Instant::now();
 
@@ -320,10 +321,13 @@ impl Simulator {
                     continue;
                 }
                 let next = h * match (o.step_control, err_prev) {
-                    (StepControl::Pi, Some(ep)) if !after_reject => pi_factor(err, ep, q),
+                    (StepControl::Pi, Some((_, ep))) if !after_reject => pi_factor(err, ep, q),
+                    (StepControl::Predictive, Some((hp, ep))) => {
+                        step_factor(err, q, after_reject).min(predictive_factor(h / hp, err, ep, q))
+                    }
                     _ => step_factor(err, q, after_reject),
                 };
-                err_prev = Some(err);
+                err_prev = Some((h, err));
                 // a landing step may be short; do not let it shrink the nominal step
                 h_nom = if lands { h_nom.max(next) } else { next };
                 after_reject = false;

@@ -42,6 +42,11 @@ pub enum StepControl {
     /// step, `0.9 err^{−0.7/(q+1)} err_prev^{0.4/(q+1)}` — smoother step sequences where the
     /// error estimate oscillates; after a rejection the integral one.
     Pi,
+    /// Gustafsson's predictive controller for stiff methods (as in Hairer–Wanner's RODAS and
+    /// RADAU5, HW II IV.8): after an accepted step, the smaller of the integral factor and
+    /// `0.9 (h/h_prev) (err_prev/err²)^{1/(q+1)}`, which sees an error that grows from step
+    /// to step (an approaching break-away) and shortens the step before it is rejected.
+    Predictive,
 }
 
 /// The PI factor from this accepted step's error `err` and the previous accepted step's
@@ -56,6 +61,18 @@ pub fn pi_factor(err: f64, err_prev: f64, q: u32) -> f64 {
 
 /// Factor for the next step size from a scaled error norm `err` (≤ 1 accepted), the error
 /// order `q` and whether the last attempt was a rejection (then no growth).
+/// The predictive factor from the ratio `h/h_prev` of this accepted step to the previous
+/// one and their errors (the previous floored at 1e-2 as in RODAS), clamped as
+/// [`step_factor`].
+pub fn predictive_factor(ratio: f64, err: f64, err_prev: f64, q: u32) -> f64 {
+    if !err.is_finite() || !ratio.is_finite() {
+        return 0.25;
+    }
+    let k = q as f64 + 1.0;
+    let e = err.max(1e-10);
+    (SAFETY * ratio * (err_prev.max(1e-2) / (e * e)).powf(1.0 / k)).clamp(FAC_MIN, FAC_MAX)
+}
+
 /// `err^(−1/k)`: by square roots for k = 4 (the Rosenbrock methods' embedded order 3) and
 /// the cube root for k = 3, `powf` otherwise. Why: one `powf` per attempt was 3–5 % of a
 /// stiff run (perf: the LuGre rig, the FRF); `sqrt` is a single instruction. Equal to `powf`
@@ -81,6 +98,19 @@ pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn predictive_factor_follows_gustafssons_formula_and_its_limits() {
+        let (r, e, ep, q) = (1.5_f64, 0.4_f64, 0.1_f64, 3);
+        let want = 0.9 * r * (ep / (e * e)).powf(0.25);
+        assert!((predictive_factor(r, e, ep, q) - want).abs() < 1e-15);
+        // a growing error (err > err_prev) predicts a shorter step than a steady one
+        assert!(predictive_factor(1.0, 0.8, 0.2, q) < predictive_factor(1.0, 0.8, 0.8, q));
+        assert_eq!(predictive_factor(1.0, 0.5, 1e-9, q), predictive_factor(1.0, 0.5, 1e-2, q));
+        assert_eq!(predictive_factor(1.0, 1e8, 1.0, q), FAC_MIN);
+        assert_eq!(predictive_factor(100.0, 1e-6, 1.0, q), FAC_MAX);
+        assert_eq!(predictive_factor(1.0, f64::NAN, 1.0, q), 0.25);
+    }
 
     #[test]
     fn inverse_roots_agree_with_powf_to_a_few_ulps() {
