@@ -267,8 +267,8 @@ impl Input {
         }
     }
 
-    /// The first breakpoint after `t` (binary search for a PWL signal: a measured velocity
-    /// of 10^5 points is looked up once per step).
+    /// The first breakpoint after `t` (for a sampled signal through its cursor, see
+    /// [`Samples::after`]: a measured velocity of 10^5 points is looked up once per step).
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
         match self {
             Input::Pwl(pts) | Input::Zoh(pts) => pts.get(pts.after(t)).map(|p| p.0),

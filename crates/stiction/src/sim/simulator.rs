@@ -253,9 +253,9 @@ impl Simulator {
         .min(o.h_max);
         let h_hint = sys.max_step();
         let mut after_reject = false;
-        // the last accepted step's error, for the PI controller (none after a restart)
-        // the last accepted step since a restart: (h, err)
-        let mut err_prev: Option<(f64, f64)> = None;
+        // the last accepted step's (h, err), for the PI and predictive controllers (none
+        // after a restart)
+        let mut last_step: Option<(f64, f64)> = None;
         let mut steps = 0u64;
         let wall = std::time::Instant::now();
 
@@ -320,14 +320,14 @@ impl Simulator {
                     }
                     continue;
                 }
-                let next = h * match (o.step_control, err_prev) {
+                let next = h * match (o.step_control, last_step) {
                     (StepControl::Pi, Some((_, ep))) if !after_reject => pi_factor(err, ep, q),
                     (StepControl::Predictive, Some((hp, ep))) => {
                         step_factor(err, q, after_reject).min(predictive_factor(h / hp, err, ep, q))
                     }
                     _ => step_factor(err, q, after_reject),
                 };
-                err_prev = Some((h, err));
+                last_step = Some((h, err));
                 // a landing step may be short; do not let it shrink the nominal step
                 h_nom = if lands { h_nom.max(next) } else { next };
                 after_reject = false;
@@ -447,7 +447,7 @@ impl Simulator {
                     break;
                 }
                 st.restart(sys, t, &x, &mut stats);
-                err_prev = None;
+                last_step = None;
                 continue;
             }
             t = t_new;
@@ -460,7 +460,7 @@ impl Simulator {
                     break;
                 }
                 st.restart(sys, t, &x, &mut stats);
-                err_prev = None;
+                last_step = None;
             }
         }
         if !matches!(o.sampling, Sampling::EverySteps | Sampling::At(_)) && status == Status::Success {

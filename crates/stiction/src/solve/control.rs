@@ -59,8 +59,6 @@ pub fn pi_factor(err: f64, err_prev: f64, q: u32) -> f64 {
     (SAFETY * err.max(1e-4).powf(-0.7 / k) * err_prev.max(1e-4).powf(0.4 / k)).clamp(FAC_MIN, FAC_MAX)
 }
 
-/// Factor for the next step size from a scaled error norm `err` (≤ 1 accepted), the error
-/// order `q` and whether the last attempt was a rejection (then no growth).
 /// The predictive factor from the ratio `h/h_prev` of this accepted step to the previous
 /// one and their errors (the previous floored at 1e-2 as in RODAS), clamped as
 /// [`step_factor`].
@@ -86,6 +84,8 @@ pub fn inverse_root(err: f64, k: u32) -> f64 {
     }
 }
 
+/// Factor for the next step size from a scaled error norm `err` (≤ 1 accepted), the error
+/// order `q` and whether the last attempt was a rejection (then no growth).
 pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
     if !err.is_finite() {
         return 0.25;

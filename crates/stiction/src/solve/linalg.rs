@@ -90,20 +90,7 @@ fn lu_solve_small<const N: usize>(a: &[f64], piv: &[usize], b: &mut [f64]) {
     for (i, yi) in y.iter_mut().enumerate() {
         *yi = b[order[i]];
     }
-    for i in 0..N {
-        let mut s = y[i];
-        for j in 0..i {
-            s -= a[i * N + j] * y[j];
-        }
-        y[i] = s;
-    }
-    for i in (0..N).rev() {
-        let mut s = y[i];
-        for j in i + 1..N {
-            s -= a[i * N + j] * y[j];
-        }
-        y[i] = s * a[i * N + i];
-    }
+    substitute(a, N, &mut y);
     b[..N].copy_from_slice(&y);
 }
 
@@ -113,19 +100,27 @@ fn lu_solve_body(a: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
     for k in 0..n {
         b.swap(k, piv[k]);
     }
+    substitute(a, n, b);
+}
+
+/// Forward substitution with the unit lower triangle, then back substitution with the upper
+/// one (its diagonal stored as reciprocals), on the permuted right-hand side `y`.
+#[inline(always)]
+fn substitute(a: &[f64], n: usize, y: &mut [f64]) {
+    let (a, y) = (&a[..n * n], &mut y[..n]);
     for i in 0..n {
-        let mut s = b[i];
+        let mut s = y[i];
         for j in 0..i {
-            s -= a[i * n + j] * b[j];
+            s -= a[i * n + j] * y[j];
         }
-        b[i] = s;
+        y[i] = s;
     }
     for i in (0..n).rev() {
-        let mut s = b[i];
+        let mut s = y[i];
         for j in i + 1..n {
-            s -= a[i * n + j] * b[j];
+            s -= a[i * n + j] * y[j];
         }
-        b[i] = s * a[i * n + i];
+        y[i] = s * a[i * n + i];
     }
 }
 
