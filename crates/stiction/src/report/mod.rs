@@ -10,6 +10,7 @@ mod hunting_plot;
 pub(crate) mod legend;
 #[cfg(feature = "parquet")]
 pub mod parquet_out;
+mod pixel_path;
 pub(crate) mod plot;
 pub mod recorders;
 pub mod replot;

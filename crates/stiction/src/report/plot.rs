@@ -2,6 +2,7 @@
 //! SVG by file extension. Pure Rust: the embedded DejaVu Sans font (assets/, Bitstream Vera
 //! licence) is registered with plotters' `ab_glyph` backend, so no system fonts are needed.
 
+use super::pixel_path::visible_vertices;
 use super::ticks::Axis;
 use plotters::prelude::*;
 use std::path::Path;
@@ -182,9 +183,13 @@ where
             // segment by segment: a 2-px polyline gets mitred joins, and at a narrow zig-zag
             // (a relay switching ever faster) the mitre spikes far beyond the data and the
             // panel (plotters-rs/plotters#347); separate segments have no joins
+            // only the vertices the raster shows (`pixel_path`): most segments of a long run
+            // are empty or straight continuations once rounded to pixels
+            let px: Vec<(i32, i32)> = pts[k].iter().map(|p| chart.backend_coord(p)).collect();
+            let path: Vec<(f64, f64)> = visible_vertices(&px).into_iter().map(|i| pts[k][i]).collect();
             chart
                 .draw_series(
-                    pts[k].windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
+                    path.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
                 )
                 .map_err(e)?;
             if has_legend {
