@@ -30,14 +30,15 @@ pub(super) struct Differences<'a> {
 }
 
 impl Differences<'_> {
-    /// The Jacobian at `q` (whose adaptive residuals are `r_run`), the columns that could not
-    /// be evaluated, and the residuals the columns belong to: on `grid` where one is given,
-    /// else `r_run`.
+    /// The Jacobian at `q` (whose residuals are `r_run`: an adaptive run's, or with
+    /// `r_on_grid` already the replay of `grid`), the columns that could not be evaluated,
+    /// and the residuals the columns belong to: on `grid` where one is given, else `r_run`.
     pub fn jacobian(
         &self,
         q: &[f64],
         r_run: &[f64],
         grid: Option<&Arc<[f64]>>,
+        r_on_grid: bool,
         evaluations: &mut usize,
     ) -> (DMatrix<f64>, Vec<bool>, Vec<f64>) {
         let (problem, coords, bounds, opts) = (self.problem, self.coords, self.bounds, self.opts);
@@ -47,8 +48,8 @@ impl Differences<'_> {
             None => problem.residuals(p),
         };
         // the base of one-sided quotients on the same grid (the adaptive run's residuals
-        // differ from it by the integration error)
-        let base = replay.as_ref().and_then(|_| {
+        // differ from it by the integration error), unless `r_run` already is that replay
+        let base = replay.as_ref().filter(|_| !r_on_grid).and_then(|_| {
             *evaluations += 1;
             residuals(&natural(q, coords)).ok()
         });

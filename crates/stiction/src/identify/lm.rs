@@ -17,8 +17,10 @@
 //! difference quotients, its base point and the trial points are all simulated on the step
 //! grid of the current point's adaptive run ([`StepGrid`]), so every cost the gain ratio
 //! compares belongs to one smooth discrete model — near the optimum two adaptive runs differ
-//! by integration noise as large as a step's decrease. An accepted point is run adaptively
-//! again for its own grid.
+//! by integration noise as large as a step's decrease. An accepted trial keeps the grid for
+//! a few points in a row (its replay is then the next Jacobian's base, `KEEP_GRID`); after
+//! those, or where the trial needed an adaptive run, the accepted point is run adaptively for
+//! its own grid. The reported residuals at the optimum are an adaptive run's.
 
 use super::differences::Differences;
 use crate::sim::StepGrid;
@@ -232,10 +234,13 @@ pub fn minimise(
     // an adaptive evaluation: its residuals and (frozen) its step grid
     let evaluate = |q: &[f64]| -> Result<Point, String> {
         if frozen {
-            residuals_on(problem, &to_p(q), &StepGrid::Record)
-                .map(|g| Point { r: g.y, grid: Some(g.steps.into()) })
+            residuals_on(problem, &to_p(q), &StepGrid::Record).map(|g| Point {
+                r: g.y,
+                grid: Some(g.steps.into()),
+                on_grid: false,
+            })
         } else {
-            problem.residuals(&to_p(q)).map(|r| Point { r, grid: None })
+            problem.residuals(&to_p(q)).map(|r| Point { r, grid: None, on_grid: false })
         }
     };
     let mut cur = evaluate(&q).map_err(|e| format!("the start point cannot be evaluated: {e}"))?;
@@ -245,10 +250,12 @@ pub fn minimise(
     let mut iterations = 0;
     let jac_at = |q: &[f64], cur: &Point, evaluations: &mut usize| {
         let d = Differences { problem, coords, bounds: &bounds, scale: &scale, opts };
-        d.jacobian(q, &cur.r, cur.grid.as_ref(), evaluations)
+        d.jacobian(q, &cur.r, cur.grid.as_ref(), cur.on_grid, evaluations)
     };
     // `r_lin`: the residuals the Jacobian belongs to (on the grid, where frozen)
     let (mut jac, mut unevaluated, mut r_lin) = jac_at(&q, &cur, &mut evaluations);
+    // accepted points since the grid was last recorded (see `KEEP_GRID`)
+    let mut kept = 0;
     for it in 1..=opts.max_iter {
         iterations = it;
         let jm = &jac;
@@ -319,7 +326,7 @@ pub fn minimise(
                 })
             };
             let trial = match on_grid(&qt) {
-                Some(rt) => Ok((cost(&rt), c_lin, Trial::Grid)),
+                Some(rt) => Ok((cost(&rt), c_lin, Trial::Grid(rt))),
                 None => evaluate(&qt).map(|pt| (cost(&pt.r), c, Trial::Run(pt))),
             };
             match trial {
@@ -327,8 +334,15 @@ pub fn minimise(
                     let rho = if predicted > 0.0 { (c_ref - ct) / predicted } else { -1.0 };
                     if ct.is_finite() && rho > 1e-4 {
                         let point = match tr {
-                            // a replayed trial is run adaptively for its residuals and grid
-                            Trial::Grid => {
+                            // a replayed trial within the tolerance everywhere keeps the
+                            // grid for a few points (`KEEP_GRID`)
+                            Trial::Grid(r) if kept + 1 < KEEP_GRID => {
+                                kept += 1;
+                                Point { r, grid: cur.grid.clone(), on_grid: true }
+                            }
+                            // else it is run adaptively for its residuals and grid
+                            Trial::Grid(_) => {
+                                kept = 0;
                                 evaluations += 1;
                                 match evaluate(&qt) {
                                     Ok(pt) => pt,
@@ -340,7 +354,10 @@ pub fn minimise(
                                     }
                                 }
                             }
-                            Trial::Run(pt) => pt,
+                            Trial::Run(pt) => {
+                                kept = 0;
+                                pt
+                            }
                         };
                         let rel = (c_ref - ct) / c_ref.max(f64::MIN_POSITIVE);
                         q = qt;
@@ -374,6 +391,14 @@ pub fn minimise(
             break;
         }
     }
+    // the reported residuals are an adaptive run's at the optimum, not a kept grid's replay
+    if cur.on_grid {
+        evaluations += 1;
+        if let Ok(pt) = evaluate(&q) {
+            c = cost(&pt.r);
+            cur = pt;
+        }
+    }
     let p = to_p(&q);
     // natural-unit Jacobian: ∂r/∂p = ∂r/∂q · dq/dp
     let mut jn = jac;
@@ -398,21 +423,33 @@ pub fn minimise(
     })
 }
 
-/// How a trial was evaluated: replayed on the current grid, or run adaptively.
+/// How a trial was evaluated: replayed on the current grid (its residuals), or run
+/// adaptively.
 enum Trial {
-    Grid,
+    Grid(Vec<f64>),
     Run(Point),
 }
+
+/// An accepted trial replayed on the current grid (which suited it: see
+/// `REPLAY_OVER_TOLERANCE_SHARE`) becomes the next point on that grid — its replay is the
+/// base of the next Jacobian — for up to this many points in a row; then (or after an
+/// adaptive trial) the accepted point is run adaptively for a fresh grid. Each kept point
+/// saves two of an iteration's `k + 3` runs (the adaptive run and the base replay). On the
+/// benchmark of docs/identification.md: 7.3 instead of 9.0 runs per iteration, the same
+/// iterations and fitted values to 2 digits of their errors; never refreshing moved them.
+const KEEP_GRID: usize = 8;
 
 /// A trial replayed on the current grid is trusted unless more than one step in this many
 /// exceeds the tolerance far (see `sim::StepGrid`): a stick or slip instant that moved by a
 /// step or two puts a few steps there, none of them wrong by more than a few tolerances.
 const REPLAY_OVER_TOLERANCE_SHARE: usize = 100;
 
-/// A point the optimiser stands on: its adaptive residuals and (frozen) its step grid.
+/// A point the optimiser stands on: its residuals and (frozen) its step grid; `on_grid`:
+/// the residuals are a replay of that grid (a kept grid), not the run that recorded it.
 struct Point {
     r: Vec<f64>,
     grid: Option<Arc<[f64]>>,
+    on_grid: bool,
 }
 
 #[cfg(test)]
