@@ -2,8 +2,8 @@
  * bench/sampled_map_vs_c.py (built there with gcc -O3). Same equations as crates/stiction/src/analysis/sampled_map.rs:
  * m x'' + c x' + F sgn(x') = u_j, u_j = -kp x_j (ZOH), closed form between velocity zeros,
  * stick test |u| <= F at a zero. Prints steps/s (median of 5) and a checksum. The undamped
- * parabola is x + v t + a t^2/2m here, its fastest form for gcc (stiction writes
- * x + t (v + a t/2m), which is faster for LLVM and 1.4x slower for gcc). */
+ * parabola is x + v t + a t^2/2m, its fastest form for gcc and (with t^2/2m precomputed)
+ * for LLVM: stiction uses the same arithmetic, and the checksums agree bit for bit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -2,10 +2,8 @@
 """Exact sampled-data map with dry friction: stiction (Rust) against a plain C implementation
 of the same map, compiled and run in the same run (gcc -O3; the drive's parameters are
 run-time values in both, as when read from a file). Prints map steps per second per
-core for both, their ratio, the checksums (they agree bit for bit in the damped cases, the same
-arithmetic; in the undamped case stiction writes the parabola x + t (v + a t/2m), C in its
-fastest form x + v t + a t²/2m, so the diverging checksum differs near 1e-14), and stiction's
-speed-up over all cores (rayon).
+core for both, their ratio, the checksums (they agree bit for bit: the same arithmetic, the
+undamped parabola x + v t + a t²/2m in both), and stiction's speed-up over all cores (rayon).
 
 Usage: python3 bench/sampled_map_vs_c.py [N_STEPS]
 """

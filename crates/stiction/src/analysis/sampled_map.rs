@@ -262,8 +262,8 @@ struct Span {
     tt_g_m: f64,
     /// `t/m` [s/kg] (undamped).
     t_m: f64,
-    /// `t/2m` [s/kg] (undamped).
-    t_2m: f64,
+    /// `t²/2m` [s²/kg] (undamped).
+    tt_2m: f64,
 }
 
 impl Consts {
@@ -300,7 +300,7 @@ impl Consts {
             ome_c: one_minus_e * self.inv_c,
             tt_g_m: t * t * g(z) * self.inv_m,
             t_m: t * self.inv_m,
-            t_2m: t * self.inv_two_m,
+            tt_2m: t * t * self.inv_two_m,
         }
     }
 
@@ -319,10 +319,13 @@ impl Consts {
             // relative from rest at λt = 5e-5) and |a/c|/|v| of the velocity
             (x + v * p.ome_lam + a * p.tt_g_m, v * (1.0 - p.one_minus_e) + a * p.ome_c)
         } else {
-            // x + t (v + a t/2m): the same parabola as x + v t + a t²/2m, written so that
-            // the two updates are not the same shape — LLVM otherwise packs them into one
-            // two-lane multiply-add and unpacks it on the loop-carried chain (1.25x slower)
-            (x + p.t * (v + a * p.t_2m), v + a * p.t_m)
+            // x + v t + a (t²/2m) with t²/2m precomputed: from `a` one multiply-add to the
+            // next position (x + v t waits off the chain), the arithmetic of the C reference
+            // (bench/sampled_map.c: the checksums agree bit for bit). With t²/2m formed in
+            // the loop LLVM packed the two updates into one two-lane multiply-add and
+            // unpacked it on the chain; `x + t (v + a t/2m)` avoided that at two more
+            // dependent operations (5 % slower than this form, 2026-12-21)
+            (x + v * p.t + a * p.tt_2m, v + a * p.t_m)
         }
     }
 
