@@ -53,6 +53,6 @@ fn a_frozen_grid_fit_returns_to_the_truth_of_a_simulated_slip() {
         assert!((p.value / truth - 1.0).abs() < 1e-4, "{}: {} (truth {truth})", p.path, p.value);
     }
     // the data are a tighter-tolerance run of the same model: what is left is the fit's
-    // integration error (rtol 1e-7 on x of 0.19 m), far below the 5 % start's misfit
+    // integration error (rtol 1e-6 on x of 0.19 m), far below the 5 % start's misfit
     assert!(m.fit.rms < 1e-6, "RMS {:e}", m.fit.rms);
 }

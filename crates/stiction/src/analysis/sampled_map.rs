@@ -323,8 +323,8 @@ impl Consts {
             // next position (x + v t waits off the chain), the arithmetic of the C reference
             // (bench/sampled_map.c: the checksums agree bit for bit). With t²/2m formed in
             // the loop LLVM packed the two updates into one two-lane multiply-add and
-            // unpacked it on the chain; `x + t (v + a t/2m)` avoided that at two more
-            // dependent operations (5 % slower than this form, 2026-12-21)
+            // unpacked it on the chain; `x + t (v + a t/2m)`, used until 2026-12-21, ran at
+            // the same speed as this form
             (x + v * p.t + a * p.tt_2m, v + a * p.t_m)
         }
     }
