@@ -334,8 +334,8 @@ pub fn minimise(
                     let rho = if predicted > 0.0 { (c_ref - ct) / predicted } else { -1.0 };
                     if ct.is_finite() && rho > 1e-4 {
                         let point = match tr {
-                            // a replayed trial within the tolerance everywhere keeps the
-                            // grid for a few points (`KEEP_GRID`)
+                            // a replayed trial (its grid suited it) keeps the grid for a
+                            // few points (`KEEP_GRID`)
                             Trial::Grid(r) if kept + 1 < KEEP_GRID => {
                                 kept += 1;
                                 Point { r, grid: cur.grid.clone(), on_grid: true }
@@ -467,6 +467,75 @@ mod tests {
         fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
             Ok(self.t.iter().map(|t| p[0] * (-p[1] * t).exp() + p[2]).collect())
         }
+    }
+
+    /// The exponential as a "simulation" that records and replays a grid: an adaptive run
+    /// (`Record`) is off by `bias` (its integration error), a replay exact; counts the runs.
+    struct Gridded3 {
+        inner: Exp,
+        bias: f64,
+        records: std::sync::atomic::AtomicUsize,
+        replays: std::sync::atomic::AtomicUsize,
+    }
+    impl Problem for Gridded3 {
+        fn measured(&self) -> &[f64] {
+            &self.inner.y
+        }
+        fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
+            self.inner.predict(p)
+        }
+        fn replays(&self) -> bool {
+            true
+        }
+        fn predict_grid(&self, p: &[f64], grid: &StepGrid) -> Result<Gridded, String> {
+            use std::sync::atomic::Ordering::Relaxed;
+            let mut y = self.inner.predict(p)?;
+            let steps = match grid {
+                StepGrid::Replay(_) => {
+                    self.replays.fetch_add(1, Relaxed);
+                    Vec::new()
+                }
+                _ => {
+                    self.records.fetch_add(1, Relaxed);
+                    y.iter_mut().for_each(|v| *v += self.bias);
+                    vec![1.0, 2.0]
+                }
+            };
+            Ok(Gridded { y, steps, over_tolerance: 0 })
+        }
+    }
+
+    #[test]
+    fn a_kept_grid_saves_runs_and_the_optimum_reports_an_adaptive_run() {
+        use std::sync::atomic::Ordering::Relaxed;
+        let t: Vec<f64> = (0..50).map(|k| k as f64 * 0.1).collect();
+        let y = t.iter().map(|t| 2.0 * (-1.3 * t).exp() + 0.5).collect();
+        let prob = Gridded3 { inner: Exp { t, y }, bias: 1e-9, records: 0.into(), replays: 0.into() };
+        let free = Coordinate { lo: f64::NEG_INFINITY, hi: f64::INFINITY, log: false };
+        let coords = [free.clone(), Coordinate { lo: 0.0, hi: f64::INFINITY, log: true }, free];
+        // a small step bound: many short accepted steps (ln(5/1.3)/0.05 ≈ 27 at least)
+        let opts = Options { frozen: true, max_step: 0.05, ..Options::default() };
+        let o = minimise(&prob, &coords, &[1.0, 5.0, 0.0], &opts, &mut |_| {}).unwrap();
+        for (p, want) in o.p.iter().zip([2.0, 1.3, 0.5]) {
+            assert!((p - want).abs() < 1e-6, "{:?}", o.p);
+        }
+        let (records, replays) = (prob.records.load(Relaxed), prob.replays.load(Relaxed));
+        assert!(o.iterations >= 16, "{} iterations: too few to see the grid kept", o.iterations);
+        // one adaptive run per KEEP_GRID accepted points (plus the start and the final one),
+        // not one per point: fewer than one in four
+        assert!(
+            records <= o.iterations / KEEP_GRID + 3,
+            "{records} adaptive runs in {} iterations",
+            o.iterations
+        );
+        assert!(records * 4 <= o.iterations + 8, "{records} adaptive runs in {} iterations", o.iterations);
+        // per iteration: k columns and a trial on the grid, a base replay only after a new grid
+        assert!(replays <= o.iterations * 4 + records, "{replays} replays");
+        // the reported residuals are an adaptive run's (they carry its bias)
+        let exact = prob.inner.predict(&o.p).unwrap();
+        let r_exact: Vec<f64> = exact.iter().zip(&prob.inner.y).map(|(m, y)| m - y).collect();
+        let shift = o.r.iter().zip(&r_exact).map(|(a, b)| a - b).sum::<f64>() / o.r.len() as f64;
+        assert!((shift - 1e-9).abs() < 1e-12, "mean difference from the exact residuals {shift:e}");
     }
 
     #[test]
