@@ -365,3 +365,111 @@ fn friction_observer_on_the_dynamic_extended_law_converges_onto_the_true_frictio
     }
     assert!(checked > 100);
 }
+
+#[test]
+fn one_evaluation_of_a_continuous_loop_gives_the_force_and_rates_of_two() {
+    // the right-hand side evaluates the reference and the law once (`continuous_loop`) for
+    // the force and the state rates; that must be what `u` and `derivatives` give apart —
+    // it holds because no law's output reads the plant acceleration
+    use stiction::model::friction::LuGre;
+    let laws: Vec<(&str, Box<dyn Controller>, Actuator)> = vec![
+        (
+            "pid",
+            Box::new(Pid { kp: 3.0, ki: 4.0, kd: 6.0, tf: 0.0, anti_windup: AntiWindup::None, mass_ff: 0.0 }),
+            Actuator::default(),
+        ),
+        (
+            "pid, filter, clamping, |u| <= 1",
+            Box::new(Pid {
+                kp: 10.0,
+                ki: 20.0,
+                kd: 3.0,
+                tf: 0.01,
+                anti_windup: AntiWindup::Clamping,
+                mass_ff: 0.2,
+            }),
+            Actuator { saturation: Some(1.0), pwm_levels: None },
+        ),
+        (
+            "pid, back-calculation, |u| <= 1",
+            Box::new(Pid {
+                kp: 10.0,
+                ki: 20.0,
+                kd: 4.0,
+                tf: 0.0,
+                anti_windup: AntiWindup::BackCalculation { tt: 0.5 },
+                mass_ff: 0.0,
+            }),
+            Actuator { saturation: Some(1.0), pwm_levels: None },
+        ),
+        (
+            "pd + disturbance observer",
+            Box::new(Compensated::new(
+                Box::new(Pid::pd(4.0, 2.0)),
+                DisturbanceObserver { mass: 1.0, tau: 0.05 },
+            )),
+            Actuator::default(),
+        ),
+        (
+            "pid + LuGre feedforward",
+            Box::new(Compensated::new(
+                Box::new(Pid {
+                    kp: 20.0,
+                    ki: 2.0,
+                    kd: 5.0,
+                    tf: 0.0,
+                    anti_windup: AntiWindup::None,
+                    mass_ff: 0.0,
+                }),
+                Feedforward { model: Box::new(LuGre::table1()), mass: 1.0 },
+            )),
+            Actuator::default(),
+        ),
+        ("pi velocity", Box::new(PiVelocity { kp: 2.0, ki: 3.0 }), Actuator::default()),
+        // a clamping PID inside a compensator whose estimate rate is known: the rates read `a`
+        (
+            "clamping pid + disturbance observer, |u| <= 1",
+            Box::new(Compensated::new(
+                Box::new(Pid {
+                    kp: 10.0,
+                    ki: 20.0,
+                    kd: 3.0,
+                    tf: 0.0,
+                    anti_windup: AntiWindup::Clamping,
+                    mass_ff: 0.0,
+                }),
+                DisturbanceObserver { mass: 1.0, tau: 0.05 },
+            )),
+            Actuator { saturation: Some(1.0), pwm_levels: None },
+        ),
+    ];
+    for (name, law, act) in laws {
+        let n = law.n_states();
+        assert!(n > 0, "{name}: a law with states");
+        // a clamping law's mode state takes its values inside (0), on an edge (±1), beyond (±2)
+        let mode = law.state_names().iter().position(|s| s == "clamp_mode");
+        let mut fb = Feedback::new(
+            law,
+            Reference::Sine { offset: 0.2, amplitude: 0.5, omega: 1.3, phase: 0.1 },
+            act,
+            None,
+        );
+        fb.disturbance =
+            stiction::model::input::Input::Sine { offset: -0.1, amplitude: 0.2, omega: 2.0, phase: 0.0 };
+        let act = Actuation::Feedback(fb);
+        for k in 0..40 {
+            let s = k as f64;
+            let (t, x, v, a) = (0.37 * s, (0.9 * s).sin(), 0.5 * (1.7 * s).cos(), 2.0 * (0.3 * s).sin());
+            let mut xc: Vec<f64> = (0..n).map(|i| 0.1 * (s + i as f64).cos()).collect();
+            if let Some(m) = mode {
+                xc[m] = [0.0, 1.0, -1.0, 2.0, -2.0][k % 5];
+            }
+            let ev = act.continuous_loop(t, x, v, &xc).expect("a continuous loop");
+            assert_eq!(ev.u.to_bits(), act.u(t, x, v, &xc).to_bits(), "{name}: force at sample {k}");
+            let (mut fused, mut apart) = (vec![0.0; n], vec![0.0; n]);
+            act.rates(&ev, a, &xc, &mut fused);
+            act.derivatives(t, x, v, a, &xc, &mut apart);
+            assert_eq!(fused, apart, "{name}: rates at sample {k}");
+        }
+    }
+}

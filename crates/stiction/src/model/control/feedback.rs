@@ -187,6 +187,17 @@ impl Feedback {
     }
 }
 
+/// One evaluation of a continuous loop ([`Actuation::continuous_loop`]): the signals at
+/// `a = 0`, the law's commanded and applied output and the force on the plant.
+#[derive(Debug, Clone, Copy)]
+pub struct LoopEval {
+    sig: Signals,
+    raw: f64,
+    applied: f64,
+    /// Force on the plant (applied output plus disturbance).
+    pub u: f64,
+}
+
 /// What drives the plant.
 #[derive(Debug, Clone)]
 pub enum Actuation {
@@ -321,6 +332,28 @@ impl Actuation {
                 let (raw, applied) = f.continuous_output(&sig, xc);
                 f.controller.derivatives(&sig, xc, raw, applied, dxc);
             }
+        }
+    }
+    /// A continuous loop with states, evaluated once for a right-hand side: the force
+    /// [`Actuation::u`] gives and what [`Actuation::rates`] needs, from one evaluation of the
+    /// reference and the law (`None` for open loop and sampled laws). The same numbers as
+    /// `u` then `derivatives`: no law's output reads the plant acceleration `Signals::a`
+    /// (it is computed from the output), so the output evaluated at `a = 0` is the one the
+    /// rates are evaluated with.
+    pub fn continuous_loop(&self, t: f64, x: f64, v: f64, xc: &[f64]) -> Option<LoopEval> {
+        match self {
+            Actuation::Feedback(f) if f.sampler.is_none() => {
+                let sig = f.signals_with(t, x, v, 0.0);
+                let (raw, applied) = f.continuous_output(&sig, xc);
+                Some(LoopEval { sig, raw, applied, u: applied + f.disturbance.value(t) })
+            }
+            _ => None,
+        }
+    }
+    /// The controller state rates of a [`LoopEval`] under plant acceleration `a`.
+    pub fn rates(&self, ev: &LoopEval, a: f64, xc: &[f64], dxc: &mut [f64]) {
+        if let Actuation::Feedback(f) = self {
+            f.controller.derivatives(&Signals { a, ..ev.sig }, xc, ev.raw, ev.applied, dxc);
         }
     }
     /// Breakpoints of inputs and references.

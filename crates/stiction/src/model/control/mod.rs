@@ -19,7 +19,7 @@ mod velocity;
 pub use crate::model::input::Input as Reference;
 pub use compensation::{Compensated, Compensator, Feedforward, LuGreObserver};
 pub use disturbance::DisturbanceObserver;
-pub use feedback::{Actuation, Actuator, Feedback, Sampler};
+pub use feedback::{Actuation, Actuator, Feedback, LoopEval, Sampler};
 pub use filippov::{PlantView, Relay, RelayMode};
 pub use friction_observer::FrictionObserver;
 pub use pid::{AntiWindup, Pid};

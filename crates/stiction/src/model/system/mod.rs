@@ -234,7 +234,17 @@ impl OdeSystem for FrictionSystem {
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         let (np, nz) = (self.np, self.nz);
-        let (c, u) = self.contact(t, x);
+        // a continuous loop with states: the reference and the law once for u and the rates
+        let fused = (self.act.n_states() > 0 && self.relay.is_none() && !self.needs_f_app)
+            .then(|| {
+                let (pos, v) = self.kinematics(x);
+                self.act.continuous_loop(t, pos, v, &x[np + nz..]).map(|ev| (Contact::moving(pos, v), ev))
+            })
+            .flatten();
+        let (c, u) = match &fused {
+            Some((c, ev)) => (*c, ev.u),
+            None => self.contact(t, x),
+        };
         let z = &x[np..np + nz];
         let (dp, dz) = dx.split_at_mut(np);
         let f = match self.fs {
@@ -250,7 +260,11 @@ impl OdeSystem for FrictionSystem {
         }
         if self.act.n_states() > 0 {
             let a = dx[self.iv];
-            self.act.derivatives(t, c.x, c.v, a, &x[np + nz..], &mut dx[np + nz..]);
+            let (xc, dxc) = (&x[np + nz..], &mut dx[np + nz..]);
+            match &fused {
+                Some((_, ev)) => self.act.rates(ev, a, xc, dxc),
+                None => self.act.derivatives(t, c.x, c.v, a, xc, dxc),
+            }
         }
     }
 
