@@ -284,6 +284,10 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        // no guards (a wrapper's own probes only): not even the contact to compute
+        if g.is_empty() {
+            return;
+        }
         let np = self.np;
         let (c, u) = self.contact(t, x);
         let mut k = 0;
