@@ -99,18 +99,33 @@ const PANELS: usize = 2000;
 
 /// `N(A)` of a memoryless law `f` (any shape, odd or not), by quadrature.
 pub fn memoryless(f: impl Fn(f64) -> f64, a: f64) -> Gain {
-    let h = PI / PANELS as f64;
     let mut b1 = 0.0;
-    for half in [0.0, PI] {
-        for p in 0..PANELS {
-            let mid = half + (p as f64 + 0.5) * h;
-            for (x, w) in GL5 {
-                let th = mid + 0.5 * h * x;
-                b1 += 0.5 * h * w * f(a * th.sin()) * th.sin();
-            }
-        }
+    for &(c, s) in nodes() {
+        b1 += c * f(a * s) * s;
     }
     Gain::real(b1 / (PI * a))
+}
+
+/// The quadrature of [`memoryless`] over `θ ∈ [0, 2π]` (`PANELS` Gauss–Legendre panels per
+/// half period): per node its weight `h w/2` and `sin θ`, computed once — they do not depend
+/// on the law or the amplitude, and the `sin` of 20 000 nodes per `N(A)` was 83 % of a
+/// hunting analysis that solves for the cycle's amplitude (`pid_coulomb_df_cycle`).
+fn nodes() -> &'static [(f64, f64)] {
+    static NODES: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    NODES.get_or_init(|| {
+        let h = PI / PANELS as f64;
+        let mut v = Vec::with_capacity(2 * PANELS * GL5.len());
+        for half in [0.0, PI] {
+            for p in 0..PANELS {
+                let mid = half + (p as f64 + 0.5) * h;
+                for (x, w) in GL5 {
+                    let th = mid + 0.5 * h * x;
+                    v.push((0.5 * h * w, th.sin()));
+                }
+            }
+        }
+        v
+    })
 }
 
 /// `N(A)` of a friction law's steady curve `F_ss(v)` (the static describing function; for a
