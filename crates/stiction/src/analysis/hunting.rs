@@ -135,10 +135,12 @@ impl PidLoop {
         let Some((omega, target)) = self.static_target() else { return Vec::new() };
         let f = |a: f64| n(a) - target;
         let grid: Vec<f64> = (0..=400).map(|k| a_lo * (a_hi / a_lo).powf(k as f64 / 400.0)).collect();
+        // each grid point once (an `N(A)` is a 20 000-node quadrature)
+        let values: Vec<f64> = grid.iter().map(|&a| f(a)).collect();
         let mut out = Vec::new();
-        for w in grid.windows(2) {
+        for (w, fw) in grid.windows(2).zip(values.windows(2)) {
             let (mut lo, mut hi) = (w[0], w[1]);
-            let (flo, fhi) = (f(lo), f(hi));
+            let (flo, fhi) = (fw[0], fw[1]);
             if !(flo.is_finite() && fhi.is_finite()) || flo.signum() == fhi.signum() {
                 continue;
             }
