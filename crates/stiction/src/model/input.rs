@@ -183,6 +183,7 @@ impl Input {
     }
 
     /// `(u, u̇, ü)` at `t` (one-sided at breakpoints: the values from `t` on).
+    #[inline(always)]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
         match self {
             Input::Constant(v) => (*v, 0.0, 0.0),

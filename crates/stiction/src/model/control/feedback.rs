@@ -104,6 +104,7 @@ impl Feedback {
         self.late
     }
     /// What a sampled law sees (no plant acceleration, no limit: its update is discrete).
+    #[inline(always)]
     fn signals(&self, t: f64, x: f64, v: f64) -> Signals {
         let (r, r_dot, r_ddot) = self.reference.eval(t);
         let r_jerk = self.reference.jerk(t);
@@ -151,6 +152,7 @@ impl Feedback {
         }
     }
     /// What a continuous law sees: also the plant acceleration `a` and the actuator limit.
+    #[inline(always)]
     fn signals_with(&self, t: f64, x: f64, v: f64, a: f64) -> Signals {
         Signals { a, u_band: self.actuator.saturation.map(|m| (-m, m)), ..self.signals(t, x, v) }
     }
@@ -340,6 +342,7 @@ impl Actuation {
     /// `u` then `derivatives`: no law's output reads the plant acceleration `Signals::a`
     /// (it is computed from the output), so the output evaluated at `a = 0` is the one the
     /// rates are evaluated with.
+    #[inline(always)]
     pub fn continuous_loop(&self, t: f64, x: f64, v: f64, xc: &[f64]) -> Option<LoopEval> {
         match self {
             Actuation::Feedback(f) if f.sampler.is_none() => {
@@ -351,6 +354,7 @@ impl Actuation {
         }
     }
     /// The controller state rates of a [`LoopEval`] under plant acceleration `a`.
+    #[inline(always)]
     pub fn rates(&self, ev: &LoopEval, a: f64, xc: &[f64], dxc: &mut [f64]) {
         if let Actuation::Feedback(f) = self {
             f.controller.derivatives(&Signals { a, ..ev.sig }, xc, ev.raw, ev.applied, dxc);
