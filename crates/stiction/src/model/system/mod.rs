@@ -235,7 +235,8 @@ impl OdeSystem for FrictionSystem {
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         let (np, nz) = (self.np, self.nz);
         // a continuous loop with states: the reference and the law once for u and the rates
-        let fused = (self.act.n_states() > 0 && self.relay.is_none() && !self.needs_f_app)
+        let with_states = self.act.n_states() > 0;
+        let fused = (with_states && self.relay.is_none() && !self.needs_f_app)
             .then(|| {
                 let (pos, v) = self.kinematics(x);
                 self.act.continuous_loop(t, pos, v, &x[np + nz..]).map(|ev| (Contact::moving(pos, v), ev))
@@ -258,7 +259,7 @@ impl OdeSystem for FrictionSystem {
         if self.exact().is_some() && self.mode == Mode::Stuck {
             dx[self.iv] = 0.0;
         }
-        if self.act.n_states() > 0 {
+        if with_states {
             let a = dx[self.iv];
             let (xc, dxc) = (&x[np + nz..], &mut dx[np + nz..]);
             match &fused {
