@@ -81,7 +81,10 @@ pub trait Controller: Send + Sync + std::fmt::Debug {
     fn state_names(&self) -> Vec<String> {
         Vec::new()
     }
-    /// Unsaturated output `u`.
+    /// Unsaturated output `u`. Must not read `s.a`: the plant acceleration follows from
+    /// this output, and a continuous loop evaluates the output once per right-hand side
+    /// (with `a = 0`) for both the force and [`Self::derivatives`]
+    /// ([`Actuation::continuous_loop`](super::control::Actuation::continuous_loop)).
     fn output(&self, s: &Signals, xc: &[f64]) -> f64;
     /// State rates; `u_applied` is the output after actuator limits (for anti-windup).
     fn derivatives(&self, _s: &Signals, _xc: &[f64], _u: f64, _u_applied: f64, _dxc: &mut [f64]) {}
