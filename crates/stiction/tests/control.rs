@@ -444,6 +444,9 @@ fn one_evaluation_of_a_continuous_loop_gives_the_force_and_rates_of_two() {
         ),
     ];
     for (name, law, act) in laws {
+        // the law by itself, for the values the loop must give
+        let own = law.clone_box();
+        let band = act.saturation.map(|m| (-m, m));
         let n = law.n_states();
         assert!(n > 0, "{name}: a law with states");
         // a clamping law's mode state takes its values inside (0), on an edge (±1), beyond (±2)
@@ -454,8 +457,11 @@ fn one_evaluation_of_a_continuous_loop_gives_the_force_and_rates_of_two() {
             act,
             None,
         );
-        fb.disturbance =
-            stiction::model::input::Input::Sine { offset: -0.1, amplitude: 0.2, omega: 2.0, phase: 0.0 };
+        let (reference, disturbance) = (
+            fb.reference.clone(),
+            stiction::model::input::Input::Sine { offset: -0.1, amplitude: 0.2, omega: 2.0, phase: 0.0 },
+        );
+        fb.disturbance = disturbance.clone();
         let act = Actuation::Feedback(fb);
         for k in 0..40 {
             let s = k as f64;
@@ -464,12 +470,39 @@ fn one_evaluation_of_a_continuous_loop_gives_the_force_and_rates_of_two() {
             if let Some(m) = mode {
                 xc[m] = [0.0, 1.0, -1.0, 2.0, -2.0][k % 5];
             }
+            // what the law sees without and with the plant acceleration
+            let (r, r_dot, r_ddot) = reference.eval(t);
+            let sig0 = Signals {
+                t,
+                x,
+                v,
+                r,
+                r_dot,
+                r_ddot,
+                r_jerk: reference.jerk(t),
+                a: 0.0,
+                u_band: band,
+                u_band_rate: 0.0,
+            };
+            let sig = Signals { a, ..sig0 };
+            // the contract the single evaluation rests on: the output does not read `a`
+            let raw = own.output(&sig0, &xc);
+            assert_eq!(
+                raw.to_bits(),
+                own.output(&sig, &xc).to_bits(),
+                "{name}: output reads a at sample {k}"
+            );
+            // (inside the limit at the start: the applied output is the commanded one)
             let ev = act.continuous_loop(t, x, v, &xc).expect("a continuous loop");
-            assert_eq!(ev.u.to_bits(), act.u(t, x, v, &xc).to_bits(), "{name}: force at sample {k}");
-            let (mut fused, mut apart) = (vec![0.0; n], vec![0.0; n]);
+            let u = raw + disturbance.value(t);
+            assert_eq!(ev.u.to_bits(), u.to_bits(), "{name}: force at sample {k}");
+            assert_eq!(act.u(t, x, v, &xc).to_bits(), u.to_bits(), "{name}: u at sample {k}");
+            let (mut want, mut fused, mut apart) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            own.derivatives(&sig, &xc, raw, raw, &mut want);
             act.rates(&ev, a, &xc, &mut fused);
             act.derivatives(t, x, v, a, &xc, &mut apart);
-            assert_eq!(fused, apart, "{name}: rates at sample {k}");
+            assert_eq!(fused, want, "{name}: rates at sample {k}");
+            assert_eq!(apart, want, "{name}: derivatives at sample {k}");
         }
     }
 }

@@ -103,9 +103,7 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Crossings<'_, S> {
     }
     fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
         let n = self.inner.n_events();
-        if n > 0 {
-            self.inner.events(t, x, &mut g[..n]);
-        }
+        self.inner.events(t, x, &mut g[..n]);
         for (k, p) in self.probes.iter().enumerate() {
             let d = x[p.index] - p.level;
             // Guard is >= 0 on the current side; 0 exactly at the level counts as "below".

@@ -151,6 +151,13 @@ impl Feedback {
             self.saturated * raw - u_max
         }
     }
+    /// One evaluation of this continuous loop at `a = 0` ([`Actuation::continuous_loop`]).
+    #[inline(always)]
+    fn continuous(&self, t: f64, x: f64, v: f64, xc: &[f64]) -> LoopEval {
+        let sig = self.signals_with(t, x, v, 0.0);
+        let (raw, applied) = self.continuous_output(&sig, xc);
+        LoopEval { sig, raw, applied, u: applied + self.disturbance.value(t) }
+    }
     /// What a continuous law sees: also the plant acceleration `a` and the actuator limit.
     #[inline(always)]
     fn signals_with(&self, t: f64, x: f64, v: f64, a: f64) -> Signals {
@@ -228,13 +235,10 @@ impl Actuation {
     pub fn u(&self, t: f64, x: f64, v: f64, xc: &[f64]) -> f64 {
         match self {
             Actuation::Open(i) => i.value(t),
-            Actuation::Feedback(f) => {
-                let u = match &f.sampler {
-                    Some(_) => f.held,
-                    None => f.continuous_output(&f.signals_with(t, x, v, 0.0), xc).1,
-                };
-                u + f.disturbance.value(t)
-            }
+            Actuation::Feedback(f) => match &f.sampler {
+                Some(_) => f.held + f.disturbance.value(t),
+                None => f.continuous(t, x, v, xc).u,
+            },
         }
     }
     /// Guards of a continuous loop: the law's own (a hybrid law), then the actuator
@@ -328,12 +332,8 @@ impl Actuation {
     }
     /// Continuous controller state rates (`a`: the plant's acceleration).
     pub fn derivatives(&self, t: f64, x: f64, v: f64, a: f64, xc: &[f64], dxc: &mut [f64]) {
-        if let Actuation::Feedback(f) = self {
-            if f.sampler.is_none() {
-                let sig = f.signals_with(t, x, v, a);
-                let (raw, applied) = f.continuous_output(&sig, xc);
-                f.controller.derivatives(&sig, xc, raw, applied, dxc);
-            }
+        if let Some(ev) = self.continuous_loop(t, x, v, xc) {
+            self.rates(&ev, a, xc, dxc);
         }
     }
     /// A continuous loop with states, evaluated once for a right-hand side: the force
@@ -345,11 +345,7 @@ impl Actuation {
     #[inline(always)]
     pub fn continuous_loop(&self, t: f64, x: f64, v: f64, xc: &[f64]) -> Option<LoopEval> {
         match self {
-            Actuation::Feedback(f) if f.sampler.is_none() => {
-                let sig = f.signals_with(t, x, v, 0.0);
-                let (raw, applied) = f.continuous_output(&sig, xc);
-                Some(LoopEval { sig, raw, applied, u: applied + f.disturbance.value(t) })
-            }
+            Actuation::Feedback(f) if f.sampler.is_none() => Some(f.continuous(t, x, v, xc)),
             _ => None,
         }
     }

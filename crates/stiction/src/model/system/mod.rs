@@ -176,18 +176,24 @@ impl FrictionSystem {
     /// of `rhs`'s own time on the LuGre rig (perf annotate).
     #[inline(always)]
     fn contact(&self, t: f64, x: &[f64]) -> (Contact, f64) {
+        self.contact_under(t, x, self.u(t, x))
+    }
+
+    /// [`Self::contact`] under a known input `u`.
+    #[inline(always)]
+    fn contact_under(&self, t: f64, x: &[f64], u: f64) -> (Contact, f64) {
         if self.needs_f_app {
-            self.contact_with_f_app(t, x)
+            self.contact_with_f_app(t, x, u)
         } else {
             let (pos, v) = self.kinematics(x);
-            (Contact::moving(pos, v), self.u(t, x))
+            (Contact::moving(pos, v), u)
         }
     }
 
-    /// Contact kinematics with the applied force `f_app = α/β` (see the module docs).
+    /// Contact kinematics with the applied force `f_app = α/β` under input `u` (see the
+    /// module docs).
     #[inline(always)]
-    fn contact_with_f_app(&self, t: f64, x: &[f64]) -> (Contact, f64) {
-        let u = self.u(t, x);
+    fn contact_with_f_app(&self, t: f64, x: &[f64], u: f64) -> (Contact, f64) {
         let a = self.plant_vdot(t, x, u, 0.0);
         let beta = a - self.plant_vdot(t, x, u, 1.0);
         let (pos, v) = self.kinematics(x);
@@ -234,16 +240,16 @@ impl OdeSystem for FrictionSystem {
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         let (np, nz) = (self.np, self.nz);
-        // a continuous loop with states: the reference and the law once for u and the rates
+        // a continuous loop with states: the reference and the law once, for u and the rates
         let with_states = self.act.n_states() > 0;
-        let fused = (with_states && self.relay.is_none() && !self.needs_f_app)
+        let fused = (with_states && self.relay.is_none())
             .then(|| {
                 let (pos, v) = self.kinematics(x);
-                self.act.continuous_loop(t, pos, v, &x[np + nz..]).map(|ev| (Contact::moving(pos, v), ev))
+                self.act.continuous_loop(t, pos, v, &x[np + nz..])
             })
             .flatten();
         let (c, u) = match &fused {
-            Some((c, ev)) => (*c, ev.u),
+            Some(ev) => self.contact_under(t, x, ev.u),
             None => self.contact(t, x),
         };
         let z = &x[np..np + nz];
@@ -263,7 +269,7 @@ impl OdeSystem for FrictionSystem {
             let a = dx[self.iv];
             let (xc, dxc) = (&x[np + nz..], &mut dx[np + nz..]);
             match &fused {
-                Some((_, ev)) => self.act.rates(ev, a, xc, dxc),
+                Some(ev) => self.act.rates(ev, a, xc, dxc),
                 None => self.act.derivatives(t, c.x, c.v, a, xc, dxc),
             }
         }
@@ -384,7 +390,7 @@ impl OdeSystem for FrictionSystem {
 
     fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         let np = self.np;
-        let (c, u) = self.contact_with_f_app(t, x);
+        let (c, u) = self.contact_with_f_app(t, x, self.u(t, x));
         y[0] = u;
         y[1] = self.force(&c, &x[np..np + self.nz]);
         y[2] = c.f_app;
