@@ -22,14 +22,15 @@ use crate::scenario::SpecError;
 use std::sync::Arc;
 
 /// Fit the free friction parameters of `e` to the inverse-dynamics force estimate on the
-/// fitting window and move `free`'s start values there.
+/// fitting window and move `free`'s start values there (`opts`: whether frozen and with
+/// jumps; the iterations and difference step are this stage's own).
 pub(super) fn start(
     data: &Dataset,
     e: &Experiment,
     free: &mut Free,
     spec: InverseSpec,
     rtol: f64,
-    frozen: bool,
+    opts: lm::Options,
     progress: &mut dyn FnMut(&lm::Progress),
 ) -> Result<Stage, SpecError> {
     let at = "fit.inverse_dynamics";
@@ -136,8 +137,8 @@ pub(super) fn start(
         rtol,
         steps_per_sample: super::prescribed::STEPS_PER_SAMPLE,
     };
-    let fd_step = if frozen { lm::FROZEN_FD_STEP } else { rtol.sqrt().clamp(1e-7, 1e-3) };
-    let opts = lm::Options { max_iter: 100, fd_step, frozen, ..lm::Options::default() };
+    let fd_step = if opts.frozen { lm::FROZEN_FD_STEP } else { rtol.sqrt().clamp(1e-7, 1e-3) };
+    let opts = lm::Options { max_iter: 100, fd_step, ..opts };
     let o = lm::minimise(&problem, &sub.coords, &sub.start, &opts, progress)
         .map_err(|e| SpecError::at(at, format!("the equation-error fit failed: {e}")))?;
     let st = stats::statistics(&o.jacobian, &o.r, &o.p);

@@ -11,7 +11,9 @@
 //! parameters, else `q = p`); each iteration solves `(JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr` over the
 //! free coordinates (a coordinate at a bound whose gradient pushes outwards is held), clips
 //! the trial point into the bounds and accepts it when the gain ratio
-//! `ρ = (C − C_trial)/(predicted decrease) > 1e-4`; λ follows Nielsen's update.
+//! `ρ = (C − C_trial)/(predicted decrease) > 1e-4`; λ follows Nielsen's update. A straight
+//! stretch of accepted steps is followed by a jump along it, kept only where one damped step
+//! from the jump point lowers the cost ([`Options::jumps`], `identify::jump`).
 //!
 //! Simulated residuals ([`Problem::replays`]) with [`Options::frozen`]: the Jacobian's
 //! difference quotients, its base point and the trial points are all simulated on the step
@@ -22,9 +24,11 @@
 //! those, or where the trial needed an adaptive run, the accepted point is run adaptively for
 //! its own grid. The reported residuals at the optimum are an adaptive run's.
 
+use super::damped::Normal;
 use super::differences::Differences;
+use super::jump::Jumps;
 use crate::sim::StepGrid;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use std::sync::Arc;
 
 /// A least-squares problem: a model's prediction of a measurement at natural parameters.
@@ -134,6 +138,10 @@ pub struct Options {
     /// problem [replays](Problem::replays)): the derivative of one discrete scheme, free of
     /// the step-selection noise, so `fd_step` can be small ([`FROZEN_FD_STEP`]).
     pub frozen: bool,
+    /// Jump along straight stretches of the path (see `identify::jump`): where the last
+    /// accepted steps point one way, try the point further along with its own Jacobian and
+    /// one damped step, and keep it if that lowers the cost. Off: plain Levenberg–Marquardt.
+    pub jumps: bool,
 }
 
 impl Default for Options {
@@ -146,6 +154,7 @@ impl Default for Options {
             max_step: 0.7,
             central: false,
             frozen: false,
+            jumps: true,
         }
     }
 }
@@ -180,6 +189,11 @@ pub struct Outcome {
     pub evaluations: usize,
     /// Trial points whose evaluation failed (penalised, rejected).
     pub failed_evaluations: usize,
+    /// Jumps along the path tried ([`Options::jumps`]; each costs a Jacobian and two runs
+    /// besides the iterations').
+    pub jumps_tried: usize,
+    /// Jumps taken (their point's cost was below the current one).
+    pub jumps_taken: usize,
     /// Why it stopped.
     pub stop: &'static str,
     /// Parameters that end on a bound.
@@ -206,7 +220,6 @@ pub fn minimise(
     opts: &Options,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Outcome, String> {
-    let n = coords.len();
     let bounds: Vec<(f64, f64)> = coords.iter().map(Coordinate::q_bounds).collect();
     let clip = |q: &mut [f64]| {
         for (qi, (lo, hi)) in q.iter_mut().zip(&bounds) {
@@ -228,6 +241,8 @@ pub fn minimise(
             _ => 1.0,
         })
         .collect();
+    let step_bound =
+        |i: usize, q: &[f64]| opts.max_step * if coords[i].log { 1.0 } else { q[i].abs().max(scale[i]) };
     let mut evaluations = 1;
     let mut failed = 0;
     let frozen = opts.frozen && problem.replays();
@@ -252,64 +267,59 @@ pub fn minimise(
         let d = Differences { problem, coords, bounds: &bounds, scale: &scale, opts };
         d.jacobian(q, &cur.r, cur.grid.as_ref(), cur.on_grid, evaluations)
     };
+    // residuals replayed on `grid` where it suits the point: no more than one replayed step in
+    // REPLAY_OVER_TOLERANCE_SHARE far beyond the tolerance (else a stick or slip moved across it)
+    let replay_on = |grid: Option<&Arc<[f64]>>, q: &[f64]| {
+        grid.and_then(|g| {
+            residuals_on(problem, &to_p(q), &StepGrid::Replay(g.clone()))
+                .ok()
+                .filter(|run| run.over_tolerance as usize * REPLAY_OVER_TOLERANCE_SHARE <= g.len())
+                .map(|run| run.y)
+        })
+    };
+    // a jump's attempt (`identify::jump`): the jump point's own run and Jacobian, one damped
+    // step with the current λ and its trial (on that run's grid where it suits, as a step's
+    // trial is); the trial's coordinates and point, where all of them could be evaluated
+    let jump_from = |qe: &[f64], lambda: f64, evaluations: &mut usize| -> Option<(Vec<f64>, Point)> {
+        *evaluations += 2;
+        let pe = evaluate(qe).ok()?;
+        let (je, _, re) = jac_at(qe, &pe, evaluations);
+        let (qt, _) = Normal::new(&je, &re, qe, &bounds).step(qe, lambda, &bounds, |i| step_bound(i, qe))?;
+        let pt = match replay_on(pe.grid.as_ref(), &qt) {
+            Some(r) => Point { r, grid: pe.grid.clone(), on_grid: true },
+            None => evaluate(&qt).ok()?,
+        };
+        Some((qt, pt))
+    };
+    let mut jumps = Jumps::new(&q, c);
     // `r_lin`: the residuals the Jacobian belongs to (on the grid, where frozen)
     let (mut jac, mut unevaluated, mut r_lin) = jac_at(&q, &cur, &mut evaluations);
     // accepted points since the grid was last recorded (see `KEEP_GRID`)
     let mut kept = 0;
     for it in 1..=opts.max_iter {
         iterations = it;
-        let jm = &jac;
-        let rv = DVector::from_column_slice(&r_lin);
+        let normal = Normal::new(&jac, &r_lin, &q, &bounds);
         let c_lin = cost(&r_lin);
-        let g = jm.transpose() * &rv;
-        let free: Vec<usize> = (0..n)
-            .filter(|&i| !((q[i] <= bounds[i].0 && g[i] > 0.0) || (q[i] >= bounds[i].1 && g[i] < 0.0)))
-            .collect();
-        if free.is_empty() || free.iter().all(|&i| g[i].abs() <= 1e-300) {
+        if normal.stationary() {
             stop = "gradient";
             break;
         }
-        let jf = jm.select_columns(&free);
-        let a = jf.transpose() * &jf;
-        let gf = DVector::from_iterator(free.len(), free.iter().map(|&i| g[i]));
-        let dmax = a.diagonal().max().max(f64::MIN_POSITIVE);
         let mut accepted = false;
         let mut step_norm = 0.0;
         // inner loop: raise λ until a step is accepted (or the step vanishes)
         for _ in 0..40 {
-            let mut m = a.clone();
-            for k in 0..free.len() {
-                m[(k, k)] += lambda * a[(k, k)].max(1e-12 * dmax);
-            }
-            let Some(ch) = m.cholesky() else {
+            let Some((qt, d)) = normal.step(&q, lambda, &bounds, |i| step_bound(i, &q)) else {
                 lambda *= nu;
                 nu *= 2.0;
                 continue;
             };
-            let mut delta = ch.solve(&(-&gf));
-            // the step bound: shrink the whole step (keeping its direction)
-            let shrink = free
-                .iter()
-                .enumerate()
-                .map(|(k, &i)| {
-                    let bound = opts.max_step * if coords[i].log { 1.0 } else { q[i].abs().max(scale[i]) };
-                    (bound / delta[k].abs()).min(1.0)
-                })
-                .fold(1.0, f64::min);
-            delta *= shrink;
-            let mut qt = q.clone();
-            for (k, &i) in free.iter().enumerate() {
-                qt[i] += delta[k];
-            }
-            clip(&mut qt);
-            let d = DVector::from_iterator(free.len(), free.iter().map(|&i| qt[i] - q[i]));
             step_norm = d.norm();
             let qn = q.iter().map(|x| x * x).sum::<f64>().sqrt();
             if step_norm <= opts.xtol * (qn + opts.xtol) {
                 stop = "step";
                 break;
             }
-            let predicted = -(d.dot(&gf)) - 0.5 * d.dot(&(&a * &d));
+            let predicted = normal.predicted(&d);
             evaluations += 1;
             // the trial on the current grid, consistent with the Jacobian and `r_lin` (two
             // adaptive runs' costs differ by integration noise that near the optimum is as
@@ -317,15 +327,7 @@ pub fn minimise(
             // replayed step in REPLAY_OVER_TOLERANCE_SHARE far beyond the tolerance: a stick
             // or slip that moved across it); then adaptive, against the current point's
             // adaptive cost. An accepted trial is run adaptively for its residuals and grid.
-            let on_grid = |qt: &[f64]| {
-                cur.grid.as_ref().and_then(|g| {
-                    residuals_on(problem, &to_p(qt), &StepGrid::Replay(g.clone()))
-                        .ok()
-                        .filter(|run| run.over_tolerance as usize * REPLAY_OVER_TOLERANCE_SHARE <= g.len())
-                        .map(|run| run.y)
-                })
-            };
-            let trial = match on_grid(&qt) {
+            let trial = match replay_on(cur.grid.as_ref(), &qt) {
                 Some(rt) => Ok((cost(&rt), c_lin, Trial::Grid(rt))),
                 None => evaluate(&qt).map(|pt| (cost(&pt.r), c, Trial::Run(pt))),
             };
@@ -390,6 +392,22 @@ pub fn minimise(
         if stop != "max_iter" {
             break;
         }
+        if !opts.jumps {
+            continue;
+        }
+        jumps.record(&q, c);
+        if let Some(qe) = jumps.propose(&bounds, |i| step_bound(i, &q)) {
+            let taken = match jump_from(&qe, lambda, &mut evaluations) {
+                Some((qt, pt)) if cost(&pt.r) < c => {
+                    kept = usize::from(pt.on_grid);
+                    (q, c, cur) = (qt, cost(&pt.r), pt);
+                    (jac, unevaluated, r_lin) = jac_at(&q, &cur, &mut evaluations);
+                    true
+                }
+                _ => false,
+            };
+            jumps.outcome(taken, &q, c);
+        }
     }
     // the reported residuals are an adaptive run's at the optimum, not a kept grid's replay
     if cur.on_grid {
@@ -417,6 +435,8 @@ pub fn minimise(
         iterations,
         evaluations,
         failed_evaluations: failed,
+        jumps_tried: jumps.tried,
+        jumps_taken: jumps.taken,
         stop,
         at_bound,
         unevaluated,
@@ -514,7 +534,7 @@ mod tests {
         let free = Coordinate { lo: f64::NEG_INFINITY, hi: f64::INFINITY, log: false };
         let coords = [free.clone(), Coordinate { lo: 0.0, hi: f64::INFINITY, log: true }, free];
         // a small step bound: many short accepted steps (ln(5/1.3)/0.05 ≈ 27 at least)
-        let opts = Options { frozen: true, max_step: 0.05, ..Options::default() };
+        let opts = Options { frozen: true, max_step: 0.05, jumps: false, ..Options::default() };
         let o = minimise(&prob, &coords, &[1.0, 5.0, 0.0], &opts, &mut |_| {}).unwrap();
         for (p, want) in o.p.iter().zip([2.0, 1.3, 0.5]) {
             assert!((p - want).abs() < 1e-6, "{:?}", o.p);

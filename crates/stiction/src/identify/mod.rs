@@ -21,11 +21,13 @@
 //! # Ok::<(), stiction::SpecError>(())
 //! ```
 
+mod damped;
 pub mod data;
 mod differences;
 pub mod differentiate;
 pub mod free;
 pub mod inverse;
+mod jump;
 pub mod lm;
 pub mod prescribed;
 pub mod recipe;

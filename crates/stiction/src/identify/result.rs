@@ -104,6 +104,10 @@ pub struct Optimiser {
     pub evaluations: usize,
     /// Trial points that could not be evaluated (penalised and rejected).
     pub failed_evaluations: usize,
+    /// Jumps along the path the best start tried (`[fit] jumps`).
+    pub jumps_tried: usize,
+    /// Of those, the jumps it took.
+    pub jumps_taken: usize,
     /// Why the best start stopped.
     pub stop: &'static str,
     /// Starts tried; index of the best (0: the given start).
@@ -282,6 +286,7 @@ pub(super) fn finish(
         central,
         frozen,
         max_step: f.max_step,
+        jumps: f.jumps,
         ..lm::Options::default()
     };
     let mut starts = vec![s.free.start.clone()];
@@ -335,6 +340,8 @@ pub(super) fn finish(
             iterations: o.iterations,
             evaluations,
             failed_evaluations: failed,
+            jumps_tried: o.jumps_tried,
+            jumps_taken: o.jumps_taken,
             stop: o.stop,
             starts: starts.len(),
             best_start: best_k,
@@ -525,8 +532,13 @@ fn simulation_setup(
     let rtol = e.build_selected()?.scenario.options.tol.rtol;
     let mut stages = Vec::new();
     if let Some(inv) = fit.file.fit.inverse_dynamics {
-        let frozen = fit.file.fit.jacobian == super::spec::Jacobian::Frozen;
-        stages.push(super::inverse::start(d, &e, &mut free, inv, rtol, frozen, progress)?);
+        let f = &fit.file.fit;
+        let opts = lm::Options {
+            frozen: f.jacobian == super::spec::Jacobian::Frozen,
+            jumps: f.jumps,
+            ..lm::Options::default()
+        };
+        stages.push(super::inverse::start(d, &e, &mut free, inv, rtol, opts, progress)?);
         for (path, v) in free.paths.iter().zip(&free.start) {
             e.set(path, *v)?;
         }

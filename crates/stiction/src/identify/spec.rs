@@ -87,6 +87,10 @@ pub struct FitSpec {
     /// parameters).
     #[serde(default)]
     pub jacobian: Jacobian,
+    /// Jump along straight stretches of the optimiser's path (default `true`; `false`: plain
+    /// Levenberg–Marquardt). See docs/identification.md, "Jumps along the path".
+    #[serde(default = "yes")]
+    pub jumps: bool,
     /// Static mode from a time series: how constant-velocity segments are found.
     #[serde(default)]
     pub segments: Option<SegmentSpec>,
@@ -124,6 +128,9 @@ fn max_iter() -> usize {
 }
 fn max_step() -> f64 {
     0.7
+}
+fn yes() -> bool {
+    true
 }
 fn seed() -> u64 {
     1

@@ -27,8 +27,17 @@ pub fn table(rep: &FitReport) -> String {
         let o = &m.optimiser;
         let _ = writeln!(
             s,
-            "\n{} [{}]: {} ({} iterations, {} evaluations, {} failed, stop: {}, {:.2} s)",
-            m.label, m.model, m.status, o.iterations, o.evaluations, o.failed_evaluations, o.stop, o.wall_s
+            "\n{} [{}]: {} ({} iterations, {} of {} jumps taken, {} evaluations, {} failed, stop: {}, {:.2} s)",
+            m.label,
+            m.model,
+            m.status,
+            o.iterations,
+            o.jumps_taken,
+            o.jumps_tried,
+            o.evaluations,
+            o.failed_evaluations,
+            o.stop,
+            o.wall_s
         );
         let _ = writeln!(
             s,
