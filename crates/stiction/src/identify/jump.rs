@@ -27,9 +27,10 @@ const SPAN: usize = 2;
 /// Least cosine between the two halves' directions.
 const COS_MIN: f64 = 0.98;
 /// Least relative decrease of the cost over the stretch: a fit that has all but converged
-/// (the benchmark's last iterations: 3e-5, the size of the difference between two step grids'
-/// costs) is not worth a jump's runs.
-const GAIN_MIN: f64 = 1e-3;
+/// (the benchmark's last iterations: 5e-6 over four steps, below the difference between two
+/// step grids' costs) is not worth a jump's runs. (1e-3 stopped the jumps too early there:
+/// at 9.90e-9 against 9.88e-9 at the optimum the parameters are still 2 % off along the valley.)
+const GAIN_MIN: f64 = 1e-4;
 /// Most relative decrease over the stretch: while the steps still gain this much they are
 /// doing well, and a jump only risks another basin (the tribometer's Maxwell-slip fit, jumping
 /// after a fall from 656 to 162, ended in a worse local minimum).
@@ -212,7 +213,7 @@ mod tests {
         assert!(j.propose(&open, |_| 10.0).is_none());
         // nor does a straight walk that no longer gains
         for k in 1..=4 {
-            j.record(&[0.616 + k as f64 * 0.01, 0.02], c * (1.0 - 1e-4 * k as f64));
+            j.record(&[0.616 + k as f64 * 0.01, 0.02], c * (1.0 - 1e-5 * k as f64));
         }
         assert!(j.propose(&open, |_| 10.0).is_none());
         walk(&mut j, &[[0.7, 0.02]], &mut c);

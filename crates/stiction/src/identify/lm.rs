@@ -386,27 +386,26 @@ pub fn minimise(
             }
             break;
         }
-        // an accepted step moved q: the Jacobian there (for the next step, or for the
-        // statistics at the end); a rejected or empty step leaves it current
+        // a jump from the accepted point, before its Jacobian (a taken jump needs none there)
+        if opts.jumps && stop == "max_iter" {
+            jumps.record(&q, c);
+            if let Some(qe) = jumps.propose(&bounds, |i| step_bound(i, &q)) {
+                let taken = match jump_from(&qe, lambda, &mut evaluations) {
+                    Some((qt, pt)) if cost(&pt.r) < c => {
+                        kept = usize::from(pt.on_grid);
+                        (q, c, cur) = (qt, cost(&pt.r), pt);
+                        true
+                    }
+                    _ => false,
+                };
+                jumps.outcome(taken, &q, c);
+            }
+        }
+        // q moved: the Jacobian there (for the next step, or for the statistics at the end);
+        // a rejected or empty step leaves it current
         (jac, unevaluated, r_lin) = jac_at(&q, &cur, &mut evaluations);
         if stop != "max_iter" {
             break;
-        }
-        if !opts.jumps {
-            continue;
-        }
-        jumps.record(&q, c);
-        if let Some(qe) = jumps.propose(&bounds, |i| step_bound(i, &q)) {
-            let taken = match jump_from(&qe, lambda, &mut evaluations) {
-                Some((qt, pt)) if cost(&pt.r) < c => {
-                    kept = usize::from(pt.on_grid);
-                    (q, c, cur) = (qt, cost(&pt.r), pt);
-                    (jac, unevaluated, r_lin) = jac_at(&q, &cur, &mut evaluations);
-                    true
-                }
-                _ => false,
-            };
-            jumps.outcome(taken, &q, c);
         }
     }
     // the reported residuals are an adaptive run's at the optimum, not a kept grid's replay

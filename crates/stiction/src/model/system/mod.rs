@@ -17,6 +17,7 @@ use super::plant::Plant;
 use super::stick_slip::{guard, transition, treated_force, Mode, Treatment};
 use crate::core::{EventAction, OdeSystem};
 use relay::RelayState;
+use std::cell::Cell;
 
 /// Plant + friction + input + treatment.
 #[derive(Debug, Clone)]
@@ -40,6 +41,11 @@ pub struct FrictionSystem {
     iv: usize,
     /// The state that is the contact position, where the plant says it is one.
     ip: Option<usize>,
+    /// The last open-loop input value `(t, u(t))`: a Rosenbrock step asks for `u` at its two
+    /// stiffly accurate stages and the step end, three times at one `t` (rodasp's
+    /// `c₅ = c₆ = 1` to round-off); a multisine's `sin` was 16 % of a fit's runs. Exact: the
+    /// same `t` gives the same bits.
+    input_memo: Cell<(f64, f64)>,
 }
 
 impl FrictionSystem {
@@ -85,6 +91,7 @@ impl FrictionSystem {
             mode: Mode::Stuck,
             breakpoints,
             relay,
+            input_memo: Cell::new((f64::NAN, 0.0)),
         }
     }
 
@@ -148,7 +155,13 @@ impl FrictionSystem {
     #[inline(always)]
     fn u(&self, t: f64, x: &[f64]) -> f64 {
         if let (Actuation::Open(i), None) = (&self.act, &self.relay) {
-            return i.value(t);
+            let (tm, um) = self.input_memo.get();
+            if tm == t {
+                return um;
+            }
+            let u = i.value(t);
+            self.input_memo.set((t, u));
+            return u;
         }
         if let Some(r) = self.relay_law(t, x) {
             return self.act.apply(t, self.relay_control(t, x, &r));
