@@ -239,8 +239,8 @@ struct Consts {
     inv_m: f64,
     /// `1/(2m)` [1/kg].
     inv_two_m: f64,
-    /// `(1 + 1e-9)·ts` (undamped) or `(1 + 1e-9)(e^{c ts/m} − 1)` (damped): the bound of
-    /// [`Consts::zero_within_ts`].
+    /// `(1 + 1e-9)·ts/m` (undamped) or `(1 + 1e-9)(e^{c ts/m} − 1)/c` (damped): the bound of
+    /// [`Consts::zero_within_ts`] on `|v|/|a|`.
     zero_reach: f64,
     /// The whole sample period as a [`Span`].
     full: Span,
@@ -260,8 +260,8 @@ struct Span {
     ome_c: f64,
     /// `t² g(c t/m)/m`, `g(z) = (z − 1 + e^{−z})/z²` [s²/kg] (damped).
     tt_g_m: f64,
-    /// `t/m` [s/kg] (undamped).
-    t_m: f64,
+    /// `−t/m` [s/kg] (undamped; negated, see [`Consts::advance`]).
+    neg_t_m: f64,
     /// `t²/2m` [s²/kg] (undamped).
     tt_2m: f64,
 }
@@ -281,7 +281,7 @@ impl Consts {
             inv_c: 1.0 / d.c,
             inv_m: 1.0 / d.m,
             inv_two_m: 0.5 / d.m,
-            zero_reach: (1.0 + 1e-9) * if d.c > 0.0 { (d.c / d.m * d.ts).exp_m1() } else { d.ts },
+            zero_reach: (1.0 + 1e-9) * if d.c > 0.0 { (d.c / d.m * d.ts).exp_m1() / d.c } else { d.ts / d.m },
             full: Span::default(),
         };
         k.full = k.span(d.ts);
@@ -299,7 +299,7 @@ impl Consts {
             ome_lam: one_minus_e * self.m_over_c,
             ome_c: one_minus_e * self.inv_c,
             tt_g_m: t * t * g(z) * self.inv_m,
-            t_m: t * self.inv_m,
+            neg_t_m: -(t * self.inv_m),
             tt_2m: t * t * self.inv_two_m,
         }
     }
@@ -325,23 +325,24 @@ impl Consts {
             // the loop LLVM packed the two updates into one two-lane multiply-add and
             // unpacked it on the chain; `x + t (v + a t/2m)`, used until 2026-12-21, ran at
             // the same speed as this form
-            (x + v * p.t + a * p.tt_2m, v + a * p.t_m)
+            (x + v * p.t + a * p.tt_2m, v - a * p.neg_t_m)
         }
     }
 
     /// Time until the velocity reaches zero under net force `a`, where that zero may lie
     /// within one sample period, else `None` without computing it: none while accelerating or
-    /// coasting; `tz < ts` is `m|v| < ts|a|` (undamped) or `c|v| < |a| (e^{c ts/m} − 1)`
+    /// coasting; `tz < ts` is `|v| < |a| ts/m` (undamped) or `|v| < |a| (e^{c ts/m} − 1)/c`
     /// (damped), tested with a relative margin of 1e-9 so that every zero near the end of the
-    /// interval is still computed exactly. Saves the division (and the logarithm) on the
-    /// intervals that slide through.
+    /// interval is still computed exactly (the test only skips zeros that lie beyond the
+    /// interval; its rounding cannot change a result). Saves the division (and the logarithm)
+    /// on the intervals that slide through. One product against `|v|`, not two: LLVM packed
+    /// `(m|v|, ts|a|)` into one two-lane multiply with shuffles around it.
     #[inline(always)]
     fn zero_within_ts<const DAMPED: bool>(&self, v: f64, a: f64) -> Option<f64> {
         if v * a >= 0.0 {
             return None;
         }
-        let reach = if DAMPED { self.c * v.abs() } else { self.m * v.abs() };
-        if reach > a.abs() * self.zero_reach {
+        if v.abs() > a.abs() * self.zero_reach {
             return None;
         }
         Some(if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a })
