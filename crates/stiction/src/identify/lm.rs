@@ -281,10 +281,11 @@ pub fn minimise(
     // step with the current λ and its trial (on that run's grid where it suits, as a step's
     // trial is); the trial's coordinates and point, where all of them could be evaluated
     let jump_from = |qe: &[f64], lambda: f64, evaluations: &mut usize| -> Option<(Vec<f64>, Point)> {
-        *evaluations += 2;
+        *evaluations += 1;
         let pe = evaluate(qe).ok()?;
         let (je, _, re) = jac_at(qe, &pe, evaluations);
         let (qt, _) = Normal::new(&je, &re, qe, &bounds).step(qe, lambda, &bounds, |i| step_bound(i, qe))?;
+        *evaluations += 1;
         let pt = match replay_on(pe.grid.as_ref(), &qt) {
             Some(r) => Point { r, grid: pe.grid.clone(), on_grid: true },
             None => evaluate(&qt).ok()?,
