@@ -90,8 +90,10 @@ impl Jumps {
         let d2: Vec<f64> = mid.iter().zip(old).map(|(a, b)| a - b).collect();
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let cos = dot(&d1, &d2) / (dot(&d1, &d1) * dot(&d2, &d2)).sqrt();
-        // a walk, not a convergence: the newer half at least LENGTH_MIN of the older one
-        if !(cos > COS_MIN) || dot(&d1, &d1) < LENGTH_MIN * LENGTH_MIN * dot(&d2, &d2) {
+        // one direction (false for a zero-length half: the cosine is NaN), and a walk, not a
+        // convergence: the newer half at least LENGTH_MIN of the older one
+        let straight = cos > COS_MIN;
+        if !straight || dot(&d1, &d1) < LENGTH_MIN * LENGTH_MIN * dot(&d2, &d2) {
             return None;
         }
         let per_step = self.ahead / (2 * SPAN) as f64;
