@@ -20,7 +20,8 @@
 //! Jacobian, and one damped step with the current λ. The result replaces the current point
 //! only where its cost is lower — the fit stays a descent, and the optimum is one of
 //! Levenberg–Marquardt's own points. `ahead` doubles after a taken jump and halves (not below
-//! `AHEAD_MIN`) after a refused one; a refused jump costs `k + 2` runs (`k` parameters).
+//! `AHEAD_MIN`) after a refused one; a refused jump costs `k + 3` runs (`k` parameters: the run, the base
+//! replay of its grid, the `k` columns and the trial).
 
 /// Steps per half of the stretch whose direction is checked.
 const SPAN: usize = 2;

@@ -189,8 +189,8 @@ pub struct Outcome {
     pub evaluations: usize,
     /// Trial points whose evaluation failed (penalised, rejected).
     pub failed_evaluations: usize,
-    /// Jumps along the path tried ([`Options::jumps`]; each costs a Jacobian and two runs
-    /// besides the iterations').
+    /// Jumps along the path tried ([`Options::jumps`]; each costs `k + 3` runs besides the
+    /// iterations': the jump point's run, its Jacobian with the base replay, the trial).
     pub jumps_tried: usize,
     /// Jumps taken (their point's cost was below the current one).
     pub jumps_taken: usize,
