@@ -279,8 +279,8 @@ pub fn minimise(
     };
     // a jump's attempt (`identify::jump`): the jump point's own run and Jacobian, one damped
     // step with the current λ and its trial (on that run's grid where it suits, as a step's
-    // trial is); the trial's coordinates and point, where all of them could be evaluated
-    let jump_from = |qe: &[f64], lambda: f64, evaluations: &mut usize| -> Option<(Vec<f64>, Point)> {
+    // trial is); the trial's coordinates, point and cost, where all of them could be evaluated
+    let jump_from = |qe: &[f64], lambda: f64, evaluations: &mut usize| -> Option<(Vec<f64>, Point, f64)> {
         *evaluations += 1;
         let pe = evaluate(qe).ok()?;
         let (je, _, re) = jac_at(qe, &pe, evaluations);
@@ -290,7 +290,8 @@ pub fn minimise(
             Some(r) => Point { r, grid: pe.grid.clone(), on_grid: true },
             None => evaluate(&qt).ok()?,
         };
-        Some((qt, pt))
+        let ct = cost(&pt.r);
+        Some((qt, pt, ct))
     };
     let mut jumps = Jumps::new(&q, c);
     // `r_lin`: the residuals the Jacobian belongs to (on the grid, where frozen)
@@ -392,9 +393,9 @@ pub fn minimise(
             jumps.record(&q, c);
             if let Some(qe) = jumps.propose(&bounds, |i| step_bound(i, &q)) {
                 let taken = match jump_from(&qe, lambda, &mut evaluations) {
-                    Some((qt, pt)) if cost(&pt.r) < c => {
+                    Some((qt, pt, ct)) if ct < c => {
                         kept = usize::from(pt.on_grid);
-                        (q, c, cur) = (qt, cost(&pt.r), pt);
+                        (q, c, cur) = (qt, ct, pt);
                         true
                     }
                     _ => false,
