@@ -44,9 +44,10 @@ def scipy_run(method, rtol, atol, repeat):
     return float(np.median(walls)), sol.sol(GRID)[0], sol.status
 
 
-def ours(rtol, repeat, method="ros34pw2"):
+def ours(rtol, repeat, method="ros34pw2", atol=None):
     exe = os.path.join(ROOT, "target", "release", "examples", "lugre_rig_timing")
-    out = subprocess.check_output([exe, f"{rtol:e}", str(repeat), method], text=True)
+    atol = rtol * 1e-2 if atol is None else atol
+    out = subprocess.check_output([exe, f"{rtol:e}", str(repeat), method, "integral", f"{atol:e}"], text=True)
     d = json.loads(out)
     t = np.array(d["t"])
     if len(t) != len(GRID) or np.max(np.abs(t - GRID)) > 1e-9:
@@ -67,23 +68,32 @@ def main():
     _, x_tight, _ = ours(1e-12, 1)
     print(f"stiction at rtol 1e-12 vs reference: error {err(x_tight, ref):.2e}\n")
 
-    rows = []
-    print(f"{'solver':<22}{'rtol':>8}{'error':>12}{'median wall [s]':>18}")
-    peers = {}
+    # atol = rtol * 1e-2 for the curves; the error-bound summary also tries rtol * 1e-4 for
+    # LSODA and ours (v ~ 1e-5 m/s and z ~ 1e-5 m while stuck, so atol sets the accuracy of
+    # the creep before each break-away) and takes each solver's cheapest setting
+    rows, extra, peers = [], [], {}
+    print(f"{'solver':<22}{'rtol':>8}{'atol/rtol':>10}{'error':>12}{'median wall [s]':>18}")
     for method in ["Radau", "BDF", "LSODA"]:
         pts = []
-        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8] + ([1e-9, 1e-10] if method == "LSODA" else []):
-            w, x, st = scipy_run(method, rtol, rtol * 1e-2, max(1, repeat // 2))
-            e = err(x, ref)
-            pts.append((e, w))
-            print(f"{'scipy ' + method:<22}{rtol:>8.0e}{e:>12.2e}{w:>18.4f}", flush=True)
+        for af in [1e-2] + ([1e-4] if method == "LSODA" else []):
+            for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8] + ([1e-9, 1e-10, 1e-11] if method == "LSODA" else []):
+                w, x, st = scipy_run(method, rtol, rtol * af, max(1, repeat // 2))
+                e = err(x, ref)
+                (pts if af == 1e-2 else extra).append((e, w))
+                print(f"{'scipy ' + method:<22}{rtol:>8.0e}{af:>10.0e}{e:>12.2e}{w:>18.4f}", flush=True)
         peers[method] = sorted(pts)
-    for ours_method in ["ros34pw2", "rodasp"]:
-        for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]:
-            w, x, d = ours(rtol, repeat, ours_method)
-            e = err(x, ref)
-            rows.append((ours_method, rtol, e, w))
-            print(f"{'stiction ' + ours_method:<22}{rtol:>8.0e}{e:>12.2e}{w:>18.6f}   steps {d['steps']}", flush=True)
+    # ours are sub-millisecond runs: many repeats for a stable median
+    ours_repeat = max(repeat, 51)
+    for ours_method in ["ros34pw2", "rodasp", "rodas5p"]:
+        for af in [1e-2, 1e-4]:
+            for rtol in [1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10]:
+                w, x, d = ours(rtol, ours_repeat, ours_method, rtol * af)
+                e = err(x, ref)
+                (rows if af == 1e-2 else extra).append((ours_method, rtol, e, w, af))
+                print(f"{'stiction ' + ours_method:<22}{rtol:>8.0e}{af:>10.0e}{e:>12.2e}{w:>18.6f}   "
+                      f"steps {d['steps']} rejected {d['rejected']}", flush=True)
+    lsoda_all = peers["LSODA"] + [p for p in extra if len(p) == 2]
+    ours_all = rows + [p for p in extra if len(p) == 5]
 
     print("\nwall-time ratio scipy / stiction at matched error (log-log interpolation of scipy's curve):")
     for method, pts in peers.items():
@@ -91,11 +101,38 @@ def main():
         lw = np.log([p[1] for p in pts])
         order = np.argsort(le)
         le, lw = le[order], lw[order]
-        for m, rtol, e, w in rows:
+        for m, rtol, e, w, _ in rows:
             if le[0] <= math.log(e) <= le[-1]:
                 ws = math.exp(np.interp(math.log(e), le, lw))
                 print(f"  {m:<9} vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
     print("\n(the scipy right-hand side is plain Python, as a user would write it)")
+    threshold_summary(ours_all, sorted(lsoda_all))
+
+
+def threshold_summary(rows, lsoda_pts):
+    """The issue's targets: the cheapest setting of each solver whose error is at most 1e-6
+    (1e-8), and scipy LSODA's time over ours (target >= 300x at 1e-6, >= 100x at 1e-8)."""
+    print("\ncheapest run reaching each error bound (over every rtol and atol above):")
+    for bound, target in [(1e-6, 300.0), (1e-8, 100.0)]:
+        ours_best = {}
+        for m, rtol, e, w, af in rows:
+            if e <= bound and (m not in ours_best or w < ours_best[m][1]):
+                ours_best[m] = (rtol, w, e, af)
+        lsoda = [(w, e) for e, w in lsoda_pts if e <= bound]
+        best = min(ours_best.items(), key=lambda kv: kv[1][1]) if ours_best else None
+        for m, (rtol, w, e, af) in sorted(ours_best.items()):
+            print(f"  <= {bound:.0e}: stiction {m:<9} rtol {rtol:.0e} atol {rtol * af:.0e}: {w * 1e3:.3f} ms (error {e:.1e})")
+        if not lsoda:
+            w_tight = min(lsoda_pts, key=lambda p: p[0])
+            print(f"  <= {bound:.0e}: scipy LSODA reaches no error <= {bound:.0e} (its best {w_tight[0]:.1e} "
+                  f"in {w_tight[1]:.4f} s): ratio at least {w_tight[1] / best[1][1]:.0f}x" if best else "")
+            continue
+        wl, el = min(lsoda)
+        print(f"  <= {bound:.0e}: scipy LSODA: {wl * 1e3:.1f} ms (error {el:.1e})")
+        if best:
+            ratio = wl / best[1][1]
+            verdict = "met" if ratio >= target else "not met"
+            print(f"  <= {bound:.0e}: LSODA / stiction ({best[0]}) = {ratio:.0f}x (target {target:.0f}x: {verdict})")
 
 
 if __name__ == "__main__":

@@ -36,7 +36,7 @@ x = 1.0               # position [m]
 v = 0.0               # velocity [m/s]
 
 [solver]
-method = "ros34pw2"   # euler | heun | rk4 (fixed step h) | bs3 | dp5 | ros34pw2 (stiff) | rodasp (stiff, order 4)
+method = "ros34pw2"   # euler | heun | rk4 (fixed step h) | bs3 | dp5 | ros34pw2 (stiff) | rodasp (stiff, order 4) | rodas5p (stiff, order 5)
 rtol = 1e-8
 atol = 1e-10
 

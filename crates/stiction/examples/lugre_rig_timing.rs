@@ -2,7 +2,8 @@
 //! at a given tolerance `repeat` times and prints, as JSON, the median wall time and the
 //! position sampled every 0.1 s.
 //!
-//! `cargo run --release --example lugre_rig_timing -- RTOL REPEAT [METHOD] [integral|pi|predictive]`
+//! `cargo run --release --example lugre_rig_timing -- RTOL REPEAT [METHOD] [integral|pi|predictive] [ATOL]`
+//! (ATOL defaults to RTOL·1e-2.)
 
 use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::sim::{Options, Sampling, Simulator};
@@ -16,6 +17,7 @@ fn main() {
         Some("dp5") => Method::Dp5,
         Some("bs3") => Method::Bs3,
         Some("rodasp") => Method::Rodasp,
+        Some("rodas5p") => Method::Rodas5p,
         _ => Method::Ros34pw2,
     };
     let step_control = match args.get(4).map(String::as_str) {
@@ -23,9 +25,10 @@ fn main() {
         Some("predictive") => StepControl::Predictive,
         _ => StepControl::Integral,
     };
+    let atol: f64 = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(rtol * 1e-2);
     let opts = Options {
         method,
-        tol: Tolerance { rtol, atol: rtol * 1e-2 },
+        tol: Tolerance { rtol, atol },
         sampling: Sampling::Interval(0.1),
         step_control,
         ..Options::default()

@@ -110,3 +110,33 @@ fn predictive_step_control_avoids_the_rejections_before_break_away() {
     let (i, p) = same_stick_slip_with_fewer_rejections(StepControl::Predictive, opts, 0.5, 5e-6);
     assert!(p.rhs_evals < i.rhs_evals, "rhs calls {} vs {}", p.rhs_evals, i.rhs_evals);
 }
+
+/// Rodas5P (order 5, its own order-4 dense output) lands on the same stick-slip as the
+/// default at 1e-10 — the period to 1e-6, the same four slip onsets, x(30) to 1e-6 — and
+/// needs fewer steps than RODASP (order 4) at the same tight tolerance.
+#[test]
+fn rodas5p_gives_the_same_stick_slip_in_fewer_steps_than_rodasp() {
+    let (p_ref, n_ref, _) = period(tol(1e-10));
+    let (p, n, s) = period(Options { method: Method::Rodas5p, ..tol(1e-9) });
+    assert_eq!((n, s), (n_ref, Status::Success));
+    assert!((p - p_ref).abs() < 1e-6 * p_ref, "period {p} vs {p_ref}");
+    let run = |method| {
+        let mut sys = lugre_stick_slip_rig();
+        let x0 = sys.initial_state(&[0.0, 0.0]);
+        let o = Options { method, sampling: Sampling::None, ..tol(1e-9) };
+        Simulator::new(o).run(&mut sys, 0.0, &x0, 30.0)
+    };
+    let (r4, r5, reference) = (run(Method::Rodasp), run(Method::Rodas5p), {
+        let mut sys = lugre_stick_slip_rig();
+        let x0 = sys.initial_state(&[0.0, 0.0]);
+        Simulator::new(Options { sampling: Sampling::None, ..tol(1e-12) }).run(&mut sys, 0.0, &x0, 30.0)
+    });
+    let (x5, xr) = (r5.x[0].last().unwrap(), reference.x[0].last().unwrap());
+    assert!((x5 - xr).abs() < 1e-6 * xr.abs(), "x(30) {x5} vs {xr}");
+    assert!(
+        r5.stats.accepted * 3 < r4.stats.accepted * 2,
+        "steps {} vs {}",
+        r5.stats.accepted,
+        r4.stats.accepted
+    );
+}

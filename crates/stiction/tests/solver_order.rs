@@ -47,7 +47,9 @@ fn error_fixed(method: Method, n: usize, lambda: f64) -> f64 {
 #[test]
 fn every_method_shows_its_order() {
     for m in Method::ALL {
-        let (e1, e2) = (error_fixed(m, 64, -1.0), error_fixed(m, 128, -1.0));
+        // order 5 reaches round-off (1e-13) at 128 steps: measured on coarser grids
+        let n = if m.order() >= 5 { 16 } else { 64 };
+        let (e1, e2) = (error_fixed(m, n, -1.0), error_fixed(m, 2 * n, -1.0));
         let p = (e1 / e2).log2();
         let want = m.order() as f64;
         assert!((p - want).abs() < 0.25, "{}: observed order {p:.3}, expected {want}", m.name());
@@ -57,7 +59,7 @@ fn every_method_shows_its_order() {
 #[test]
 fn dense_output_is_accurate_between_steps() {
     // Interpolation error at off-grid instants must shrink at least with order 3 in h.
-    for m in [Method::Rk4, Method::Bs3, Method::Dp5, Method::Ros34pw2, Method::Rodasp] {
+    for m in [Method::Rk4, Method::Bs3, Method::Dp5, Method::Ros34pw2, Method::Rodasp, Method::Rodas5p] {
         let err = |n: usize| {
             let t_end = 2.0;
             let opts = Options {
@@ -72,6 +74,11 @@ fn dense_output_is_accurate_between_steps() {
         };
         let p = (err(32) / err(64)).log2();
         assert!(p > 2.8, "{}: dense-output order {p:.2}", m.name());
+        // Rodas5P's stage-based interpolant is of order 4 (Steinebach 2023), one above the
+        // cubic Hermite of the other Rosenbrock methods
+        if m == Method::Rodas5p {
+            assert!(p > 3.8, "{}: dense-output order {p:.2}", m.name());
+        }
     }
 }
 
@@ -80,7 +87,7 @@ fn rosenbrock_is_stable_and_accurate_on_a_stiff_problem() {
     // λ = −1e6: explicit methods would need h < 2e-6; the L-stable W-method takes large
     // steps and still meets the tolerance.
     let lambda = -1e6;
-    for method in [Method::Ros34pw2, Method::Rodasp] {
+    for method in [Method::Ros34pw2, Method::Rodasp, Method::Rodas5p] {
         let opts = Options {
             method,
             tol: Tolerance { rtol: 1e-8, atol: 1e-10 },
@@ -100,7 +107,7 @@ fn rosenbrock_is_stable_and_accurate_on_a_stiff_problem() {
 
 #[test]
 fn adaptive_error_follows_tolerance() {
-    for m in [Method::Bs3, Method::Dp5, Method::Ros34pw2, Method::Rodasp] {
+    for m in [Method::Bs3, Method::Dp5, Method::Ros34pw2, Method::Rodasp, Method::Rodas5p] {
         let run = |rtol: f64| {
             let opts = Options {
                 method: m,

@@ -33,7 +33,7 @@ fn coulomb_oscillator_loses_2fc_over_k_per_half_cycle_and_sticks_at_the_exact_ti
     let (m, k, fc, fs): (f64, f64, f64, f64) = (2.0, 8.0, 1.0, 1.2);
     let w = (k / m).sqrt();
     let x0 = 10.5 * fc / k;
-    for method in [Method::Ros34pw2, Method::Dp5] {
+    for method in [Method::Ros34pw2, Method::Rodas5p, Method::Dp5] {
         let o = Options { method, ..tight() };
         let sol = run(
             Mass::new(m, k).unwrap(),

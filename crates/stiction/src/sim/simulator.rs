@@ -7,6 +7,7 @@ use super::solution::{Event, Solution, Status};
 use crate::core::{EventAction, OdeSystem};
 use crate::solve::control::{pi_factor, predictive_factor, step_factor, StepControl};
 use crate::solve::erk::Erk;
+use crate::solve::rodas::{Rodas, RODAS5P};
 use crate::solve::rosenbrock::{Rosenbrock, RODASP, ROS34PW2};
 use crate::solve::{root, tableau, Method, Stats, Stepper, Tolerance};
 
@@ -171,6 +172,7 @@ impl Simulator {
             Method::Dp5 => self.integrate(Erk::new(&tableau::DP5, n), sys, t0, x0, t_end, rec),
             Method::Ros34pw2 => self.integrate(Rosenbrock::new(&ROS34PW2, n), sys, t0, x0, t_end, rec),
             Method::Rodasp => self.integrate(Rosenbrock::new(&RODASP, n), sys, t0, x0, t_end, rec),
+            Method::Rodas5p => self.integrate(Rodas::new(&RODAS5P, n), sys, t0, x0, t_end, rec),
         }
     }
 

@@ -5,6 +5,7 @@
 pub mod control;
 pub(crate) mod erk;
 pub(crate) mod linalg;
+pub(crate) mod rodas;
 pub(crate) mod root;
 pub(crate) mod rosenbrock;
 pub(crate) mod tableau;
@@ -50,11 +51,15 @@ pub enum Method {
     /// Rosenbrock RODASP (Steinebach 1995), order 4(3), L-stable, stiffly accurate, adaptive,
     /// a Jacobian per step: fewer steps than ROS34PW2 at tight tolerances.
     Rodasp,
+    /// Rosenbrock Rodas5P (Steinebach 2023), order 5(4), L-stable, stiffly accurate,
+    /// adaptive, a Jacobian per step, order-4 dense output from its stages: the fewest steps
+    /// of the stiff methods at tight tolerances.
+    Rodas5p,
 }
 
 impl Method {
     /// All methods, for listings and conformance tests.
-    pub const ALL: [Method; 7] = [
+    pub const ALL: [Method; 8] = [
         Method::Euler,
         Method::Heun,
         Method::Rk4,
@@ -62,6 +67,7 @@ impl Method {
         Method::Dp5,
         Method::Ros34pw2,
         Method::Rodasp,
+        Method::Rodas5p,
     ];
 
     /// Name used in files.
@@ -74,6 +80,7 @@ impl Method {
             Method::Dp5 => "dp5",
             Method::Ros34pw2 => "ros34pw2",
             Method::Rodasp => "rodasp",
+            Method::Rodas5p => "rodas5p",
         }
     }
     /// Classical order of the propagated solution.
@@ -86,11 +93,12 @@ impl Method {
             Method::Dp5 => 5,
             Method::Ros34pw2 => 3,
             Method::Rodasp => 4,
+            Method::Rodas5p => 5,
         }
     }
     /// Whether the method controls its step size from an embedded error estimate.
     pub fn is_adaptive(self) -> bool {
-        matches!(self, Method::Bs3 | Method::Dp5 | Method::Ros34pw2 | Method::Rodasp)
+        matches!(self, Method::Bs3 | Method::Dp5 | Method::Ros34pw2 | Method::Rodasp | Method::Rodas5p)
     }
 }
 

@@ -190,8 +190,6 @@ impl Rosenbrock {
         }
     }
 
-    /// Jacobian `∂f/∂x` and time derivative `∂f/∂t`: the system's analytic ones where it
-    /// has them, else forward differences (column by column; in `t`).
     fn jacobian<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &S,
@@ -200,34 +198,60 @@ impl Rosenbrock {
         tol: &Tolerance,
         stats: &mut Stats,
     ) {
-        let n = self.n;
-        let sq = f64::EPSILON.sqrt();
-        let analytic = sys.jacobian(t, x, &mut self.jac);
-        if !analytic {
-            self.tmp.copy_from_slice(x);
-            for j in 0..n {
-                let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
-                let d = sq * scale;
-                self.tmp[j] = x[j] + d;
-                let d = self.tmp[j] - x[j];
-                sys.rhs(t, &self.tmp, &mut self.tmp2);
-                for i in 0..n {
-                    self.jac[i * n + j] = (self.tmp2[i] - self.f0[i]) / d;
-                }
-                self.tmp[j] = x[j];
-            }
-        }
-        let analytic_t = analytic && sys.time_derivative(t, x, &mut self.ft);
-        if !analytic_t {
-            let dt = sq * t.abs().max(1.0);
-            sys.rhs(t + dt, x, &mut self.tmp2);
-            for i in 0..n {
-                self.ft[i] = (self.tmp2[i] - self.f0[i]) / dt;
-            }
-        }
-        stats.rhs_evals += if analytic { u64::from(!analytic_t) } else { n as u64 + 1 };
-        stats.jacobians += 1;
+        let mut work =
+            JacobianWork { jac: &mut self.jac, ft: &mut self.ft, tmp: &mut self.tmp, tmp2: &mut self.tmp2 };
+        jacobian(sys, t, x, &self.f0, tol, &mut work, stats);
     }
+}
+
+/// The buffers [`jacobian`] writes: `∂f/∂x` (row-major `n×n`), `∂f/∂t` and two scratch
+/// vectors of length `n`.
+pub(crate) struct JacobianWork<'a> {
+    pub jac: &'a mut [f64],
+    pub ft: &'a mut [f64],
+    pub tmp: &'a mut [f64],
+    pub tmp2: &'a mut [f64],
+}
+
+/// Jacobian `∂f/∂x` and time derivative `∂f/∂t` at `(t, x)` with `f0 = f(t, x)`: the
+/// system's analytic ones where it has them, else forward differences (column by column;
+/// in `t`). Shared by both Rosenbrock forms ([`Rosenbrock`], [`super::rodas::Rodas`]).
+pub(crate) fn jacobian<S: OdeSystem + ?Sized>(
+    sys: &S,
+    t: f64,
+    x: &[f64],
+    f0: &[f64],
+    tol: &Tolerance,
+    w: &mut JacobianWork<'_>,
+    stats: &mut Stats,
+) {
+    let n = x.len();
+    let sq = f64::EPSILON.sqrt();
+    let analytic = sys.jacobian(t, x, w.jac);
+    if !analytic {
+        w.tmp.copy_from_slice(x);
+        for j in 0..n {
+            let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
+            let d = sq * scale;
+            w.tmp[j] = x[j] + d;
+            let d = w.tmp[j] - x[j];
+            sys.rhs(t, w.tmp, w.tmp2);
+            for i in 0..n {
+                w.jac[i * n + j] = (w.tmp2[i] - f0[i]) / d;
+            }
+            w.tmp[j] = x[j];
+        }
+    }
+    let analytic_t = analytic && sys.time_derivative(t, x, w.ft);
+    if !analytic_t {
+        let dt = sq * t.abs().max(1.0);
+        sys.rhs(t + dt, x, w.tmp2);
+        for i in 0..n {
+            w.ft[i] = (w.tmp2[i] - f0[i]) / dt;
+        }
+    }
+    stats.rhs_evals += if analytic { u64::from(!analytic_t) } else { n as u64 + 1 };
+    stats.jacobians += 1;
 }
 
 impl Rosenbrock {
@@ -385,7 +409,7 @@ impl Stepper for Rosenbrock {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::{RosenbrockTableau, RODASP, ROS34PW2};
 
     /// The order conditions of a Rosenbrock method up to order 4 (Hairer–Wanner II, Table
@@ -416,7 +440,7 @@ mod tests {
         all[..[1, 2, 4, 8][order as usize - 1]].to_vec()
     }
 
-    fn assert_order(t: &RosenbrockTableau, tol: f64) {
+    pub(crate) fn assert_order(t: &RosenbrockTableau, tol: f64) {
         for (w, ord) in [(t.b, t.order), (t.b_hat, t.embedded_order)] {
             for (k, (got, want)) in order_conditions(t, w, ord).iter().enumerate() {
                 assert!((got - want).abs() < tol, "order {ord}, condition {k}: {got} vs {want}");
