@@ -216,6 +216,13 @@ pub(crate) struct JacobianWork<'a> {
 /// Jacobian `∂f/∂x` and time derivative `∂f/∂t` at `(t, x)` with `f0 = f(t, x)`: the
 /// system's analytic ones where it has them, else forward differences (column by column;
 /// in `t`). Shared by both Rosenbrock forms ([`Rosenbrock`], [`super::rodas::Rodas`]).
+///
+/// A column's perturbation points away from zero (`x_j + δ` keeps the sign of `x_j`). Why:
+/// friction laws have a kink at `v = 0` (`|v|` in LuGre's `ż`), and a velocity resting at
+/// `|v| ~ 1e-12`, below the perturbation `√ε·max(|v|, atol/rtol)`, was differenced across
+/// it — the column then mixed both sides (`∂|v|/∂v` anywhere in [−1, 1]). A W-method
+/// (ROS34PW2) keeps its order with such a Jacobian; Rodas5P does not, and on
+/// `lugre_observer_compensation` it was unstable at rest (spurious slips of 2 mm).
 pub(crate) fn jacobian<S: OdeSystem + ?Sized>(
     sys: &S,
     t: f64,
@@ -232,7 +239,7 @@ pub(crate) fn jacobian<S: OdeSystem + ?Sized>(
         w.tmp.copy_from_slice(x);
         for j in 0..n {
             let scale = x[j].abs().max(tol.atol / tol.rtol.max(f64::EPSILON)).max(1e-12);
-            let d = sq * scale;
+            let d = if x[j] < 0.0 { -sq * scale } else { sq * scale };
             w.tmp[j] = x[j] + d;
             let d = w.tmp[j] - x[j];
             sys.rhs(t, w.tmp, w.tmp2);
@@ -410,7 +417,34 @@ impl Stepper for Rosenbrock {
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use super::{RosenbrockTableau, RODASP, ROS34PW2};
+    use super::{jacobian, JacobianWork, RosenbrockTableau, RODASP, ROS34PW2};
+    use crate::core::OdeSystem;
+    use crate::solve::{Stats, Tolerance};
+
+    /// `ẋ = |x|`, no analytic Jacobian.
+    struct Kink;
+    impl OdeSystem for Kink {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+            dx[0] = x[0].abs();
+        }
+    }
+
+    /// A differenced column does not straddle a kink at zero: at `x = ∓1e-14` (below the
+    /// perturbation 1.5e-12 for rtol 1e-8, atol 1e-12) `∂|x|/∂x` is ∓1, the side the state is on.
+    #[test]
+    fn differenced_jacobian_stays_on_the_side_of_zero_it_starts_on() {
+        let tol = Tolerance { rtol: 1e-8, atol: 1e-12 };
+        for x0 in [-1e-14, 1e-14, -0.5, 0.0] {
+            let (mut jac, mut ft, mut tmp, mut tmp2) = ([0.0], [0.0], [0.0], [0.0]);
+            let mut w = JacobianWork { jac: &mut jac, ft: &mut ft, tmp: &mut tmp, tmp2: &mut tmp2 };
+            jacobian(&Kink, 0.0, &[x0], &[x0.abs()], &tol, &mut w, &mut Stats::default());
+            let want = if x0 < 0.0 { -1.0 } else { 1.0 };
+            assert!((jac[0] - want).abs() < 1e-6, "x = {x0:e}: {} vs {want}", jac[0]);
+        }
+    }
 
     /// The order conditions of a Rosenbrock method up to order 4 (Hairer–Wanner II, Table
     /// IV.7.1) for the weights `w`, as `(value, required)` pairs — the first 1, 2, 4 or 8 for
