@@ -103,6 +103,11 @@ pub struct Rodas {
     q: Vec<f64>,
     /// Whether the Jacobian was evaluated at the current step's start point.
     jac_here: bool,
+    /// Whether `f0` is `f` at the current step's start point. Evaluated by the first attempt
+    /// from a point, not by `accept`: the dense output needs no end-point slope, and after a
+    /// stop instant (every sample of a sampled loop) the system changes and `restart` would
+    /// evaluate it again — one right-hand side in nine saved there.
+    f0_here: bool,
 }
 
 impl Rodas {
@@ -124,6 +129,7 @@ impl Rodas {
             x1: vec![0.0; n],
             q: vec![0.0; 3 * n],
             jac_here: false,
+            f0_here: false,
         }
     }
 
@@ -143,6 +149,11 @@ impl Rodas {
     ) -> f64 {
         let tab = self.tab;
         let (x, x_new) = (&x[..n], &mut x_new[..n]);
+        if !self.f0_here {
+            sys.rhs(t, x, &mut self.f0);
+            stats.rhs_evals += 1;
+            self.f0_here = true;
+        }
         if !self.jac_here {
             let mut work = JacobianWork {
                 jac: &mut self.jac,
@@ -221,9 +232,8 @@ impl Stepper for Rodas {
         Some(self.tab.embedded_order.min(self.tab.order))
     }
 
-    fn restart<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, x: &[f64], stats: &mut Stats) {
-        sys.rhs(t, x, &mut self.f0);
-        stats.rhs_evals += 1;
+    fn restart<S: OdeSystem + ?Sized>(&mut self, _sys: &S, _t: f64, _x: &[f64], _stats: &mut Stats) {
+        self.f0_here = false;
         self.jac_here = false;
     }
 
@@ -246,7 +256,7 @@ impl Stepper for Rodas {
         }
     }
 
-    fn accept<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_new: f64, x_new: &[f64], stats: &mut Stats) {
+    fn accept<S: OdeSystem + ?Sized>(&mut self, _sys: &S, _t_new: f64, _x_new: &[f64], _stats: &mut Stats) {
         self.jac_here = false;
         // the dense output's weights from the accepted attempt's stages
         let (n, s) = (self.n, self.tab.stages);
@@ -260,8 +270,7 @@ impl Stepper for Rodas {
                 self.q[r * n + m] = acc;
             }
         }
-        sys.rhs(t_new, x_new, &mut self.f0);
-        stats.rhs_evals += 1;
+        self.f0_here = false;
     }
 
     /// `x(θ) = (1−θ) x0 + θ (x1 + (1−θ) (q1 + θ (q2 + θ q3)))`.
