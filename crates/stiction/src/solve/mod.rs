@@ -53,7 +53,8 @@ pub enum Method {
     Rodasp,
     /// Rosenbrock Rodas5P (Steinebach 2023), order 5(4), L-stable, stiffly accurate,
     /// adaptive, a Jacobian per step, order-4 dense output from its stages: the fewest steps
-    /// of the stiff methods at tight tolerances.
+    /// of the stiff methods at tight tolerances. Not a W-method: with a differenced Jacobian
+    /// at rtol ≲ 1e-10 the difference's error shows in its error estimate (extra rejections).
     Rodas5p,
 }
 
