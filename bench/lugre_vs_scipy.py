@@ -5,7 +5,10 @@ against scipy's solve_ivp in the same run.
 Reference: scipy Radau at rtol 1e-10 (atol 1e-12). For each tolerance the script measures the
 error of x(t) on a 0.1 s grid against the reference (max abs error / max |x|) and the median
 wall time of several runs; it then prints our wall-time ratio against scipy at matched error
-(scipy's time interpolated log-log at our error).
+(scipy's time interpolated log-log at our error), and the issue's targets: for the error
+bounds 1e-6 and 1e-8, the cheapest setting of each solver (over rtol and atol = rtol * 1e-2 or
+rtol * 1e-4, the same scan for LSODA and for ours) whose error is within the bound, and LSODA's
+time over ours (target >= 300x at 1e-6, >= 100x at 1e-8).
 
 Usage: python3 bench/lugre_vs_scipy.py [--repeat N]
 Installs numpy and scipy into bench/.venv if they are missing.
@@ -76,7 +79,8 @@ def main():
     for method in ["Radau", "BDF", "LSODA"]:
         pts = []
         for af in [1e-2] + ([1e-4] if method == "LSODA" else []):
-            for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8] + ([1e-9, 1e-10, 1e-11] if method == "LSODA" else []):
+            tight = [3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10, 3e-11, 1e-11]
+            for rtol in [1e-4, 1e-5, 1e-6] + (tight if method == "LSODA" else [1e-7, 1e-8]):
                 w, x, st = scipy_run(method, rtol, rtol * af, max(1, repeat // 2))
                 e = err(x, ref)
                 (pts if af == 1e-2 else extra).append((e, w))
@@ -86,7 +90,7 @@ def main():
     ours_repeat = max(repeat, 51)
     for ours_method in ["ros34pw2", "rodasp", "rodas5p"]:
         for af in [1e-2, 1e-4]:
-            for rtol in [1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10]:
+            for rtol in [1e-4, 1e-5, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9, 1e-10]:
                 w, x, d = ours(rtol, ours_repeat, ours_method, rtol * af)
                 e = err(x, ref)
                 (rows if af == 1e-2 else extra).append((ours_method, rtol, e, w, af))

@@ -1,5 +1,5 @@
 //! Criterion bench: the LuGre stick-slip rig (Table I, 30 s simulated) with the default
-//! stiff method at three tolerances, and DP5 for comparison.
+//! stiff method at three tolerances, RODASP and Rodas5P at tight ones, and DP5 for comparison.
 //!
 //! `cargo bench -p stiction --bench lugre_rig`
 
@@ -11,9 +11,15 @@ use stiction::solve::{Method, Tolerance};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("lugre_rig_30s");
-    for (method, rtol) in
-        [(Method::Ros34pw2, 1e-6), (Method::Ros34pw2, 1e-8), (Method::Ros34pw2, 1e-10), (Method::Dp5, 1e-8)]
-    {
+    for (method, rtol) in [
+        (Method::Ros34pw2, 1e-6),
+        (Method::Ros34pw2, 1e-8),
+        (Method::Ros34pw2, 1e-10),
+        (Method::Rodasp, 1e-8),
+        (Method::Rodas5p, 1e-8),
+        (Method::Rodas5p, 1e-9),
+        (Method::Dp5, 1e-8),
+    ] {
         let opts = Options {
             method,
             tol: Tolerance { rtol, atol: rtol * 1e-2 },
