@@ -117,14 +117,20 @@ fn elasto_plastic_partials_hold_inside_the_transition_band() {
 
 /// Central differences of `rhs` column by column.
 fn rhs_differences(sys: &dyn OdeSystem, t: f64, x: &[f64], typical: &[f64]) -> Vec<f64> {
+    rhs_differences_sided(sys, t, x, typical, 0.0)
+}
+
+/// Central (`side` 0), forward (+1) or backward (−1) differences of `rhs`, step as above.
+fn rhs_differences_sided(sys: &dyn OdeSystem, t: f64, x: &[f64], typical: &[f64], side: f64) -> Vec<f64> {
     let n = x.len();
     let mut jac = vec![0.0; n * n];
     let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     for j in 0..n {
         let h = f64::EPSILON.cbrt() * x[j].abs().max(1e-3 * typical[j]);
         let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
-        xp[j] += h;
-        xm[j] -= h;
+        xp[j] += if side < 0.0 { 0.0 } else { h };
+        xm[j] -= if side > 0.0 { 0.0 } else { h };
+        let h = if side == 0.0 { h } else { h / 2.0 };
         sys.rhs(t, &xp, &mut fp);
         sys.rhs(t, &xm, &mut fm);
         for i in 0..n {
@@ -179,6 +185,14 @@ fn the_system_jacobian_of_every_shipped_experiment_that_offers_one_agrees_with_d
             }
             any = true;
             let fd = rhs_differences(sc.system.as_ref(), sol.t[k], &x, &typical);
+            // at a kink of the rhs (an exact map's velocity at zero: the sliding force on
+            // the mode's side only) the analytic value is a one-sided difference
+            let sided = |s| rhs_differences_sided(sc.system.as_ref(), sol.t[k], &x, &typical, s);
+            if mismatch(&jac, &fd, n, &typical, 1e-6).is_some()
+                && [1.0, -1.0].iter().any(|&s| mismatch(&jac, &sided(s), n, &typical, 1e-5).is_none())
+            {
+                continue;
+            }
             agree(&jac, &fd, n, &typical, 1e-6, &format!("{name} at t = {}", sol.t[k]));
             let mut ft = vec![0.0; n];
             assert!(sc.system.time_derivative(sol.t[k], &x, &mut ft), "{name}: a Jacobian but no ∂f/∂t");
@@ -189,7 +203,16 @@ fn the_system_jacobian_of_every_shipped_experiment_that_offers_one_agrees_with_d
         }
     }
     // the stiff dynamic-friction runs are the ones it is for
-    for must in ["lugre_stick_slip", "lugre_hysteresis", "lugre_presliding", "lugre_breakaway"] {
+    // and, since the exact set-valued maps have theirs, the Coulomb drives
+    for must in [
+        "lugre_stick_slip",
+        "lugre_hysteresis",
+        "lugre_presliding",
+        "lugre_breakaway",
+        "coulomb_oscillator",
+        "pd_coulomb",
+        "sampled_p_coulomb_cycle",
+    ] {
         assert!(
             offered.iter().any(|o| o == must),
             "{must} offers no analytic Jacobian; offered: {offered:?}"

@@ -4,16 +4,22 @@
 //! `∂ẋp/∂xp = J_p + b_u ∂u/∂xp + b_F (∂F/∂pos · ∂pos/∂xp + ∂F/∂v · e_v)`,
 //! `∂ẋp/∂z = b_F ∂F/∂z`, `∂ż/∂xp = ∂ż/∂pos · ∂pos/∂xp + ∂ż/∂v · e_v`, `∂ż/∂z` the model's.
 //!
-//! Offered where every part has its form (the contact position one state, `Plant::position_index`)
-//! and nothing is set-valued: a single-valued law
-//! (dynamic models, viscous) without an applied-force law (Karnopp), no relay (sliding-mode)
-//! law and no continuous controller states. A continuous stateless feedback law enters by
+//! Offered where every part has its form (the contact position one state, `Plant::position_index`):
+//! a single-valued law (dynamic models, viscous) without an applied-force law (Karnopp), or a
+//! set-valued map under the exact treatment — sliding, the sliding force `F_ss(v)` on the
+//! mode's side of `v = 0` (its partials; zero past it, where the rhs holds `F_ss(d·0⁺)`);
+//! stuck, `v̇ = 0` (where the friction force enters only the velocity row) —, no relay
+//! (sliding-mode) law and no continuous controller states. Why for the exact maps: a
+//! differenced Jacobian's √ε error reaches a non-W method's error estimate at O(h²)
+//! (Rodas5P at rtol 1e-11 on a Coulomb drive rejected a third of its steps, and a
+//! stroboscopic shooting stalled on the noise). A continuous stateless feedback law enters by
 //! central differences of `u(pos, v)` (two evaluations of the law, not of the system).
 //! Everything else answers `false` and is differenced by the stepper as before.
 
 use super::FrictionSystem;
 use crate::model::control::Actuation;
 use crate::model::friction::{partials, Contact};
+use crate::model::stick_slip::Mode;
 
 /// Largest plant and internal-state sizes assembled on the stack.
 const MAX_P: usize = 4;
@@ -22,8 +28,13 @@ const MAX_Z: usize = 2;
 impl FrictionSystem {
     /// Whether the analytic forms apply (module docs).
     fn offers_jacobian(&self) -> bool {
-        self.fs.is_none()
-            && !self.needs_f_app
+        // a set-valued map under the exact treatment: its sliding force is single-valued on
+        // each side of v = 0 and the stuck mode holds v fixed (see `exact_partials`)
+        let friction = match self.fs {
+            None => !self.needs_f_app,
+            Some(_) => self.exact().is_some() && self.nz == 0,
+        };
+        friction
             && self.relay.is_none()
             && self.act.n_states() == 0
             && self.ip.is_some()
@@ -59,6 +70,9 @@ impl FrictionSystem {
             ft[i] = dt[i] + du[i] * u_dot;
         }
         ft[np..n].fill(0.0);
+        if self.fs.is_some() && self.mode == Mode::Stuck {
+            ft[self.iv] = 0.0;
+        }
         ft[..n].iter().all(|v| v.is_finite())
     }
 
@@ -87,7 +101,21 @@ impl FrictionSystem {
         let c = Contact::moving(pos, v);
         let z = &x[np..n];
         let mut p = [0.0; (1 + MAX_Z) * (2 + MAX_Z)];
-        if !self.friction.partials(&c, z, &mut p[..partials::len(nz)]) {
+        let stuck = self.fs.is_some() && self.mode == Mode::Stuck;
+        if stuck {
+            // v̇ = 0 while stuck (the row is zeroed below); the force, f_app, enters no other
+            // row where only the velocity row carries it — else difference the system
+            if (0..np).any(|i| i != self.iv && df[i] != 0.0) {
+                return false;
+            }
+        } else if self.fs.is_some() {
+            // sliding in direction d: F_ss(v) while v has the sign of d (and at v = 0, the
+            // slip's start, where the motion goes that way), past zero the constant
+            // F_ss(d·0⁺) (the rhs's `slip_force`)
+            if c.v * self.mode.direction() >= 0.0 && !self.friction.partials(&c, z, &mut p[..2]) {
+                return false;
+            }
+        } else if !self.friction.partials(&c, z, &mut p[..partials::len(nz)]) {
             return false;
         }
         // ∂u/∂pos, ∂u/∂v: zero for a prescribed input and a sampled (held) law
@@ -124,6 +152,9 @@ impl FrictionSystem {
                 jac[(np + r) * n + j] = row[0] * dp + row[1] * dv;
             }
             jac[(np + r) * n + np..(np + r + 1) * n].copy_from_slice(&row[2..]);
+        }
+        if stuck {
+            jac[self.iv * n..(self.iv + 1) * n].fill(0.0);
         }
         jac[..n * n].iter().all(|v| v.is_finite())
     }
