@@ -155,3 +155,28 @@ fn the_dynamic_balance_of_undamped_lugre_shifts_the_frequency_as_its_closed_form
     );
     assert!((d.velocity_amplitude - a).abs() < 1e-6 * a, "A {} vs {a}", d.velocity_amplitude);
 }
+
+/// The grid scanned with the rough quadrature (200 panels) finds the same brackets, so the
+/// same amplitudes to the bit, as the full one — for a discontinuous law (Coulomb + viscous,
+/// the Stribeck dip) and for one with kinks inside the panels (a saturated viscous law, where
+/// the rough quadrature is ~1e-6 off), while the rough values do differ from the full ones.
+#[test]
+fn a_rough_scan_of_n_gives_the_same_balance_as_the_full_quadrature() {
+    let stribeck = stiction::model::friction::Stribeck::new(1.0, 1.5, 0.3, 2.0, 0.2).unwrap();
+    let laws: Vec<Box<dyn Fn(f64) -> f64>> = vec![
+        Box::new(|v: f64| v.signum() + 0.2 * v),
+        Box::new(move |v: f64| stiction::model::friction::FrictionModel::steady_force(&stribeck, v)),
+        Box::new(|v: f64| (3.0 * v).clamp(-1.0, 1.0)),
+    ];
+    for (k, law) in laws.iter().enumerate() {
+        let full = |a: f64| df::memoryless(law, a).re;
+        let rough = |a: f64| df::memoryless_rough(law, a).re;
+        let want = LOOP.predict_static(full, 1e-4, 1e3);
+        assert!(!want.is_empty(), "law {k}: no balance");
+        assert_eq!(LOOP.predict_static_scanned(full, rough, 1e-4, 1e3), want, "law {k}");
+    }
+    // the kinked law's rough N(A) is not the full one: the test is not vacuous
+    let sat = |v: f64| (3.0 * v).clamp(-1.0, 1.0);
+    let (f, r) = (df::memoryless(sat, 0.77).re, df::memoryless_rough(sat, 0.77).re);
+    assert!(f != r && (f - r).abs() < 1e-5 * f.abs(), "{f} vs {r}");
+}

@@ -132,11 +132,38 @@ impl PidLoop {
     /// Every amplitude in `[a_lo, a_hi]` where a memoryless law's real `N(A)` balances the
     /// loop (sign changes on a logarithmic grid of 400 points, refined by bisection to 1e-13).
     pub fn predict_static(&self, n: impl Fn(f64) -> f64, a_lo: f64, a_hi: f64) -> Vec<Prediction> {
+        self.predict_static_scanned(&n, &n, a_lo, a_hi)
+    }
+
+    /// [`Self::predict_static`] with the grid's signs from a cheaper `scan` of `N(A)` (e.g.
+    /// [`crate::analysis::nonlinearity_df::memoryless_rough`]): where the scan's `N(A) − c` is
+    /// within 1e-3 of `max(|c|, |N|)` of zero, `n` itself is evaluated, so a scan that errs by
+    /// less than that (the rough quadrature: ~1e-6) gives the same signs, the same brackets,
+    /// the same bisection and the same amplitudes as `n` alone. Why: the grid was 90 % of the
+    /// `N(A)` evaluations of `pid_coulomb_df_cycle` (401 quadratures of 20 000 nodes).
+    pub fn predict_static_scanned(
+        &self,
+        n: impl Fn(f64) -> f64,
+        scan: impl Fn(f64) -> f64,
+        a_lo: f64,
+        a_hi: f64,
+    ) -> Vec<Prediction> {
         let Some((omega, target)) = self.static_target() else { return Vec::new() };
         let f = |a: f64| n(a) - target;
         let grid: Vec<f64> = (0..=400).map(|k| a_lo * (a_hi / a_lo).powf(k as f64 / 400.0)).collect();
         // each grid point once (an `N(A)` is a 20 000-node quadrature)
-        let values: Vec<f64> = grid.iter().map(|&a| f(a)).collect();
+        let values: Vec<f64> = grid
+            .iter()
+            .map(|&a| {
+                let ns = scan(a);
+                let r = ns - target;
+                if r.abs() <= 1e-3 * target.abs().max(ns.abs()) || !r.is_finite() {
+                    f(a)
+                } else {
+                    r
+                }
+            })
+            .collect();
         let mut out = Vec::new();
         for (w, fw) in grid.windows(2).zip(values.windows(2)) {
             let (mut lo, mut hi) = (w[0], w[1]);

@@ -97,10 +97,23 @@ const GL5: [(f64, f64); 5] = [
 /// `panels⁻²`; 2000 panels give ~1e-8 there and full precision for smooth laws.
 const PANELS: usize = 2000;
 
+/// Panels of [`memoryless_rough`]: ~1e-6 at a kink (`panels⁻²`), full precision for smooth laws.
+const ROUGH_PANELS: usize = 200;
+
 /// `N(A)` of a memoryless law `f` (any shape, odd or not), by quadrature.
 pub fn memoryless(f: impl Fn(f64) -> f64, a: f64) -> Gain {
+    quadrature(&f, a, nodes(PANELS))
+}
+
+/// [`memoryless`] on a tenth of the panels: for scans that only need the sign of `N(A) − c`
+/// away from its zeros, and for figures (10× fewer evaluations of the law).
+pub fn memoryless_rough(f: impl Fn(f64) -> f64, a: f64) -> Gain {
+    quadrature(&f, a, nodes(ROUGH_PANELS))
+}
+
+fn quadrature(f: &impl Fn(f64) -> f64, a: f64, nodes: &[(f64, f64)]) -> Gain {
     let mut b1 = 0.0;
-    for &(c, s) in nodes() {
+    for &(c, s) in nodes {
         b1 += c * f(a * s) * s;
     }
     Gain::real(b1 / (PI * a))
@@ -110,13 +123,15 @@ pub fn memoryless(f: impl Fn(f64) -> f64, a: f64) -> Gain {
 /// half period): per node its weight `h w/2` and `sin θ`, computed once — they do not depend
 /// on the law or the amplitude, and the `sin` of 20 000 nodes per `N(A)` was 83 % of a
 /// hunting analysis that solves for the cycle's amplitude (`pid_coulomb_df_cycle`).
-fn nodes() -> &'static [(f64, f64)] {
+fn nodes(panels: usize) -> &'static [(f64, f64)] {
     static NODES: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
-    NODES.get_or_init(|| {
-        let h = PI / PANELS as f64;
-        let mut v = Vec::with_capacity(2 * PANELS * GL5.len());
+    static ROUGH: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    let cell = if panels == ROUGH_PANELS { &ROUGH } else { &NODES };
+    cell.get_or_init(|| {
+        let h = PI / panels as f64;
+        let mut v = Vec::with_capacity(2 * panels * GL5.len());
         for half in [0.0, PI] {
-            for p in 0..PANELS {
+            for p in 0..panels {
                 let mid = half + (p as f64 + 0.5) * h;
                 for (x, w) in GL5 {
                     let th = mid + 0.5 * h * x;
@@ -132,6 +147,11 @@ fn nodes() -> &'static [(f64, f64)] {
 /// dynamic law it is the limit of [`dynamic`] at low frequency and large amplitude).
 pub fn steady(model: &dyn FrictionModel, a: f64) -> Gain {
     memoryless(|v| model.steady_force(v), a)
+}
+
+/// [`steady`] by [`memoryless_rough`].
+pub fn steady_rough(model: &dyn FrictionModel, a: f64) -> Gain {
+    memoryless_rough(|v| model.steady_force(v), a)
 }
 
 /// `N(A, ω)` of a friction law, from the steady response of the contact driven by the velocity

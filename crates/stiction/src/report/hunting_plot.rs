@@ -5,7 +5,7 @@
 //! prediction is empty. The curves are `PidLoop::balance_picture`'s; this file only draws.
 
 use super::{plot, ReportError};
-use crate::analysis::nonlinearity_df::steady;
+use crate::analysis::nonlinearity_df::steady_rough;
 use crate::experiment::analyses::hunting::pid_loop;
 use crate::experiment::analyses::HuntingResult;
 use crate::scenario::spec::PlotFormat;
@@ -23,7 +23,7 @@ pub fn write(
         return Ok(Vec::new());
     };
     let a_mid = h.predicted.last().map_or(1.0, |p| p.velocity_amplitude);
-    let pic = l.balance_picture(|a| steady(model.as_ref(), a), a_mid);
+    let pic = l.balance_picture(|a| steady_rough(model.as_ref(), a), a_mid);
     let (gx, gy): (Vec<f64>, Vec<f64>) = pic.g.iter().map(|g| (g.re, g.im)).unzip();
     let (lx, ly): (Vec<f64>, Vec<f64>) = pic.locus.iter().map(|g| (g.re, g.im)).unzip();
     let omegas = &pic.omegas;

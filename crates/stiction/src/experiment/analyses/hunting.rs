@@ -16,7 +16,7 @@ use super::{velocity_index, Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
 use crate::analysis::frf::FrfSettings;
 use crate::analysis::hunting::{PidLoop, Prediction};
-use crate::analysis::nonlinearity_df::{dynamic, gain_of, steady};
+use crate::analysis::nonlinearity_df::{dynamic, gain_of, steady, steady_rough};
 use crate::scenario::control_spec::{ActuatorSpec, ControllerSpec};
 use crate::scenario::spec::{InputSpec, PlantSpec, ScenarioSpec};
 use crate::scenario::{Scenario, SpecError};
@@ -129,7 +129,12 @@ impl Analysis for Hunting {
         let l = pid_loop(&sc.spec)?;
         let model = crate::scenario::build::friction(&sc.spec.friction).map_err(|e| e.message)?;
         let [lo, hi] = cfg.amplitudes;
-        let predicted = l.predict_static(|a| steady(model.as_ref(), a).re, lo, hi);
+        let predicted = l.predict_static_scanned(
+            |a| steady(model.as_ref(), a).re,
+            |a| steady_rough(model.as_ref(), a).re,
+            lo,
+            hi,
+        );
         let reason = if !predicted.is_empty() {
             None
         } else if l.static_target().is_none() {
