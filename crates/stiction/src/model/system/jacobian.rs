@@ -29,7 +29,7 @@ impl FrictionSystem {
     /// Whether the analytic forms apply (module docs).
     fn offers_jacobian(&self) -> bool {
         // a set-valued map under the exact treatment: its sliding force is single-valued on
-        // each side of v = 0 and the stuck mode holds v fixed (see `exact_partials`)
+        // each side of v = 0 and the stuck mode holds v fixed (see `jacobian_body`)
         let friction = match self.fs {
             None => !self.needs_f_app,
             Some(_) => self.exact().is_some() && self.nz == 0,
