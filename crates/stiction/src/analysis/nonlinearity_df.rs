@@ -102,13 +102,13 @@ const ROUGH_PANELS: usize = 200;
 
 /// `N(A)` of a memoryless law `f` (any shape, odd or not), by quadrature.
 pub fn memoryless(f: impl Fn(f64) -> f64, a: f64) -> Gain {
-    quadrature(&f, a, nodes(PANELS))
+    quadrature(&f, a, nodes(false))
 }
 
 /// [`memoryless`] on a tenth of the panels: for scans that only need the sign of `N(A) − c`
 /// away from its zeros, and for figures (10× fewer evaluations of the law).
 pub fn memoryless_rough(f: impl Fn(f64) -> f64, a: f64) -> Gain {
-    quadrature(&f, a, nodes(ROUGH_PANELS))
+    quadrature(&f, a, nodes(true))
 }
 
 fn quadrature(f: &impl Fn(f64) -> f64, a: f64, nodes: &[(f64, f64)]) -> Gain {
@@ -123,10 +123,11 @@ fn quadrature(f: &impl Fn(f64) -> f64, a: f64, nodes: &[(f64, f64)]) -> Gain {
 /// half period): per node its weight `h w/2` and `sin θ`, computed once — they do not depend
 /// on the law or the amplitude, and the `sin` of 20 000 nodes per `N(A)` was 83 % of a
 /// hunting analysis that solves for the cycle's amplitude (`pid_coulomb_df_cycle`).
-fn nodes(panels: usize) -> &'static [(f64, f64)] {
+/// `rough`: [`ROUGH_PANELS`] panels, else [`PANELS`].
+fn nodes(rough: bool) -> &'static [(f64, f64)] {
     static NODES: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
     static ROUGH: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
-    let cell = if panels == ROUGH_PANELS { &ROUGH } else { &NODES };
+    let (cell, panels) = if rough { (&ROUGH, ROUGH_PANELS) } else { (&NODES, PANELS) };
     cell.get_or_init(|| {
         let h = PI / panels as f64;
         let mut v = Vec::with_capacity(2 * panels * GL5.len());

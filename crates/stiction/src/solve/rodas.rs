@@ -18,8 +18,8 @@
 //! consistent (`Γ` from `C` and `γ` reproduces `c` and `d`), satisfy the order conditions up
 //! to 4 in the `(α, γ)` form, and show order 5 in a convergence test.
 
-use super::linalg::{lu_factor, lu_solve};
-use super::rosenbrock::{jacobian, JacobianWork};
+use super::linalg::lu_solve;
+use super::rosenbrock::{factor_w, jacobian, JacobianWork};
 use super::{Stats, Stepper, Tolerance};
 use crate::core::OdeSystem;
 
@@ -172,14 +172,7 @@ impl Rodas {
         let hg = h * tab.gamma;
         // W = I − hγJ; the stage equations times hγ:
         // W u_i = hγ f_i + γ Σ_j C_ij u_j + h² γ d_i f_t
-        for i in 0..n {
-            for j in 0..n {
-                w[i * n + j] = -hg * jac[i * n + j];
-            }
-            w[i * n + i] += 1.0;
-        }
-        stats.factorizations += 1;
-        if !lu_factor(w, n, piv) {
+        if !factor_w(jac, hg, w, n, piv, stats) {
             return f64::INFINITY;
         }
         let gc = &self.gc[..s * s];

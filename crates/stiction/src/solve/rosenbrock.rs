@@ -261,6 +261,27 @@ pub(crate) fn jacobian<S: OdeSystem + ?Sized>(
     stats.jacobians += 1;
 }
 
+/// `W = I − hγ J` (`hg = hγ`) written into `w` and factorised in place for [`lu_solve`];
+/// `false` if singular. Shared by both Rosenbrock forms.
+#[inline(always)]
+pub(crate) fn factor_w(
+    jac: &[f64],
+    hg: f64,
+    w: &mut [f64],
+    n: usize,
+    piv: &mut [usize],
+    stats: &mut Stats,
+) -> bool {
+    for i in 0..n {
+        for j in 0..n {
+            w[i * n + j] = -hg * jac[i * n + j];
+        }
+        w[i * n + i] += 1.0;
+    }
+    stats.factorizations += 1;
+    lu_factor(w, n, piv)
+}
+
 impl Rosenbrock {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
@@ -293,14 +314,7 @@ impl Rosenbrock {
             (&self.jac[..n * n], &mut self.w[..n * n], &mut self.piv[..2 * n], &mut self.k[..s * n]);
         let (f0, ft) = (&self.f0[..n], &self.ft[..n]);
         let (tmp, tmp2) = (&mut self.tmp[..n], &mut self.tmp2[..n]);
-        for i in 0..n {
-            for j in 0..n {
-                w[i * n + j] = -h * tab.gamma * jac[i * n + j];
-            }
-            w[i * n + i] += 1.0;
-        }
-        stats.factorizations += 1;
-        if !lu_factor(w, n, piv) {
+        if !factor_w(jac, h * tab.gamma, w, n, piv, stats) {
             return f64::INFINITY;
         }
         for i in 0..s {
