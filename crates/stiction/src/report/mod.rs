@@ -12,6 +12,7 @@ pub(crate) mod legend;
 pub mod parquet_out;
 mod pixel_path;
 pub(crate) mod plot;
+mod png_out;
 pub mod recorders;
 pub mod replot;
 pub mod reproduce;

@@ -235,7 +235,7 @@ pub fn panels_with(
             draw(SVGBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels, layout)
         }
         Some("png") => {
-            draw(BitMapBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels, layout)
+            super::png_out::write(path, (1000, h), |root| draw(root, title, xlabel, panels, layout))
         }
         other => Err(format!("unknown plot format {other:?}: use .png or .svg")),
     }

@@ -101,25 +101,51 @@ pub struct PlotBuffer {
     t0: f64,
     t1: f64,
     buckets: usize,
-    slot: Option<Slot>,
+    slot: Slot,
 }
 
 /// The kept rows of the current time slot: first, last, and per column the minimum and
-/// maximum, each with its sequence number.
+/// maximum, each with its sequence number. Flat and reused from slot to slot: a row is copied
+/// into its place, never allocated (a `Vec` per sample and per new extreme was 15 % of a whole
+/// `stiction run` with figures, most of it `malloc`/`free`).
+#[derive(Default)]
 struct Slot {
-    index: usize,
-    first: (u64, Vec<f64>),
-    last: (u64, Vec<f64>),
-    min: Vec<(u64, Vec<f64>)>,
-    max: Vec<(u64, Vec<f64>)>,
+    /// The time slot's index, `None` before the first sample of one.
+    index: Option<usize>,
+    /// Samples so far in the slot, less one.
     seq: u64,
+    /// Values per row.
+    width: usize,
+    /// The sequence number of each kept row: `[first, last, min of column 0.., max of column 0..]`.
+    seqs: Vec<u64>,
+    /// Those rows, `width` values each.
+    rows: Vec<f64>,
+    /// The sample being kept, `(t, x, y)`.
+    row: Vec<f64>,
+    /// [`PlotBuffer::flush`]'s time order of the kept rows.
+    order: Vec<usize>,
+}
+
+impl Slot {
+    fn keep(&mut self, k: usize) {
+        let w = self.width;
+        self.rows[k * w..(k + 1) * w].copy_from_slice(&self.row);
+        self.seqs[k] = self.seq;
+    }
 }
 
 impl PlotBuffer {
     /// A buffer over `[t0, t1]` with `buckets` time slots (at most `2 + 2·columns` samples
     /// each).
     pub fn new(t0: f64, t1: f64, buckets: usize) -> Self {
-        PlotBuffer { names: Vec::new(), columns: Vec::new(), t0, t1, buckets: buckets.max(1), slot: None }
+        PlotBuffer {
+            names: Vec::new(),
+            columns: Vec::new(),
+            t0,
+            t1,
+            buckets: buckets.max(1),
+            slot: Slot::default(),
+        }
     }
     /// Column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
@@ -133,15 +159,20 @@ impl PlotBuffer {
         let f = ((t - self.t0) / span).clamp(0.0, 1.0);
         ((f * self.buckets as f64) as usize).min(self.buckets - 1)
     }
+    /// Appends the slot's kept rows to the columns in time order, each once.
     fn flush(&mut self) {
-        let Some(s) = self.slot.take() else { return };
-        let mut rows: Vec<(u64, Vec<f64>)> = vec![s.first, s.last];
-        rows.extend(s.min);
-        rows.extend(s.max);
-        rows.sort_by_key(|r| r.0);
-        rows.dedup_by_key(|r| r.0);
-        for (_, row) in rows {
-            for (c, v) in self.columns.iter_mut().zip(row) {
+        let s = &mut self.slot;
+        if s.index.take().is_none() {
+            return;
+        }
+        s.order.clear();
+        s.order.extend(0..s.seqs.len());
+        // stable: rows of one sample (the same values) stay together, and one is kept
+        s.order.sort_by_key(|&k| s.seqs[k]);
+        s.order.dedup_by_key(|k| s.seqs[*k]);
+        let w = s.width;
+        for &k in &s.order {
+            for (c, &v) in self.columns.iter_mut().zip(&s.rows[k * w..(k + 1) * w]) {
                 c.push(v);
             }
         }
@@ -156,42 +187,46 @@ impl Recorder for PlotBuffer {
     fn begin(&mut self, s: &[String], o: &[String]) {
         self.names = crate::sim::column_names(s, o).into_iter().map(String::from).collect();
         self.columns = vec![Vec::new(); self.names.len()];
-        self.slot = None;
+        self.slot.index = None;
     }
     fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
         let index = self.index(t);
-        if self.slot.as_ref().is_some_and(|s| s.index != index) {
+        if self.slot.index.is_some_and(|i| i != index) {
             self.flush();
         }
-        let row: Vec<f64> = std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).collect();
-        match &mut self.slot {
-            None => {
-                let n = row.len();
-                let first = (0, row);
-                self.slot = Some(Slot {
-                    index,
-                    last: first.clone(),
-                    min: vec![first.clone(); n],
-                    max: vec![first.clone(); n],
-                    first,
-                    seq: 0,
-                });
+        let s = &mut self.slot;
+        s.row.clear();
+        s.row.push(t);
+        s.row.extend_from_slice(x);
+        s.row.extend_from_slice(y);
+        let n = s.row.len();
+        if s.index.is_none() {
+            // a new slot: the sample is first, last and every extreme
+            s.index = Some(index);
+            s.seq = 0;
+            s.width = n;
+            s.seqs.clear();
+            s.seqs.resize(2 + 2 * n, 0);
+            s.rows.clear();
+            for _ in 0..2 + 2 * n {
+                s.rows.extend_from_slice(&s.row);
             }
-            Some(s) => {
-                s.seq += 1;
-                let seq = s.seq;
-                for j in 0..row.len() {
-                    // NaN never replaces a kept value (comparisons with NaN are false)
-                    if row[j] < s.min[j].1[j] || s.min[j].1[j].is_nan() {
-                        s.min[j] = (seq, row.clone());
-                    }
-                    if row[j] > s.max[j].1[j] || s.max[j].1[j].is_nan() {
-                        s.max[j] = (seq, row.clone());
-                    }
-                }
-                s.last = (seq, row);
+            return Flow::Continue;
+        }
+        s.seq += 1;
+        for j in 0..n {
+            // NaN never replaces a kept value (comparisons with NaN are false)
+            let (lo, hi) = (2 + j, 2 + n + j);
+            let kept_lo = s.rows[lo * n + j];
+            if s.row[j] < kept_lo || kept_lo.is_nan() {
+                s.keep(lo);
+            }
+            let kept_hi = s.rows[hi * n + j];
+            if s.row[j] > kept_hi || kept_hi.is_nan() {
+                s.keep(hi);
             }
         }
+        s.keep(1);
         Flow::Continue
     }
 }
@@ -353,6 +388,72 @@ mod tests {
         assert!((max - 1.0).abs() < 1e-9, "{max}");
         // bounded: at most first, last, min and max of each of the 2 columns per slot
         assert!(x.len() <= 400 * 6, "{}", x.len());
+    }
+
+    /// The rows a slot keeps, by the definition: of each slot's samples the first, the last,
+    /// and per column the first sample at its minimum and at its maximum (a NaN is replaced by
+    /// the next value, never kept over one), each sample once, in time order.
+    fn kept_by_definition(t0: f64, t1: f64, buckets: usize, rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let slot_of =
+            |t: f64| ((((t - t0) / (t1 - t0)).clamp(0.0, 1.0) * buckets as f64) as usize).min(buckets - 1);
+        let mut out = Vec::new();
+        let mut k = 0;
+        while k < rows.len() {
+            let mut end = k;
+            while end < rows.len() && slot_of(rows[end][0]) == slot_of(rows[k][0]) {
+                end += 1;
+            }
+            let slot = &rows[k..end];
+            let mut keep = vec![0, slot.len() - 1];
+            for j in 0..slot[0].len() {
+                let (mut lo, mut hi) = (0, 0);
+                for (i, r) in slot.iter().enumerate() {
+                    if r[j] < slot[lo][j] || slot[lo][j].is_nan() {
+                        lo = i;
+                    }
+                    if r[j] > slot[hi][j] || slot[hi][j].is_nan() {
+                        hi = i;
+                    }
+                }
+                keep.extend([lo, hi]);
+            }
+            keep.sort();
+            keep.dedup();
+            out.extend(keep.into_iter().map(|i| slot[i].clone()));
+            k = end;
+        }
+        out
+    }
+
+    #[test]
+    fn kept_rows_are_those_of_the_definition_nans_and_ties_included() {
+        // three columns with ties, NaNs (also at a slot's start) and runs of equal values
+        let rows: Vec<Vec<f64>> = (0..5000)
+            .map(|k| {
+                let t = k as f64 * 2e-3;
+                let a = if k % 97 == 0 { f64::NAN } else { ((k * 7919) % 101) as f64 };
+                let b = if k % 50 == 0 { f64::NAN } else { (t * 3.0).sin().round() };
+                vec![t, a, b]
+            })
+            .collect();
+        for buckets in [1, 7, 400, 20_000] {
+            let mut buf = PlotBuffer::new(0.0, 10.0, buckets);
+            buf.begin(&["a".to_string()], &["b".to_string()]);
+            for r in &rows {
+                buf.sample(r[0], &r[1..2], &r[2..]);
+            }
+            buf.finish();
+            let want = kept_by_definition(0.0, 10.0, buckets, &rows);
+            let got: Vec<Vec<f64>> =
+                (0..buf.columns[0].len()).map(|i| buf.columns.iter().map(|c| c[i]).collect()).collect();
+            assert_eq!(got.len(), want.len(), "buckets {buckets}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    g.iter().zip(w).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "buckets {buckets}: {g:?} vs {w:?}"
+                );
+            }
+        }
     }
 
     #[test]
