@@ -233,7 +233,7 @@ where
 pub fn draw(path: &Path, h: &Heat) -> Result<(), String> {
     super::plot::register_font();
     match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => super::png_out::write(path, (900, 760), |root| render(root, h)),
+        Some("png") => super::png_out::write(path, (900, 760), |root, _| render(root, h)),
         Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), h),
         other => Err(format!("unknown plot format {other:?}")),
     }

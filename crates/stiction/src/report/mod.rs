@@ -18,6 +18,7 @@ pub mod replot;
 pub mod reproduce;
 mod rest_errors;
 mod shards;
+mod stroke;
 pub mod study;
 mod study_table;
 mod summary_plot;

@@ -3,6 +3,7 @@
 //! licence) is registered with plotters' `ab_glyph` backend, so no system fonts are needed.
 
 use super::pixel_path::visible_vertices;
+use super::stroke::Stroke;
 use super::ticks::Axis;
 use plotters::prelude::*;
 use std::path::Path;
@@ -16,6 +17,11 @@ pub(crate) fn register_font() {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
 }
+
+/// Half the width [px] of a PNG figure's curves: the same ink as plotters' "2-px" polygon
+/// strokes that they replace (measured on `smc_continuous`'s comparison figure: 2 514, 2 832
+/// and 3 084 px of ink at 1.0, 1.2, 1.4 against plotters' 2 860).
+const HALF_WIDTH: f64 = 1.2;
 
 /// One line: label and points.
 pub struct Series<'a> {
@@ -124,6 +130,7 @@ fn draw<DB: DrawingBackend>(
     xlabel: &str,
     panels: &[Panel],
     layout: &Layout,
+    mut strokes: Option<&mut Vec<Stroke>>,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -180,18 +187,28 @@ where
             .map_err(e)?;
         for (n, &k) in shown.iter().enumerate() {
             let color = Palette99::pick(k).to_rgba();
-            // segment by segment: a 2-px polyline gets mitred joins, and at a narrow zig-zag
-            // (a relay switching ever faster) the mitre spikes far beyond the data and the
-            // panel (plotters-rs/plotters#347); separate segments have no joins
             // only the vertices the raster shows (`pixel_path`): most segments of a long run
             // are empty or straight continuations once rounded to pixels
             let px: Vec<(i32, i32)> = pts[k].iter().map(|p| chart.backend_coord(p)).collect();
-            let path: Vec<(f64, f64)> = visible_vertices(&px).into_iter().map(|i| pts[k][i]).collect();
-            chart
-                .draw_series(
-                    path.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
-                )
-                .map_err(e)?;
+            let visible = visible_vertices(&px);
+            if let Some(strokes) = strokes.as_deref_mut() {
+                // a raster's curves are painted after plotters has drawn the rest (`stroke`),
+                // with round joins, through the same pixels as its segments
+                let (xr, yr) = chart.plotting_area().get_pixel_range();
+                let clip = |(x, y): (i32, i32)| (x.clamp(xr.start, xr.end), y.clamp(yr.start, yr.end));
+                let px = visible.iter().map(|&i| clip(px[i])).collect();
+                strokes.push(Stroke { px, rgb: color.rgb(), alpha: color.alpha(), half_width: HALF_WIDTH });
+            } else {
+                let path: Vec<(f64, f64)> = visible.iter().map(|&i| pts[k][i]).collect();
+                // segment by segment: a 2-px polyline gets mitred joins, and at a narrow
+                // zig-zag (a relay switching ever faster) the mitre spikes far beyond the data
+                // and the panel (plotters-rs/plotters#347); separate segments have no joins
+                chart
+                    .draw_series(
+                        path.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
+                    )
+                    .map_err(e)?;
+            }
             if has_legend {
                 let y = 20 + 20 * n as i32;
                 legend_area
@@ -232,11 +249,11 @@ pub fn panels_with(
     let h = layout.height.unwrap_or((260 * panels.len().max(1)) as u32 + 40);
     match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => {
-            draw(SVGBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels, layout)
+            draw(SVGBackend::new(path, (1000, h)).into_drawing_area(), title, xlabel, panels, layout, None)
         }
-        Some("png") => {
-            super::png_out::write(path, (1000, h), |root| draw(root, title, xlabel, panels, layout))
-        }
+        Some("png") => super::png_out::write(path, (1000, h), |root, strokes| {
+            draw(root, title, xlabel, panels, layout, Some(strokes))
+        }),
         other => Err(format!("unknown plot format {other:?}: use .png or .svg")),
     }
 }

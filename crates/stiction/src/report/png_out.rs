@@ -12,16 +12,20 @@
 use std::io::BufWriter;
 use std::path::Path;
 
+use super::stroke::{paint, Stroke};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-/// Draws a `w × h` figure with `draw` and writes it to `path` as an 8-bit RGB PNG.
+/// Draws a `w × h` figure with `draw`, paints the strokes it leaves (the curves, see
+/// [`stroke`](super::stroke)) over it, and writes it to `path` as an 8-bit RGB PNG.
 pub(crate) fn write<F>(path: &Path, (w, h): (u32, u32), draw: F) -> Result<(), String>
 where
-    F: FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+    F: FnOnce(DrawingArea<BitMapBackend<'_>, Shift>, &mut Vec<Stroke>) -> Result<(), String>,
 {
     let mut buf = vec![0u8; w as usize * h as usize * 3];
-    draw(BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area())?;
+    let mut strokes = Vec::new();
+    draw(BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area(), &mut strokes)?;
+    paint(&mut buf, (w, h), &strokes);
     encode(path, (w, h), &buf)
 }
 
@@ -52,7 +56,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("t.png");
         let (w, h) = (320u32, 200u32);
-        let paint = |root: DrawingArea<BitMapBackend<'_>, Shift>| -> Result<(), String> {
+        let draw = |root: DrawingArea<BitMapBackend<'_>, Shift>| -> Result<(), String> {
             let s = |x: &dyn std::fmt::Debug| format!("{x:?}");
             root.fill(&WHITE).map_err(|x| s(&x))?;
             let mut ch = ChartBuilder::on(&root)
@@ -67,9 +71,9 @@ mod tests {
             ch.draw_series(LineSeries::new(pts, RED.stroke_width(2))).map_err(|x| s(&x))?;
             root.present().map_err(|x| s(&x))
         };
-        write(&path, (w, h), paint).unwrap();
+        write(&path, (w, h), |root, _| draw(root)).unwrap();
         let mut want = vec![0u8; (w * h * 3) as usize];
-        paint(BitMapBackend::with_buffer(&mut want, (w, h)).into_drawing_area()).unwrap();
+        draw(BitMapBackend::with_buffer(&mut want, (w, h)).into_drawing_area()).unwrap();
 
         let dec = png::Decoder::new(std::fs::File::open(&path).unwrap());
         let mut reader = dec.read_info().unwrap();
@@ -84,7 +88,7 @@ mod tests {
 
     #[test]
     fn an_unwritable_path_is_an_error_naming_it() {
-        let err = write(Path::new("/nonexistent-dir/x.png"), (10, 10), |_| Ok(())).unwrap_err();
+        let err = write(Path::new("/nonexistent-dir/x.png"), (10, 10), |_, _| Ok(())).unwrap_err();
         assert!(err.contains("/nonexistent-dir/x.png"), "{err}");
     }
 }
