@@ -90,7 +90,14 @@ pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
     if !err.is_finite() {
         return 0.25;
     }
-    let f = if err == 0.0 { FAC_MAX } else { SAFETY * inverse_root(err, q + 1) };
+    // where the factor is clamped to FAC_MAX anyway (err ≤ (SAFETY/FAC_MAX)^(q+1), with a
+    // margin of 1e-12 that no root's rounding can cross: the result is the same bits), no
+    // root: a step held short by a sample instant or output time is usually such a step
+    let f = if err <= (SAFETY / FAC_MAX).powi(q as i32 + 1) * (1.0 - 1e-12) {
+        FAC_MAX
+    } else {
+        SAFETY * inverse_root(err, q + 1)
+    };
     let max = if after_reject { 1.0 } else { FAC_MAX };
     f.clamp(FAC_MIN, max)
 }
@@ -98,6 +105,21 @@ pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_factor_skips_the_root_only_where_it_is_clamped_anyway() {
+        for q in 1..=5 {
+            let edge = (SAFETY / FAC_MAX).powi(q as i32 + 1);
+            for e in [0.0, 1e-300, edge * 0.5, edge * (1.0 - 2e-12), edge, edge * (1.0 + 1e-12), edge * 1.01, 0.3, 1.0, 7.0] {
+                let by_root = (SAFETY * e.powf(-1.0 / (q + 1) as f64)).clamp(FAC_MIN, FAC_MAX);
+                let got = step_factor(e, q, false);
+                assert!((got - by_root).abs() <= 4.0 * f64::EPSILON * by_root, "q {q}, err {e:e}: {got} vs {by_root}");
+                if e <= edge * (1.0 - 1e-12) {
+                    assert_eq!(got, FAC_MAX);
+                }
+            }
+        }
+    }
 
     #[test]
     fn predictive_factor_follows_gustafssons_formula_and_its_limits() {
