@@ -110,10 +110,24 @@ mod tests {
     fn the_factor_skips_the_root_only_where_it_is_clamped_anyway() {
         for q in 1..=5 {
             let edge = (SAFETY / FAC_MAX).powi(q as i32 + 1);
-            for e in [0.0, 1e-300, edge * 0.5, edge * (1.0 - 2e-12), edge, edge * (1.0 + 1e-12), edge * 1.01, 0.3, 1.0, 7.0] {
+            for e in [
+                0.0,
+                1e-300,
+                edge * 0.5,
+                edge * (1.0 - 2e-12),
+                edge,
+                edge * (1.0 + 1e-12),
+                edge * 1.01,
+                0.3,
+                1.0,
+                7.0,
+            ] {
                 let by_root = (SAFETY * e.powf(-1.0 / (q + 1) as f64)).clamp(FAC_MIN, FAC_MAX);
                 let got = step_factor(e, q, false);
-                assert!((got - by_root).abs() <= 4.0 * f64::EPSILON * by_root, "q {q}, err {e:e}: {got} vs {by_root}");
+                assert!(
+                    (got - by_root).abs() <= 4.0 * f64::EPSILON * by_root,
+                    "q {q}, err {e:e}: {got} vs {by_root}"
+                );
                 if e <= edge * (1.0 - 1e-12) {
                     assert_eq!(got, FAC_MAX);
                 }

@@ -332,9 +332,12 @@ impl OdeSystem for FrictionSystem {
         let mut index = index;
         if let Some(fs) = self.exact() {
             if index == 0 {
-                if self.mode != Mode::Stuck {
-                    x[self.iv] = 0.0;
-                }
+                // the guard fires at v = 0: at a velocity zero of a slip and at a break-away
+                // alike. A stuck contact's velocity is zero up to the round-off of the stage
+                // solves (pivoting mixes its row of W with the others: ~1e-19 m/s); left in at
+                // a break-away with Fs = Fc (no net force yet, v ~ t²), a negative one fired the
+                // new slip mode's guard at once, a spurious "graze"
+                x[self.iv] = 0.0;
                 let (c, _) = self.contact(t, x);
                 let (mode, label) = transition(self.mode, c.f_app, fs);
                 self.mode = mode;
