@@ -404,3 +404,35 @@ fn solver_step_control_is_read_from_the_file_and_an_unknown_one_is_refused() {
     let e = Experiment::from_toml(&bad).map(|_| ()).unwrap_err().to_string();
     assert!(e.contains("step_control") && e.contains("integral") && e.contains("predictive"), "{e}");
 }
+
+#[test]
+fn a_file_whose_runs_execute_in_parallel_returns_them_in_order_each_as_run_alone() {
+    // three runs (base, plain_pid, clegg) with events and resets: executed together (in
+    // parallel, writing files) each is the run executed alone in memory
+    let e = Experiment::from_file(shipped("reset_integral_coulomb")).unwrap();
+    let alone = e.run_all().unwrap();
+    let out = std::env::temp_dir().join(format!("stiction-par-{}", std::process::id()));
+    let opts = stiction::report::RunOptions {
+        out_dir: out.clone(),
+        formats: None,
+        plots: Some(vec![]),
+        progress: stiction::report::recorders::ProgressMode::Off,
+    };
+    let together = stiction::report::execute(&mut e.runs().unwrap(), &opts).unwrap();
+    let names: Vec<&str> = together.iter().map(|r| r.run.as_str()).collect();
+    assert_eq!(
+        names,
+        ["reset_integral_coulomb", "reset_integral_coulomb-plain_pid", "reset_integral_coulomb-clegg"]
+    );
+    for (a, b) in alone.iter().zip(&together) {
+        assert_eq!(a.run, b.run);
+        assert_eq!(a.final_state, b.final_state, "{}", a.run);
+        assert_eq!(a.events, b.events, "{}", a.run);
+        assert_eq!(a.stats.accepted_steps, b.stats.accepted_steps, "{}", a.run);
+        // its CSV holds its own trajectory: the last row is the final state
+        let csv = std::fs::read_to_string(out.join(format!("{}.csv", b.run))).unwrap();
+        let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(last[1..1 + b.final_state.len()], b.final_state[..], "{}", b.run);
+    }
+    let _ = std::fs::remove_dir_all(out);
+}

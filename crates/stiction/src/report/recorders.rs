@@ -250,6 +250,8 @@ pub const LINE_EVERY_S: f64 = 5.0;
 /// Progress over simulated time: a bar on a terminal, or lines in a log.
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
+    /// The terminal area the bar is drawn in, shared by runs in flight together.
+    area: indicatif::MultiProgress,
     lines: Option<f64>,
     label: String,
     started: std::time::Instant,
@@ -260,11 +262,17 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// Progress over `[t0, t_end]`.
-    pub fn new(label: &str, t0: f64, t_end: f64, mode: ProgressMode) -> Self {
+    /// Progress over `[t0, t_end]`, its bar (if any) in `area`: hidden until a run has taken a
+    /// second, then on stderr.
+    pub fn new(
+        label: &str,
+        t0: f64,
+        t_end: f64,
+        mode: ProgressMode,
+        area: &indicatif::MultiProgress,
+    ) -> Self {
         let bar = (mode == ProgressMode::Bar).then(|| {
-            let b =
-                indicatif::ProgressBar::with_draw_target(Some(1000), indicatif::ProgressDrawTarget::hidden());
+            let b = area.add(indicatif::ProgressBar::new(1000));
             b.set_style(
                 indicatif::ProgressStyle::with_template(
                     "{msg} [{bar:40}] {percent}% ({elapsed} / ~{duration})",
@@ -276,6 +284,7 @@ impl Progress {
         });
         Progress {
             bar,
+            area: area.clone(),
             lines: match mode {
                 ProgressMode::Lines(every) => Some(every),
                 _ => None,
@@ -305,7 +314,10 @@ impl Progress {
         }
         let Some(b) = &self.bar else { return };
         if !self.shown && self.started.elapsed().as_secs_f64() > 1.0 {
-            b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            // once for the area (another run in flight may have shown it already)
+            if self.area.is_hidden() {
+                self.area.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            }
             self.shown = true;
         }
         b.set_position((frac * 1000.0) as u64);
