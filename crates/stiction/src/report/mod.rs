@@ -3,6 +3,7 @@
 
 pub mod chart;
 mod chart_table;
+mod csv_out;
 pub mod fit;
 mod frf_out;
 pub(crate) mod heatmap;

@@ -1,10 +1,9 @@
 //! Recorders used by experiment runs: CSV streamed to disk (bounded memory), a decimating
 //! buffer for plots, an event log, a progress bar, and a tee over several of them.
 
-use crate::core::units::{is_code, label, UnitSystem};
+pub use super::csv_out::CsvRecorder;
 pub use crate::sim::Tee;
 use crate::sim::{Event, Flow, Recorder};
-use std::io::Write;
 
 /// One CSV cell: an integral value of an `integer` column (a mode code, a count) as an
 /// integer, anything else in the shortest form that reads back to the same `f64`.
@@ -28,62 +27,6 @@ pub(crate) fn push_cell(out: &mut String, v: f64, integer: bool) {
         out.push_str("NaN");
     } else {
         out.push_str(if v > 0.0 { "inf" } else { "-inf" });
-    }
-}
-
-/// Streams every sample as a CSV row (`t`, states, outputs) through a buffered writer.
-pub struct CsvRecorder<W: Write> {
-    w: W,
-    row: String,
-    units: UnitSystem,
-    /// Per column: a small-integer code, written as an integer.
-    code: Vec<bool>,
-    /// First I/O error, if any (the run is stopped on it).
-    pub error: Option<std::io::Error>,
-}
-
-impl<W: Write> CsvRecorder<W> {
-    /// Write to `w`; the header names each column with its unit, `x [m]` (pandas reads it as
-    /// the column name; our data readers match `x` to `x [m]`).
-    pub fn new(w: W, units: UnitSystem) -> Self {
-        CsvRecorder { w, row: String::new(), units, code: Vec::new(), error: None }
-    }
-    /// Flush and report the first error.
-    pub fn finish(mut self) -> std::io::Result<()> {
-        if let Some(e) = self.error.take() {
-            return Err(e);
-        }
-        self.w.flush()
-    }
-}
-
-impl<W: Write> Recorder for CsvRecorder<W> {
-    fn begin(&mut self, s: &[String], o: &[String]) {
-        let names = crate::sim::column_names(s, o);
-        self.code = names.iter().map(|n| is_code(n)).collect();
-        let head: Vec<String> = names.iter().map(|n| label(n, self.units)).collect();
-        // names are identifiers with a unit, `x [m]`: nothing a CSV reader needs quoted
-        if let Err(e) = writeln!(self.w, "{}", head.join(",")) {
-            self.error = Some(e.into());
-        }
-    }
-    fn sample(&mut self, t: f64, x: &[f64], y: &[f64]) -> Flow {
-        // one reused line buffer; numbers need no CSV quoting
-        self.row.clear();
-        for (k, v) in std::iter::once(t).chain(x.iter().copied()).chain(y.iter().copied()).enumerate() {
-            if k > 0 {
-                self.row.push(',');
-            }
-            push_cell(&mut self.row, v, self.code.get(k).copied().unwrap_or(false));
-        }
-        self.row.push('\n');
-        match self.w.write_all(self.row.as_bytes()) {
-            Ok(()) => Flow::Continue,
-            Err(e) => {
-                self.error = Some(e);
-                Flow::Stop
-            }
-        }
     }
 }
 
