@@ -10,7 +10,7 @@
 //! Below the break-away displacement `z_ba` the contact is purely elastic: no drift under
 //! small oscillating forces, where LuGre drifts.
 
-use super::shapes::{stribeck_gauss, stribeck_gauss_slope};
+use super::shapes::{stribeck_gauss, stribeck_gauss_and_slope};
 use super::{sgn, Contact, FrictionModel, ParamError, ParamSpec};
 use crate::core::params::validate;
 
@@ -138,8 +138,7 @@ impl FrictionModel for ElastoPlastic {
         let (zd_v, zd_z) = if v == 0.0 {
             (1.0, 0.0)
         } else {
-            let g = stribeck_gauss(self.fc, self.fs, self.vs, v);
-            let dg = stribeck_gauss_slope(self.fc, self.fs, self.vs, v);
+            let (g, dg) = stribeck_gauss_and_slope(self.fc, self.fs, self.vs, v);
             let alpha = self.alpha(z, v);
             let big_z = g / self.sigma0;
             let (a, b) = (z.abs(), self.z_ba);

@@ -11,7 +11,7 @@
 //! Properties: `|z(0)| ≤ Fs/σ0 ⇒ |z(t)| ≤ Fs/σ0`; with constant `σ1` the map `v → F` is
 //! passive only where `σ1 ≤ 4 g(v)/|v|` (reported by [`FrictionModel::warnings`]).
 
-use super::shapes::{stribeck_gauss, stribeck_gauss_slope};
+use super::shapes::{stribeck_gauss, stribeck_gauss_and_slope};
 use super::{Contact, FrictionModel, ParamError, ParamSpec, ParamWarning};
 use crate::core::params::validate;
 
@@ -79,7 +79,12 @@ impl LuGre {
     /// Bristle rate `dz/dt = v − σ0 |v| z / g(v)` [m/s].
     #[inline]
     pub fn zdot(&self, v: f64, z: f64) -> f64 {
-        v - self.sigma0 * v.abs() * z / self.g(v)
+        self.zdot_at(v, z, self.g(v))
+    }
+    /// [`LuGre::zdot`] with `g(v)` known.
+    #[inline]
+    fn zdot_at(&self, v: f64, z: f64, g: f64) -> f64 {
+        v - self.sigma0 * v.abs() * z / g
     }
     /// Does the passivity condition `σ1(v) |v| ≤ 4 g(v)` hold at `v`?
     pub fn passive_at(&self, v: f64) -> bool {
@@ -153,8 +158,8 @@ impl FrictionModel for LuGre {
     fn partials(&self, c: &Contact, z: &[f64], p: &mut [f64]) -> bool {
         // ż = v − σ0 |v| z / g,  F = σ0 z + σ1(v) ż + σ2 v; layout [F; ż] × [x, v, z]
         let (v, z) = (c.v, z[0]);
-        let (g, dg) = (self.g(v), stribeck_gauss_slope(self.fc, self.fs, self.vs, v));
-        let zd = self.zdot(v, z);
+        let (g, dg) = stribeck_gauss_and_slope(self.fc, self.fs, self.vs, v);
+        let zd = self.zdot_at(v, z, g);
         let zd_z = -self.sigma0 * v.abs() / g;
         let zd_v = 1.0 - self.sigma0 * z * (super::sgn(v) * g - v.abs() * dg) / (g * g);
         let s1 = self.sigma1_at(v);

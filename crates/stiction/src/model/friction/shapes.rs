@@ -20,12 +20,14 @@ pub fn stribeck(fc: f64, fs: f64, vs: f64, delta: f64, v: f64) -> f64 {
     fc + (fs - fc) * exp_neg(r)
 }
 
-/// `d/dv` of [`stribeck_gauss`]: `(Fs − Fc) e^{−(v/vs)²} (−2v/vs²)` [N·s/m] (analytic
-/// Jacobians of the models built on it).
+/// [`stribeck_gauss`] and its slope `d/dv = (Fs − Fc) e^{−(v/vs)²} (−2v/vs²)` [N·s/m] from one
+/// exponential (the analytic Jacobians of the models built on it need both; `exp` was ~12 %
+/// of a LuGre rig run). The curve is bit-identical to [`stribeck_gauss`] (tested).
 #[inline]
-pub fn stribeck_gauss_slope(fc: f64, fs: f64, vs: f64, v: f64) -> f64 {
+pub fn stribeck_gauss_and_slope(fc: f64, fs: f64, vs: f64, v: f64) -> (f64, f64) {
     let r = v / vs;
-    (fs - fc) * exp_neg(r * r) * (-2.0 * v / (vs * vs))
+    let e = exp_neg(r * r);
+    (fc + (fs - fc) * e, (fs - fc) * e * (-2.0 * v / (vs * vs)))
 }
 
 /// Gaussian Stribeck magnitude (δ = 2), the LuGre paper's `σ0 g(v)` [N].
@@ -37,7 +39,19 @@ pub fn stribeck_gauss(fc: f64, fs: f64, vs: f64, v: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::exp_neg;
+    use super::{exp_neg, stribeck_gauss, stribeck_gauss_and_slope};
+
+    #[test]
+    fn one_exponential_gives_the_bits_of_the_curve_and_its_slope() {
+        let (fc, fs, vs) = (1.0, 1.5, 0.001);
+        for k in -4000i32..=4000 {
+            let v = f64::from(k) * 1.37e-6 * (1.0 + f64::from(k.abs()) / 40.0);
+            let (g, dg) = stribeck_gauss_and_slope(fc, fs, vs, v);
+            assert_eq!(g.to_bits(), stribeck_gauss(fc, fs, vs, v).to_bits(), "v = {v:e}");
+            let slope = (fs - fc) * (-(v / vs).powi(2)).exp() * (-2.0 * v / (vs * vs));
+            assert_eq!(dg.to_bits(), slope.to_bits(), "v = {v:e}");
+        }
+    }
 
     #[test]
     fn exp_neg_is_bit_identical_to_exp_across_the_underflow() {
