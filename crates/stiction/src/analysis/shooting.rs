@@ -16,7 +16,8 @@
 //! outside — unstable. Finite differences of the map rather than a monodromy matrix with
 //! saltation matrices at every event: the simulator already locates the events exactly, and
 //! differencing the located map needs no derivative of any guard or reset; the price is
-//! `2 (n − 1)` extra runs per Newton step. On the LuGre hunting cycle the leading multiplier
+//! `2 (n − 1)` extra runs per Newton step, which are independent and run in parallel (rayon;
+//! the same bits as one after another, tested). On the LuGre hunting cycle the leading multiplier
 //! (6.1458e-3) agrees to 1.5e-5 relative over difference steps 1e-6 to 1e-4 (forward
 //! differences moved it by 1e-2 over the same range).
 //!
@@ -29,6 +30,7 @@
 use crate::core::{EventAction, OdeSystem};
 use crate::sim::{NullRecorder, Options, Sampling, Simulator, Status};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 
 /// The system with one more guard: the sectioned state crossing the level. Stops at the first
 /// upward crossing; starts "above", so the start on the section is not a crossing.
@@ -89,7 +91,8 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Section<'_, S> {
 }
 
 /// A map of a section onto itself: `map(y)` is the image of `y` and the time it took.
-pub trait Poincare {
+/// `Sync`: [`shoot`] evaluates it at several points at once.
+pub trait Poincare: Sync {
     /// `P(y)` and the return time, or why there is none.
     fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String>;
 }
@@ -120,7 +123,7 @@ impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> ReturnMap<F> {
     }
 }
 
-impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> Poincare for ReturnMap<F> {
+impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String> + Sync> Poincare for ReturnMap<F> {
     fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String> {
         let mut sys = (self.make)()?;
         let mut sec = Section { inner: sys.as_mut(), index: self.index, level: self.level, above: true };
@@ -153,7 +156,7 @@ pub struct Stroboscopic<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> {
     pub t0: f64,
 }
 
-impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String>> Poincare for Stroboscopic<F> {
+impl<F: Fn() -> Result<Box<dyn OdeSystem + Send>, String> + Sync> Poincare for Stroboscopic<F> {
     fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String> {
         let mut sys = (self.make)()?;
         let opts = Options { sampling: Sampling::None, ..self.options.clone() };
@@ -200,6 +203,50 @@ fn scaled_max(r: &[f64], s: &[f64]) -> f64 {
     r.iter().zip(s).map(|(a, b)| (a / b).abs()).fold(0.0, f64::max)
 }
 
+/// `P(y)` (where `center`) and the central-difference Jacobian `DP(y)`: the `2n (+1)` runs
+/// are independent, so they run in parallel under rayon; each run is the one a serial loop
+/// would make (the same bits), and of several failures the first in the serial order
+/// (`P(y)`, then coordinate by coordinate, `+h` before `−h`) is the one returned.
+fn map_and_jacobian(
+    pm: &impl Poincare,
+    y: &[f64],
+    scale: &[f64],
+    fd_step: f64,
+    center: bool,
+) -> Result<(Option<(Vec<f64>, f64)>, DMatrix<f64>), String> {
+    let n = y.len();
+    let jobs: Vec<Option<(usize, f64)>> = center
+        .then_some(None)
+        .into_iter()
+        .chain((0..n).flat_map(|j| {
+            let h = fd_step * scale[j];
+            [Some((j, h)), Some((j, -h))]
+        }))
+        .collect();
+    let runs: Vec<Result<(Vec<f64>, f64), String>> = jobs
+        .par_iter()
+        .map(|job| match *job {
+            None => pm.map(y),
+            Some((j, d)) => {
+                let mut yj = y.to_vec();
+                yj[j] += d;
+                pm.map(&yj).map_err(|e| format!("difference run {j}: {e}"))
+            }
+        })
+        .collect();
+    let mut runs = runs.into_iter();
+    let at_y = if center { Some(runs.next().expect("the centre run")?) } else { None };
+    let mut dp = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let h = fd_step * scale[j];
+        let (pp, pm_) = (runs.next().expect("a +h run")?.0, runs.next().expect("a -h run")?.0);
+        for i in 0..n {
+            dp[(i, j)] = (pp[i] - pm_[i]) / (2.0 * h);
+        }
+    }
+    Ok((at_y, dp))
+}
+
 /// Shoot from `y0`: Newton on `P(y) − y` with a finite-difference `DP` and a halving line
 /// search; the multipliers are the eigenvalues of `DP` at the last point.
 pub fn shoot(pm: &impl Poincare, y0: &[f64], o: ShootingOptions) -> Result<Cycle, String> {
@@ -208,27 +255,15 @@ pub fn shoot(pm: &impl Poincare, y0: &[f64], o: ShootingOptions) -> Result<Cycle
     // per-coordinate scale: a state near zero (a bristle deflection) still has its own size
     let scale: Vec<f64> = y0.iter().map(|v| v.abs().max(1e-6 * big).max(1e-12)).collect();
     let mut y = y0.to_vec();
-    let mut evaluations = 1;
-    let (mut py, mut period) = pm.map(&y)?;
+    // the first P(y0) runs beside the first Jacobian's difference runs
+    let (first, mut dp) = map_and_jacobian(pm, &y, &scale, o.fd_step, true)?;
+    let (mut py, mut period) = first.expect("the centre run");
+    let mut evaluations = 1 + 2 * n;
     let mut iterations = 0;
     loop {
         let r: Vec<f64> = py.iter().zip(&y).map(|(p, q)| p - q).collect();
         let res = scaled_max(&r, &scale);
-        // the Jacobian of the map at y (also what the multipliers come from)
-        let mut dp = DMatrix::zeros(n, n);
-        for j in 0..n {
-            let h = o.fd_step * scale[j];
-            let side = |d: f64| {
-                let mut yj = y.clone();
-                yj[j] += d;
-                pm.map(&yj).map(|(p, _)| p).map_err(|e| format!("difference run {j}: {e}"))
-            };
-            let (pp, pm_) = (side(h)?, side(-h)?);
-            evaluations += 2;
-            for i in 0..n {
-                dp[(i, j)] = (pp[i] - pm_[i]) / (2.0 * h);
-            }
-        }
+        // dp: the Jacobian of the map at y (also what the multipliers come from)
         if res < o.tol || iterations >= o.max_iter {
             let mut mult: Vec<(f64, f64)> = dp.complex_eigenvalues().iter().map(|c| (c.re, c.im)).collect();
             mult.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
@@ -271,5 +306,94 @@ pub fn shoot(pm: &impl Poincare, y0: &[f64], o: ShootingOptions) -> Result<Cycle
         py = pt;
         period = tt;
         iterations += 1;
+        dp = map_and_jacobian(pm, &y, &scale, o.fd_step, false)?.1;
+        evaluations += 2 * n;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{shoot, Cycle, Poincare, ShootingOptions};
+
+    /// `P(y) = y* + A (y − y*) + 0.3 (y − y*)²` (component-wise square): fixed point `y*`,
+    /// Jacobian `A` there; a map fails (no return) where `Σ y` exceeds `fail_above`.
+    struct Quadratic {
+        a: [[f64; 3]; 3],
+        fix: [f64; 3],
+        fail_above: f64,
+    }
+
+    impl Poincare for Quadratic {
+        fn map(&self, y: &[f64]) -> Result<(Vec<f64>, f64), String> {
+            let sum: f64 = y.iter().sum();
+            if sum > self.fail_above {
+                return Err(format!("no return from Σy = {sum:e}"));
+            }
+            let d: Vec<f64> = (0..3).map(|i| y[i] - self.fix[i]).collect();
+            let p = (0..3)
+                .map(|i| self.fix[i] + (0..3).map(|j| self.a[i][j] * d[j]).sum::<f64>() + 0.3 * d[i] * d[i]);
+            Ok((p.collect(), 2.0 + d[0]))
+        }
+    }
+
+    const A: [[f64; 3]; 3] = [[0.5, 0.1, 0.0], [0.0, -0.25, 0.2], [0.05, 0.0, 0.1]];
+    const FIX: [f64; 3] = [1.0, -2.0, 0.5];
+    const OPTS: ShootingOptions = ShootingOptions { max_iter: 20, tol: 1e-12, fd_step: 1e-6 };
+
+    fn on(threads: usize, pm: &Quadratic, y0: &[f64]) -> Result<Cycle, String> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| shoot(pm, y0, OPTS))
+    }
+
+    #[test]
+    fn newton_finds_the_fixed_point_and_the_multipliers_are_the_eigenvalues_of_the_jacobian() {
+        let pm = Quadratic { a: A, fix: FIX, fail_above: f64::INFINITY };
+        let c = on(2, &pm, &[1.2, -1.7, 0.4]).unwrap();
+        assert!(c.converged && c.iterations >= 2, "{c:?}");
+        for (y, f) in c.y.iter().zip(FIX) {
+            assert!((y - f).abs() < 1e-11, "{:?}", c.y);
+        }
+        assert!((c.period - 2.0).abs() < 1e-11);
+        // the runs counted: 1 + 6 at the start, per Newton step its line search and 6 more
+        assert!(c.evaluations >= 1 + 6 * (c.iterations + 1) + c.iterations, "{c:?}");
+        // eigenvalues of A, by a characteristic polynomial evaluated at the returned values
+        let det = |l: f64| {
+            let m = |i: usize, j: usize| A[i][j] - if i == j { l } else { 0.0 };
+            m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
+                - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
+                + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))
+        };
+        assert_eq!(c.multipliers.len(), 3);
+        for &(re, im) in &c.multipliers {
+            assert!(im == 0.0 && det(re).abs() < 1e-8, "multiplier {re} + {im}i: det {:e}", det(re));
+        }
+    }
+
+    #[test]
+    fn the_parallel_runs_give_the_bits_of_one_thread() {
+        let pm = Quadratic { a: A, fix: FIX, fail_above: f64::INFINITY };
+        let y0 = [1.3, -1.5, 0.2];
+        let one = on(1, &pm, &y0).unwrap();
+        for threads in [2, 3, 7] {
+            assert_eq!(on(threads, &pm, &y0).unwrap(), one, "{threads} threads");
+        }
+    }
+
+    #[test]
+    fn of_several_failed_runs_the_first_in_serial_order_is_reported() {
+        // Σ y0 = −0.5; the +h runs add 1e-6, 2e-6 and 0.5e-6 (h = 1e-6 × scale 1, 2, 0.5): all
+        // three fail, the −h runs and the centre do not; coordinate 0's is the one reported,
+        // on any number of threads
+        let pm = Quadratic { a: A, fix: FIX, fail_above: -0.5 + 0.4e-6 };
+        for threads in [1, 2, 5] {
+            let e = on(threads, &pm, &[1.0, -2.0, 0.5]).unwrap_err();
+            assert!(e.starts_with("difference run 0: no return"), "{threads} threads: {e}");
+        }
+        // the centre run fails too: its error comes first
+        let pm = Quadratic { a: A, fix: FIX, fail_above: -1.0 };
+        for threads in [1, 2, 5] {
+            let e = on(threads, &pm, &[1.0, -2.0, 0.5]).unwrap_err();
+            assert!(e.starts_with("no return from Σy = -5e-1"), "{threads} threads: {e}");
+        }
     }
 }
