@@ -329,64 +329,86 @@ impl Consts {
         }
     }
 
-    /// Time until the velocity reaches zero under net force `a`, where that zero may lie
-    /// within one sample period, else `None` without computing it: none while accelerating or
-    /// coasting; `tz < ts` is `|v| < |a| ts/m` (undamped) or `|v| < |a| (e^{c ts/m} − 1)/c`
-    /// (damped), tested with a relative margin of 1e-9 so that every zero near the end of the
-    /// interval is still computed exactly (the test only skips zeros that lie beyond the
-    /// interval; its rounding cannot change a result). Saves the division (and the logarithm)
-    /// on the intervals that slide through. One product against `|v|`, not two: LLVM packed
-    /// `(m|v|, ts|a|)` into one two-lane multiply with shuffles around it.
+    /// Whether a velocity zero under net force `a` may lie within one sample period: none
+    /// while accelerating or coasting; `tz < ts` is `|v| < |a| ts/m` (undamped) or
+    /// `|v| < |a| (e^{c ts/m} − 1)/c` (damped), tested with a relative margin of 1e-9 so that
+    /// every zero near the end of the interval is still computed exactly (the test only skips
+    /// zeros that lie beyond the interval; its rounding cannot change a result). Saves the
+    /// division (and the logarithm) on the intervals that slide through. One product against
+    /// `|v|`, not two: LLVM packed `(m|v|, ts|a|)` into one two-lane multiply with shuffles
+    /// around it.
     #[inline(always)]
-    fn zero_within_ts<const DAMPED: bool>(&self, v: f64, a: f64) -> Option<f64> {
-        if v * a >= 0.0 {
-            return None;
-        }
-        if v.abs() > a.abs() * self.zero_reach {
-            return None;
-        }
-        Some(if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a })
+    fn zero_may_lie_within_ts(&self, v: f64, a: f64) -> bool {
+        v * a < 0.0 && v.abs() <= a.abs() * self.zero_reach
     }
 
     /// Exact motion over one sample interval from `(x, v)` under the held force `u`: while
     /// sliding, at most one velocity zero (the net force is constant, so a decelerating slide
     /// stops at most once); from rest (given, or after that zero) the contact sticks for the
     /// rest of the interval if `|u| ≤ F`, else slides in the direction of `u` without a
-    /// further zero. Written as two branches, not a loop over pieces: the "moving?" test is
-    /// then a predicted branch rather than a select on the loop-carried chain. The friction
-    /// force `F sgn(v)` is `F.copysign(v)`: branch-free (the sign flips at every reversal,
-    /// where a branch mispredicts) and one bit operation on the chain instead of a multiply.
+    /// further zero. Written as branches, not a loop over pieces: the "moving?" test is then
+    /// a predicted branch rather than a select on the loop-carried chain. The friction force
+    /// `F sgn(v)` is `F.copysign(v)`: branch-free (the sign flips at every reversal, where a
+    /// branch mispredicts) and one bit operation on the chain instead of a multiply.
     #[inline(always)]
-    fn interval<const DAMPED: bool, const ASYM: bool>(
-        &self,
-        mut x: f64,
-        v: f64,
-        u: f64,
-    ) -> (f64, f64, Interval) {
-        let mut rem = self.ts;
+    fn interval<const DAMPED: bool, const ASYM: bool>(&self, x: f64, v: f64, u: f64) -> (f64, f64, Interval) {
         let mut info = Interval { u, ..Interval::default() };
         if v != 0.0 {
             let a = u - self.dry::<ASYM>(v);
-            match self.zero_within_ts::<DAMPED>(v, a) {
-                Some(tz) if tz < rem => {
-                    x = self.advance::<DAMPED>(x, v, a, &self.span(tz)).0;
-                    rem -= tz;
-                    info.zeros = 1;
-                }
-                _ => {
-                    let (xn, vn) = self.advance::<DAMPED>(x, v, a, &self.full);
-                    return (xn, vn, info);
-                }
-            }
+            let (xn, vn) = if self.zero_may_lie_within_ts(v, a) {
+                self.through_a_zero::<DAMPED, ASYM>(x, v, a, u, &mut info)
+            } else {
+                self.advance::<DAMPED>(x, v, a, &self.full)
+            };
+            return (xn, vn, info);
         }
+        let (xn, vn) = self.from_rest::<DAMPED, ASYM>(x, u, &self.full, &mut info);
+        (xn, vn, info)
+    }
+
+    /// [`Consts::interval`] where a velocity zero may lie inside: its time `tz`, and if it
+    /// does, the motion to it and [`Consts::from_rest`] for the rest (`info` says so). Out of
+    /// line and cold (a zero falls in ~1 of 60 intervals of a slide): its `ln_1p`, `exp_m1`
+    /// and `g` calls, inlined into the sample loop, made LLVM keep the net force of every
+    /// interval in a stack slot (a store and reload on the loop-carried chain: +28 % per
+    /// undamped step). Two values back in registers, the flags through `info`: a returned
+    /// triple came back through memory, and LLVM then packed `(x, v)` into one vector
+    /// register on every path (+70 % per mostly stuck step).
+    #[cold]
+    #[inline(never)]
+    fn through_a_zero<const DAMPED: bool, const ASYM: bool>(
+        &self,
+        x: f64,
+        v: f64,
+        a: f64,
+        u: f64,
+        info: &mut Interval,
+    ) -> (f64, f64) {
+        let tz = if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a };
+        if !(tz < self.ts) {
+            return self.advance::<DAMPED>(x, v, a, &self.full);
+        }
+        info.zeros = 1;
+        let x = self.advance::<DAMPED>(x, v, a, &self.span(tz)).0;
+        self.from_rest::<DAMPED, ASYM>(x, u, &self.span(self.ts - tz), info)
+    }
+
+    /// The rest of an interval (`rest`) from rest at `x` under `u`: stuck if `u` lies inside
+    /// the friction levels (`info.stuck`), else sliding in its direction without a further zero.
+    #[inline(always)]
+    fn from_rest<const DAMPED: bool, const ASYM: bool>(
+        &self,
+        x: f64,
+        u: f64,
+        rest: &Span,
+        info: &mut Interval,
+    ) -> (f64, f64) {
         let holds = if ASYM { u <= self.f && u >= -self.f_neg } else { u.abs() <= self.f };
         if holds {
             info.stuck = true;
-            return (x, 0.0, info);
+            return (x, 0.0);
         }
-        let rest = if info.zeros == 0 { self.full } else { self.span(rem) };
-        let (xn, vn) = self.advance::<DAMPED>(x, 0.0, u - self.dry::<ASYM>(u), &rest);
-        (xn, vn, info)
+        self.advance::<DAMPED>(x, 0.0, u - self.dry::<ASYM>(u), rest)
     }
 
     /// The kinetic friction force for motion in the direction of `s` (`s ≠ 0`): `F sgn s`,
