@@ -22,13 +22,7 @@ fn facade_runs_a_shipped_experiment_with_three_changes_and_its_json_is_the_resul
         .unwrap()
         .runs()
         .unwrap();
-    let out = std::env::temp_dir().join(format!("stiction-api-{}", std::process::id()));
-    let opts = stiction::report::RunOptions {
-        out_dir: out.clone(),
-        formats: None,
-        plots: Some(vec![]),
-        progress: stiction::report::recorders::ProgressMode::Off,
-    };
+    let (out, opts) = quiet_options("api");
     let results = stiction::report::execute(&mut runs, &opts).unwrap();
     let r = &results[0];
     let p = r.analysis.get::<PeriodResult>().expect("a steady cycle");
@@ -411,13 +405,7 @@ fn a_file_whose_runs_execute_in_parallel_returns_them_in_order_each_as_run_alone
     // parallel, writing files) each is the run executed alone in memory
     let e = Experiment::from_file(shipped("reset_integral_coulomb")).unwrap();
     let alone = e.run_all().unwrap();
-    let out = std::env::temp_dir().join(format!("stiction-par-{}", std::process::id()));
-    let opts = stiction::report::RunOptions {
-        out_dir: out.clone(),
-        formats: None,
-        plots: Some(vec![]),
-        progress: stiction::report::recorders::ProgressMode::Off,
-    };
+    let (out, opts) = quiet_options("par");
     let together = stiction::report::execute(&mut e.runs().unwrap(), &opts).unwrap();
     let names: Vec<&str> = together.iter().map(|r| r.run.as_str()).collect();
     assert_eq!(
@@ -435,4 +423,17 @@ fn a_file_whose_runs_execute_in_parallel_returns_them_in_order_each_as_run_alone
         assert_eq!(last[1..1 + b.final_state.len()], b.final_state[..], "{}", b.run);
     }
     let _ = std::fs::remove_dir_all(out);
+}
+
+/// A temporary output folder named by `tag` and options writing the file's data there
+/// without figures or progress bars.
+fn quiet_options(tag: &str) -> (std::path::PathBuf, stiction::report::RunOptions) {
+    let out = std::env::temp_dir().join(format!("stiction-{tag}-{}", std::process::id()));
+    let opts = stiction::report::RunOptions {
+        out_dir: out.clone(),
+        formats: None,
+        plots: Some(vec![]),
+        progress: stiction::report::recorders::ProgressMode::Off,
+    };
+    (out, opts)
 }
