@@ -437,3 +437,57 @@ fn quiet_options(tag: &str) -> (std::path::PathBuf, stiction::report::RunOptions
     };
     (out, opts)
 }
+
+#[test]
+fn figures_drawn_beside_the_analyses_finish_and_leave_the_results_as_without_them() {
+    // lugre_pid_hunting: base and variant in parallel, the base's limit cycle shot with
+    // parallel difference runs while its figure is drawn as a pool task beside it;
+    // solver_dependence: more runs than pool threads, each drawing its figures. Drawn on a
+    // thread of their own joined by a rayon worker, the figures of the second deadlocked the
+    // pool: both are watched by a deadline
+    for name in ["lugre_pid_hunting", "solver_dependence"] {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let e = Experiment::from_file(shipped(name)).unwrap();
+            let (out, mut with_figures) = quiet_options(&format!("figures-{name}"));
+            with_figures.plots = None; // the file's own: PNG
+            let (bare_out, bare) = quiet_options(&format!("no-figures-{name}"));
+            let drawn =
+                stiction::report::execute(&mut e.runs().unwrap(), &with_figures).map_err(|e| e.to_string());
+            let plain = stiction::report::execute(&mut e.runs().unwrap(), &bare).map_err(|e| e.to_string());
+            let _ = std::fs::remove_dir_all(bare_out);
+            tx.send((out, drawn, plain)).unwrap();
+        });
+        let (out, drawn, plain) =
+            rx.recv_timeout(std::time::Duration::from_secs(300)).expect("not done in 300 s (a deadlock?)");
+        let (drawn, plain) = (drawn.unwrap(), plain.unwrap());
+        assert!(drawn.len() >= 2 && drawn.len() == plain.len(), "{name}");
+        let comparable = |r: &stiction::RunResult| {
+            let mut j: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap();
+            j["stats"]["wall_s"] = serde_json::Value::Null;
+            j["files"] = serde_json::Value::Null;
+            j
+        };
+        for (a, b) in drawn.iter().zip(&plain) {
+            assert_eq!(comparable(a), comparable(b), "{}", a.run);
+        }
+        // the files in order: data, the run's figures, the JSON (then the set's overlays)
+        let names: Vec<&str> = drawn[0].files.iter().map(|f| f.rsplit('/').next().unwrap()).collect();
+        assert_eq!(names.first(), Some(&format!("{name}.csv").as_str()), "{names:?}");
+        assert!(names[1].starts_with(name) && names[1].ends_with(".png"), "{names:?}");
+        for f in &drawn[0].files {
+            let bytes = std::fs::read(f).unwrap_or_else(|e| panic!("{f}: {e}"));
+            if f.ends_with(".png") {
+                assert_eq!(bytes[..8], *b"\x89PNG\r\n\x1a\n", "{f}");
+            }
+        }
+        if name == "lugre_pid_hunting" {
+            assert!(drawn[0].analysis.get::<analyses::LimitCycleResult>().is_some_and(|c| c.converged));
+            assert_eq!(
+                names[..3],
+                ["lugre_pid_hunting.csv", "lugre_pid_hunting-timeseries.png", "lugre_pid_hunting.json"]
+            );
+        }
+        let _ = std::fs::remove_dir_all(out);
+    }
+}

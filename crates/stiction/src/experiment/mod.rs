@@ -28,7 +28,7 @@ pub use result::{
     Column, EventRecord, EventSummary, FrictionInfo, Quantity, RunResult, RunStats, SolverInfo,
     SCHEMA_VERSION,
 };
-pub use run::Run;
+pub use run::{Run, Simulated};
 
 pub use crate::scenario::tables::Parameter;
 use crate::scenario::{self, error::did_you_mean, RunSpec, SpecError};

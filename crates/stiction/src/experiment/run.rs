@@ -21,6 +21,14 @@ pub struct Run {
     pub analyses: Vec<Box<dyn Job>>,
 }
 
+/// A run simulated and not yet analysed ([`Run::simulate`], then [`Run::analyse`]).
+pub struct Simulated {
+    started: std::time::Instant,
+    report: crate::sim::Report,
+    crossings: Vec<Vec<crate::analysis::crossings::Crossing>>,
+    log: EventLog,
+}
+
 /// Drops samples before `t_start` (`output.t_start`); events pass.
 struct Window<'a> {
     t_start: f64,
@@ -51,6 +59,14 @@ impl Run {
     /// Simulate, pushing samples to `rec` (e.g. files), and compute the analyses. The
     /// result's columns carry names and units but no values: they went to `rec`.
     pub fn execute(&mut self, rec: &mut dyn Recorder) -> RunResult {
+        let simulated = self.simulate(rec);
+        self.analyse(simulated)
+    }
+
+    /// The first half of [`Run::execute`]: the simulation, samples to `rec`, with the probes
+    /// the analyses asked for. Between the halves `rec` is free (e.g. to draw its figures
+    /// while the analyses run).
+    pub fn simulate(&mut self, rec: &mut dyn Recorder) -> Simulated {
         let started = std::time::Instant::now();
         let sc = &mut self.scenario;
         let probes: Vec<Probe> = self.analyses.iter().flat_map(|j| j.probes().iter().copied()).collect();
@@ -67,6 +83,13 @@ impl Run {
             (report, cx.log)
         };
         drop(tee);
+        Simulated { started, report, crossings, log }
+    }
+
+    /// The second half of [`Run::execute`]: the analyses of a finished simulation of this
+    /// run, into its result (`stats.wall_s` counts from the simulation's start).
+    pub fn analyse(&self, simulated: Simulated) -> RunResult {
+        let Simulated { started, report, crossings, log } = simulated;
         let sc = &self.scenario;
         let mut k = 0;
         let mut entries = Vec::with_capacity(self.analyses.len());

@@ -165,7 +165,7 @@ fn execute_one(
     // 4000 time slots: four per pixel column of a 1000-px figure
     let mut buf = PlotBuffer::new(sc.output.t_start.unwrap_or(sc.t0).max(sc.t0), sc.t_end, 4000);
     let mut progress = Progress::new(&sc.label, sc.t0, sc.t_end, o.progress, bars);
-    let mut result = {
+    let simulated = {
         // the plot buffer only where there are plots to draw
         let mut sinks: Vec<&mut dyn crate::sim::Recorder> = Vec::new();
         if !plots.is_empty() {
@@ -179,11 +179,29 @@ fn execute_one(
         if let Some(p) = pq.as_mut() {
             sinks.push(p);
         }
-        run.execute(&mut Tee(sinks))
+        run.simulate(&mut Tee(sinks))
     };
     progress.finish();
     buf.finish();
     let sc = &run.scenario;
+    // the run's figures are drawn on a thread of their own while the analyses run (a limit
+    // cycle's shooting or an FRF is as long as the figures); they need only the buffer. The
+    // data files finish meanwhile too (the CSV's writer thread drains its last chunks).
+    let jobs: Vec<PlotJob<'_>> =
+        plots.iter().flat_map(|p| plot_jobs(sc, &[(&sc.label, &buf)], &o.out_dir, p.ext(), "")).collect();
+    // A rayon task, not a thread of its own: this runs on a rayon worker, and a worker
+    // blocked on a plain join while the figures wait for the pool deadlocked the pool; at the
+    // end of the scope this thread works on pool tasks until the figures are done.
+    let mut drawn = Ok(Vec::new());
+    let mut result = if jobs.is_empty() {
+        run.analyse(simulated)
+    } else {
+        let slot = &mut drawn;
+        rayon::in_place_scope(|scope| {
+            scope.spawn(move |_| *slot = render(jobs));
+            run.analyse(simulated)
+        })
+    };
     if let Some(c) = csv {
         c.finish().map_err(io(&csv_path))?;
         files.push(csv_path);
@@ -193,9 +211,8 @@ fn execute_one(
         p.finish().map_err(io(&pq_path))?;
         files.push(pq_path);
     }
-    for p in &plots {
-        files.extend(draw_plots(sc, &[(&sc.label, &buf)], &o.out_dir, p.ext(), "")?);
-    }
+    files.extend(drawn?);
+    let sc = &run.scenario;
     if let Some(frf) = result.analysis.get::<FrfResult>() {
         files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
     }
@@ -222,6 +239,21 @@ fn draw_plots(
     ext: &str,
     suffix: &str,
 ) -> Result<Vec<PathBuf>, ReportError> {
+    render(plot_jobs(sc, bufs, dir, ext, suffix))
+}
+
+/// One figure, built and not yet drawn: its file, title, x label, panels and layout.
+type PlotJob<'a> = (PathBuf, String, String, Vec<plot::Panel<'a>>, plot::Layout);
+
+/// The figures of [`draw_plots`], built (what to draw from `sc` and the buffers) but not
+/// drawn: what [`render`] needs holds no reference into the scenario.
+fn plot_jobs<'a>(
+    sc: &Scenario,
+    bufs: &[(&str, &'a PlotBuffer)],
+    dir: &Path,
+    ext: &str,
+    suffix: &str,
+) -> Vec<PlotJob<'a>> {
     let b0 = bufs[0].1;
     let specs: Vec<PlotSpec> = if sc.output.plot.is_empty() {
         let states: Vec<String> =
@@ -248,8 +280,6 @@ fn draw_plots(
     } else {
         sc.output.plot.clone()
     };
-    // the figures are built here and rendered in parallel below (rendering and PNG encoding
-    // are most of the time of a short run)
     let mut jobs = Vec::new();
     for spec in &specs {
         let (name, x) = (&spec.name, &spec.x);
@@ -308,6 +338,12 @@ fn draw_plots(
         let layout = plot::Layout { height: (x != "t" && panels.len() == 1).then_some(640), logx: spec.logx };
         jobs.push((path, title, units::label(x, sc.units), panels, layout));
     }
+    jobs
+}
+
+/// Draw built figures, in parallel (rendering and PNG encoding are most of the time of a
+/// short run).
+fn render(jobs: Vec<PlotJob<'_>>) -> Result<Vec<PathBuf>, ReportError> {
     use rayon::prelude::*;
     jobs.into_par_iter()
         .map(|(path, title, xlabel, panels, layout)| {
