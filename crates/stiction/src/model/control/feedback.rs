@@ -60,6 +60,8 @@ pub struct Feedback {
     /// Force added after the actuator (load disturbance) [N].
     pub disturbance: Input,
     xc: Vec<f64>,
+    /// The sampled law's state rates, reused at every sample (no allocation per sample).
+    dxc: Vec<f64>,
     held: f64,
     pipeline: VecDeque<f64>,
     j: u64,
@@ -86,6 +88,7 @@ impl Feedback {
             sampler,
             disturbance: Input::Constant(0.0),
             xc: vec![0.0; n],
+            dxc: vec![0.0; n],
             held: 0.0,
             pipeline: VecDeque::new(),
             j: 0,
@@ -181,9 +184,11 @@ impl Feedback {
         let sig = self.signals(t, xm, vm);
         let raw = self.controller.output(&sig, &self.xc);
         let applied = self.actuator.apply(raw);
-        let mut d = vec![0.0; self.xc.len()];
-        self.controller.derivatives(&sig, &self.xc, raw, applied, &mut d);
-        for (xc, dx) in self.xc.iter_mut().zip(&d) {
+        let d = &mut self.dxc;
+        d.clear();
+        d.resize(self.xc.len(), 0.0);
+        self.controller.derivatives(&sig, &self.xc, raw, applied, d);
+        for (xc, dx) in self.xc.iter_mut().zip(d.iter()) {
             *xc += s.ts * dx;
         }
         self.controller.on_sample(&sig, &mut self.xc);
