@@ -362,12 +362,12 @@ impl Consts {
             };
             return (xn, vn, info);
         }
-        let (xn, vn) = self.from_rest::<DAMPED, ASYM>(x, u, &self.full, &mut info);
+        let (xn, vn) = self.rest_of_interval::<DAMPED, ASYM>(x, u, &self.full, &mut info);
         (xn, vn, info)
     }
 
     /// [`Consts::interval`] where a velocity zero may lie inside: its time `tz`, and if it
-    /// does, the motion to it and [`Consts::from_rest`] for the rest (`info` says so). Out of
+    /// does, the motion to it and [`Consts::rest_of_interval`] for the rest (`info` says so). Out of
     /// line and cold (a zero falls in ~1 of 60 intervals of a slide): its `ln_1p`, `exp_m1`
     /// and `g` calls, inlined into the sample loop, made LLVM keep the net force of every
     /// interval in a stack slot (a store and reload on the loop-carried chain: +28 % per
@@ -385,18 +385,19 @@ impl Consts {
         info: &mut Interval,
     ) -> (f64, f64) {
         let tz = if DAMPED { self.m_over_c * (-self.c * v / a).ln_1p() } else { -self.m * v / a };
-        if !(tz < self.ts) {
+        // beyond the interval (or NaN): no zero inside after all
+        if tz.is_nan() || tz >= self.ts {
             return self.advance::<DAMPED>(x, v, a, &self.full);
         }
         info.zeros = 1;
         let x = self.advance::<DAMPED>(x, v, a, &self.span(tz)).0;
-        self.from_rest::<DAMPED, ASYM>(x, u, &self.span(self.ts - tz), info)
+        self.rest_of_interval::<DAMPED, ASYM>(x, u, &self.span(self.ts - tz), info)
     }
 
     /// The rest of an interval (`rest`) from rest at `x` under `u`: stuck if `u` lies inside
     /// the friction levels (`info.stuck`), else sliding in its direction without a further zero.
     #[inline(always)]
-    fn from_rest<const DAMPED: bool, const ASYM: bool>(
+    fn rest_of_interval<const DAMPED: bool, const ASYM: bool>(
         &self,
         x: f64,
         u: f64,

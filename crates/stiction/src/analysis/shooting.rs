@@ -203,6 +203,9 @@ fn scaled_max(r: &[f64], s: &[f64]) -> f64 {
     r.iter().zip(s).map(|(a, b)| (a / b).abs()).fold(0.0, f64::max)
 }
 
+/// `P(y)` and its return time (where asked for), and the map's Jacobian there.
+type MapAndJacobian = (Option<(Vec<f64>, f64)>, DMatrix<f64>);
+
 /// `P(y)` (where `center`) and the central-difference Jacobian `DP(y)`: the `2n (+1)` runs
 /// are independent, so they run in parallel under rayon; each run is the one a serial loop
 /// would make (the same bits), and of several failures the first in the serial order
@@ -213,7 +216,7 @@ fn map_and_jacobian(
     scale: &[f64],
     fd_step: f64,
     center: bool,
-) -> Result<(Option<(Vec<f64>, f64)>, DMatrix<f64>), String> {
+) -> Result<MapAndJacobian, String> {
     let n = y.len();
     let jobs: Vec<Option<(usize, f64)>> = center
         .then_some(None)

@@ -84,7 +84,7 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
     std::fs::create_dir_all(&o.out_dir).map_err(io(&o.out_dir))?;
     // one terminal area for the bars of runs in flight together
     let bars = indicatif::MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden());
-    let done: Vec<Result<(RunResult, PlotBuffer, Vec<PlotFormat>), ReportError>> =
+    let done: Vec<Result<RunDone, ReportError>> =
         runs.par_iter_mut().map(|run| execute_one(run, o, &bars)).collect();
     let mut out: Vec<RunResult> = Vec::new();
     let mut buffers = Vec::new();
@@ -130,13 +130,17 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
     Ok(out)
 }
 
+/// What one run of [`execute`] leaves for the set's overlays: its result, its plot buffer
+/// and its figure formats.
+type RunDone = (RunResult, PlotBuffer, Vec<PlotFormat>);
+
 /// One run of [`execute`]: its data, analyses, plots and JSON summary, and the plot buffer
 /// for the overlays of the whole set.
 fn execute_one(
     run: &mut Run,
     o: &RunOptions,
     bars: &indicatif::MultiProgress,
-) -> Result<(RunResult, PlotBuffer, Vec<PlotFormat>), ReportError> {
+) -> Result<RunDone, ReportError> {
     let sc = &run.scenario;
     let formats = o.formats.clone().unwrap_or_else(|| sc.output.formats.clone());
     let plots = o.plots.clone().unwrap_or_else(|| sc.output.plots.clone());

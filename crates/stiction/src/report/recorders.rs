@@ -96,7 +96,7 @@ impl PlotBuffer {
     }
     fn index(&self, t: f64) -> usize {
         let span = self.t1 - self.t0;
-        if !(span > 0.0) || !t.is_finite() {
+        if span.is_nan() || span <= 0.0 || !t.is_finite() {
             return 0;
         }
         let f = ((t - self.t0) / span).clamp(0.0, 1.0);
