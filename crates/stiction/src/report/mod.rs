@@ -188,14 +188,14 @@ fn execute_one(
     progress.finish();
     buf.finish();
     let sc = &run.scenario;
-    // the run's figures are drawn on a thread of their own while the analyses run (a limit
-    // cycle's shooting or an FRF is as long as the figures); they need only the buffer. The
-    // data files finish meanwhile too (the CSV's writer thread drains its last chunks).
+    // The run's figures are drawn while the analyses run (a limit cycle's shooting or an FRF
+    // takes as long as the figures): they need only the buffer, and the CSV's writer thread
+    // drains its last chunks meanwhile too. A rayon task, not a thread of its own: this runs
+    // on a rayon worker, and a worker blocked on a plain join while the figures waited for
+    // the pool deadlocked it; at the end of the scope this thread works on pool tasks until
+    // the figures are done.
     let jobs: Vec<PlotJob<'_>> =
         plots.iter().flat_map(|p| plot_jobs(sc, &[(&sc.label, &buf)], &o.out_dir, p.ext(), "")).collect();
-    // A rayon task, not a thread of its own: this runs on a rayon worker, and a worker
-    // blocked on a plain join while the figures wait for the pool deadlocked the pool; at the
-    // end of the scope this thread works on pool tasks until the figures are done.
     let mut drawn = Ok(Vec::new());
     let mut result = if jobs.is_empty() {
         run.analyse(simulated)
@@ -216,7 +216,6 @@ fn execute_one(
         files.push(pq_path);
     }
     files.extend(drawn?);
-    let sc = &run.scenario;
     if let Some(frf) = result.analysis.get::<FrfResult>() {
         files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
     }
