@@ -22,6 +22,7 @@ use super::linalg::lu_solve;
 use super::rosenbrock::{factor_w, jacobian, JacobianWork};
 use super::{Stats, Stepper, Tolerance};
 use crate::core::OdeSystem;
+use std::cell::{Cell, RefCell};
 
 /// Coefficients of a stiffly accurate Rodas-type method in the transformed form.
 #[derive(Debug, Clone, Copy)]
@@ -97,10 +98,15 @@ pub struct Rodas {
     ft: Vec<f64>,
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
-    /// Dense output of the last accepted step: `x0`, `x1` and `q_1..q_3`.
+    /// Dense output of the last attempt (the accepted step when asked): `x0`, `x1` and
+    /// `q_1..q_3`, the `q` formed from the stages at the first `dense` call after the attempt.
+    /// Why lazily: forming them at every accepted step was ~4 % of a sampled Rodas5P loop,
+    /// whose steps end on the sample instants and are rarely interpolated.
     x0: Vec<f64>,
     x1: Vec<f64>,
-    q: Vec<f64>,
+    q: RefCell<Vec<f64>>,
+    /// Whether `q` is formed from the current stages.
+    q_ready: Cell<bool>,
     /// Whether the Jacobian was evaluated at the current step's start point.
     jac_here: bool,
     /// Whether `f0` is `f` at the current step's start point. Evaluated by the first attempt
@@ -127,7 +133,8 @@ impl Rodas {
             tmp2: vec![0.0; n],
             x0: vec![0.0; n],
             x1: vec![0.0; n],
-            q: vec![0.0; 3 * n],
+            q: RefCell::new(vec![0.0; 3 * n]),
+            q_ready: Cell::new(false),
             jac_here: false,
             f0_here: false,
         }
@@ -216,7 +223,25 @@ impl Rodas {
         let err = tol.norm(&self.tmp[..n], x, x_new);
         self.x0.copy_from_slice(x);
         self.x1.copy_from_slice(x_new);
+        self.q_ready.set(false);
         err
+    }
+
+    /// The dense output's weights `q_r = Σ_i H_ri u_i` from the last attempt's stages.
+    fn form_dense_weights(&self) {
+        let (n, s) = (self.n, self.tab.stages);
+        let (hd, u) = (&self.tab.dense[..3 * s], &self.u[..s * n]);
+        let mut q = self.q.borrow_mut();
+        for r in 0..3 {
+            for m in 0..n {
+                let mut acc = 0.0;
+                for i in 0..s {
+                    acc += hd[r * s + i] * u[i * n + m];
+                }
+                q[r * n + m] = acc;
+            }
+        }
+        self.q_ready.set(true);
     }
 }
 
@@ -251,26 +276,18 @@ impl Stepper for Rodas {
 
     fn accept<S: OdeSystem + ?Sized>(&mut self, _sys: &S, _t_new: f64, _x_new: &[f64], _stats: &mut Stats) {
         self.jac_here = false;
-        // the dense output's weights from the accepted attempt's stages
-        let (n, s) = (self.n, self.tab.stages);
-        let (hd, u) = (&self.tab.dense[..3 * s], &self.u[..s * n]);
-        for r in 0..3 {
-            for m in 0..n {
-                let mut acc = 0.0;
-                for i in 0..s {
-                    acc += hd[r * s + i] * u[i * n + m];
-                }
-                self.q[r * n + m] = acc;
-            }
-        }
         self.f0_here = false;
     }
 
     /// `x(θ) = (1−θ) x0 + θ (x1 + (1−θ) (q1 + θ (q2 + θ q3)))`.
     fn dense(&self, theta: f64, out: &mut [f64]) {
+        if !self.q_ready.get() {
+            self.form_dense_weights();
+        }
         let (n, th, th1) = (self.n, theta, 1.0 - theta);
+        let q = self.q.borrow();
         for m in 0..n {
-            let (q1, q2, q3) = (self.q[m], self.q[n + m], self.q[2 * n + m]);
+            let (q1, q2, q3) = (q[m], q[n + m], q[2 * n + m]);
             out[m] = th1 * self.x0[m] + th * (self.x1[m] + th1 * (q1 + th * (q2 + th * q3)));
         }
     }
@@ -345,5 +362,40 @@ mod tests {
             w_method: false,
         };
         super::super::rosenbrock::tests::assert_order(&t, 1e-11);
+    }
+
+    /// The dense output is formed from the stages of the latest attempt, whenever it is
+    /// asked for: after two attempts it is the second's, bit for bit as a fresh stepper that
+    /// made only the second (a weight left from the first would differ).
+    #[test]
+    fn the_dense_output_is_formed_from_the_latest_attempts_stages() {
+        use crate::core::OdeSystem;
+        use crate::solve::{Stats, Stepper, Tolerance};
+        struct Pendulum;
+        impl OdeSystem for Pendulum {
+            fn dim(&self) -> usize {
+                2
+            }
+            fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+                dx[0] = x[1];
+                dx[1] = -x[0].sin() - 30.0 * x[1];
+            }
+        }
+        let (tol, x0) = (Tolerance { rtol: 1e-8, atol: 1e-10 }, [1.0, 0.0]);
+        let (mut st, mut x1, mut stats) = (super::Rodas::new(&RODAS5P, 2), [0.0; 2], Stats::default());
+        st.attempt(&Pendulum, 0.0, &x0, 0.3, &mut x1, &tol, &mut stats);
+        let mut first = [0.0; 2];
+        st.dense(0.5, &mut first);
+        st.attempt(&Pendulum, 0.0, &x0, 0.1, &mut x1, &tol, &mut stats);
+        st.accept(&Pendulum, 0.1, &x1, &mut stats);
+        let mut second = [0.0; 2];
+        st.dense(0.5, &mut second);
+        let (mut fresh, mut y1, mut expect) = (super::Rodas::new(&RODAS5P, 2), [0.0; 2], [0.0; 2]);
+        fresh.attempt(&Pendulum, 0.0, &x0, 0.1, &mut y1, &tol, &mut stats);
+        fresh.accept(&Pendulum, 0.1, &y1, &mut stats);
+        fresh.dense(0.5, &mut expect);
+        assert_eq!(x1, y1);
+        assert_eq!(second, expect);
+        assert_ne!(first, second);
     }
 }
