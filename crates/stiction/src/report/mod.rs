@@ -4,6 +4,7 @@
 pub mod chart;
 mod chart_table;
 mod csv_out;
+mod execute;
 pub mod fit;
 mod frf_out;
 pub(crate) mod heatmap;
@@ -23,15 +24,14 @@ mod stroke;
 pub mod study;
 mod study_table;
 mod summary_plot;
+pub use execute::execute;
 pub use summary_plot::scalars;
 pub(crate) mod ticks;
 pub use crate::core::units;
 
-use crate::experiment::analyses::{FrfResult, StuckResult};
-use crate::experiment::{Run, RunResult};
 use crate::scenario::spec::{DataFormat, PanelColumns, PlotFormat, PlotSpec};
 use crate::scenario::Scenario;
-use recorders::{CsvRecorder, PlotBuffer, Progress, Tee};
+use recorders::PlotBuffer;
 use std::path::{Path, PathBuf};
 
 /// How to run and where to write.
@@ -75,181 +75,12 @@ pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_
     move |source| ReportError::Io { path: path.display().to_string(), source }
 }
 
-/// Run every run and write its outputs into `o.out_dir`: data streamed while it runs, then
-/// the plots and the JSON summary (the serialisation of its [`RunResult`]). The runs of a file
-/// (base and variants) are independent and write files of their own: they run in parallel, and
-/// the results keep the runs' order (the first failing run's error is returned).
-pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, ReportError> {
-    use rayon::prelude::*;
-    std::fs::create_dir_all(&o.out_dir).map_err(io(&o.out_dir))?;
-    // one terminal area for the bars of runs in flight together
-    let bars = indicatif::MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden());
-    let done: Vec<Result<RunDone, ReportError>> =
-        runs.par_iter_mut().map(|run| execute_one(run, o, &bars)).collect();
-    let mut out: Vec<RunResult> = Vec::new();
-    let mut buffers = Vec::new();
-    for d in done {
-        let (result, buf, plots) = d?;
-        out.push(result);
-        buffers.push((buf, plots));
-    }
-    // Overlay of all runs of a file with variants, labelled by what differs between them.
-    let scs: Vec<&Scenario> = runs.iter().map(|r| &r.scenario).collect();
-    let labels = legend::labels(&scs);
-    let with_frf: Vec<(&str, &FrfResult)> = out
-        .iter()
-        .zip(&labels)
-        .filter_map(|(r, l)| Some((l.as_str(), r.analysis.get::<FrfResult>()?)))
-        .collect();
-    let name = runs[0].scenario.name.clone();
-    let mut written: Vec<PathBuf> = Vec::new();
-    if with_frf.len() > 1 {
-        for f in &buffers[0].1 {
-            let p = o.out_dir.join(format!("{name}-bode-compare.{}", f.ext()));
-            frf_out::bode(&p, &name, &with_frf)?;
-            written.push(p);
-        }
-    }
-    if runs.len() > 1 {
-        let all: Vec<(&str, &PlotBuffer)> =
-            buffers.iter().zip(&labels).map(|((b, _), l)| (l.as_str(), b)).collect();
-        for f in &buffers[0].1 {
-            written.extend(draw_plots(&runs[0].scenario, &all, &o.out_dir, f.ext(), "-compare")?);
-        }
-        let exts: Vec<&str> = buffers[0].1.iter().map(|f| f.ext()).collect();
-        written.extend(summary_plot::write(&scs, &out, &o.out_dir, &exts)?);
-    }
-    if !written.is_empty() {
-        // the first run's summary lists the files of the whole set too: written again
-        out[0].files.extend(written.iter().map(|p| p.display().to_string()));
-        let json = o.out_dir.join(format!("{}.json", runs[0].scenario.label));
-        if out[0].files.iter().any(|f| Path::new(f) == json) {
-            std::fs::write(&json, out[0].to_json()).map_err(io(&json))?;
-        }
-    }
-    Ok(out)
-}
-
-/// What one run of [`execute`] leaves for the set's overlays: its result, its plot buffer
-/// and its figure formats.
-type RunDone = (RunResult, PlotBuffer, Vec<PlotFormat>);
-
-/// One run of [`execute`]: its data, analyses, plots and JSON summary, and the plot buffer
-/// for the overlays of the whole set.
-fn execute_one(
-    run: &mut Run,
-    o: &RunOptions,
-    bars: &indicatif::MultiProgress,
-) -> Result<RunDone, ReportError> {
-    let sc = &run.scenario;
-    let formats = o.formats.clone().unwrap_or_else(|| sc.output.formats.clone());
-    let plots = o.plots.clone().unwrap_or_else(|| sc.output.plots.clone());
-    let mut files = Vec::new();
-    let csv_path = o.out_dir.join(format!("{}.csv", sc.label));
-    let mut csv = if formats.contains(&DataFormat::Csv) {
-        let f = std::fs::File::create(&csv_path).map_err(io(&csv_path))?;
-        Some(CsvRecorder::new(std::io::BufWriter::new(f), sc.units))
-    } else {
-        None
-    };
-    #[cfg(feature = "parquet")]
-    let pq_path = o.out_dir.join(format!("{}.parquet", sc.label));
-    #[cfg(feature = "parquet")]
-    let mut pq = if formats.contains(&DataFormat::Parquet) {
-        Some(parquet_out::ParquetRecorder::create(&pq_path, sc.units).map_err(io(&pq_path))?)
-    } else {
-        None
-    };
-    #[cfg(not(feature = "parquet"))]
-    if formats.contains(&DataFormat::Parquet) {
-        return Err(ReportError::Unsupported(
-            "this build has no Parquet support: rebuild with `--features parquet`".into(),
-        ));
-    }
-    // 4000 time slots: four per pixel column of a 1000-px figure
-    let mut buf = PlotBuffer::new(sc.output.t_start.unwrap_or(sc.t0).max(sc.t0), sc.t_end, 4000);
-    let mut progress = Progress::new(&sc.label, sc.t0, sc.t_end, o.progress, bars);
-    let simulated = {
-        // the plot buffer only where there are plots to draw
-        let mut sinks: Vec<&mut dyn crate::sim::Recorder> = Vec::new();
-        if !plots.is_empty() {
-            sinks.push(&mut buf);
-        }
-        sinks.push(&mut progress);
-        if let Some(c) = csv.as_mut() {
-            sinks.push(c);
-        }
-        #[cfg(feature = "parquet")]
-        if let Some(p) = pq.as_mut() {
-            sinks.push(p);
-        }
-        run.simulate(&mut Tee(sinks))
-    };
-    progress.finish();
-    buf.finish();
-    let sc = &run.scenario;
-    // The run's figures are drawn while the analyses run (a limit cycle's shooting or an FRF
-    // takes as long as the figures): they need only the buffer, and the CSV's writer thread
-    // drains its last chunks meanwhile too. A rayon task, not a thread of its own: this runs
-    // on a rayon worker, and a worker blocked on a plain join while the figures waited for
-    // the pool deadlocked it; at the end of the scope this thread works on pool tasks until
-    // the figures are done.
-    let jobs: Vec<PlotJob<'_>> =
-        plots.iter().flat_map(|p| plot_jobs(sc, &[(&sc.label, &buf)], &o.out_dir, p.ext(), "")).collect();
-    let mut drawn = Ok(Vec::new());
-    let mut result = if jobs.is_empty() {
-        run.analyse(simulated)
-    } else {
-        let slot = &mut drawn;
-        rayon::in_place_scope(|scope| {
-            scope.spawn(move |_| *slot = render(jobs));
-            run.analyse(simulated)
-        })
-    };
-    if let Some(c) = csv {
-        c.finish().map_err(io(&csv_path))?;
-        files.push(csv_path);
-    }
-    #[cfg(feature = "parquet")]
-    if let Some(p) = pq {
-        p.finish().map_err(io(&pq_path))?;
-        files.push(pq_path);
-    }
-    files.extend(drawn?);
-    if let Some(frf) = result.analysis.get::<FrfResult>() {
-        files.extend(frf_out::write(sc, frf, &o.out_dir, &plots)?);
-    }
-    if let Some(st) = result.analysis.get::<StuckResult>() {
-        files.extend(rest_errors::write(sc, st, &o.out_dir, &plots)?);
-    }
-    if let Some(h) = result.analysis.get::<crate::experiment::analyses::HuntingResult>() {
-        files.extend(hunting_plot::write(sc, h, &o.out_dir, &plots)?);
-    }
-    let json = formats.contains(&DataFormat::Json).then(|| o.out_dir.join(format!("{}.json", sc.label)));
-    files.extend(json.clone());
-    result.files = files.iter().map(|p| p.display().to_string()).collect();
-    if let Some(p) = json {
-        std::fs::write(&p, result.to_json()).map_err(io(&p))?;
-    }
-    Ok((result, buf, plots))
-}
-
-/// The plots of a run (or an overlay of several runs' buffers).
-fn draw_plots(
-    sc: &Scenario,
-    bufs: &[(&str, &PlotBuffer)],
-    dir: &Path,
-    ext: &str,
-    suffix: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render(plot_jobs(sc, bufs, dir, ext, suffix))
-}
-
 /// One figure, built and not yet drawn: its file, title, x label, panels and layout.
 type PlotJob<'a> = (PathBuf, String, String, Vec<plot::Panel<'a>>, plot::Layout);
 
-/// The figures of [`draw_plots`], built (what to draw from `sc` and the buffers) but not
-/// drawn: what [`render`] needs holds no reference into the scenario.
+/// The figures of a run (or an overlay of several runs' buffers), built (what to draw from
+/// `sc` and the buffers) but not drawn: what [`render`] needs holds no reference into the
+/// scenario.
 fn plot_jobs<'a>(
     sc: &Scenario,
     bufs: &[(&str, &'a PlotBuffer)],
