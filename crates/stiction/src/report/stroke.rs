@@ -32,7 +32,7 @@ pub(crate) struct Stroke {
 pub(crate) fn paint(img: &mut [u8], (w, h): (u32, u32), strokes: &[Stroke]) {
     for s in strokes {
         let rgb = [s.rgb.0, s.rgb.1, s.rgb.2].map(f32::from);
-        let _ = coverage::<()>(&s.px, s.half_width, |(x, y), c| {
+        coverage(&s.px, s.half_width, |(x, y), c| {
             if x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h {
                 let k = 3 * (y as usize * w as usize + x as usize);
                 let a = (s.alpha * c) as f32;
@@ -41,7 +41,6 @@ pub(crate) fn paint(img: &mut [u8], (w, h): (u32, u32), strokes: &[Stroke]) {
                     *old = (o + (new - o) * a + 0.5) as u8;
                 }
             }
-            Ok(())
         });
     }
 }
@@ -54,15 +53,10 @@ thread_local! {
 
 /// Calls `plot(pixel, coverage)` once for every pixel the polyline through the pixel centres
 /// `px` covers, stroked `2·half_width` px wide with round caps and joins; coverage in (0, 1].
-/// Fewer than two points draw nothing (as a polyline of no segment). The first error of
-/// `plot` ends the drawing and is returned.
-pub(crate) fn coverage<E>(
-    px: &[BackendCoord],
-    half_width: f64,
-    mut plot: impl FnMut(BackendCoord, f64) -> Result<(), E>,
-) -> Result<(), E> {
+/// Fewer than two points draw nothing (as a polyline of no segment).
+fn coverage(px: &[BackendCoord], half_width: f64, mut plot: impl FnMut(BackendCoord, f64)) {
     if px.len() < 2 {
-        return Ok(());
+        return;
     }
     let reach = half_width + 0.5;
     let pad = reach.ceil() as i64 + 1;
@@ -78,7 +72,7 @@ pub(crate) fn coverage<E>(
     if buf.len() < w * h {
         buf.resize(w * h, 0.0);
     }
-    let result = {
+    {
         let buf = &mut buf[..w * h];
         // each covered pixel once, with its coordinates (no division by the width to find them)
         let mut touched: Vec<(u32, BackendCoord)> = Vec::new();
@@ -96,18 +90,13 @@ pub(crate) fn coverage<E>(
                 }
             });
         }
-        let mut result = Ok(());
         for &(k, p) in &touched {
             let k = k as usize;
-            if result.is_ok() {
-                result = plot(p, f64::from(buf[k]));
-            }
+            plot(p, f64::from(buf[k]));
             buf[k] = 0.0;
         }
-        result
-    };
+    }
     SCRATCH.with(|cell| *cell.borrow_mut() = buf);
-    result
 }
 
 /// Visits the pixels `(x, y)` that may lie within `reach` of the segment `a`–`b`, with their
@@ -196,12 +185,10 @@ mod tests {
 
     fn covered(px: &[BackendCoord], hw: f64) -> HashMap<BackendCoord, f64> {
         let mut m = HashMap::new();
-        coverage::<()>(px, hw, |p, c| {
+        coverage(px, hw, |p, c| {
             assert!(m.insert(p, c).is_none(), "pixel {p:?} plotted twice");
             assert!(c > 0.0 && c <= 1.0);
-            Ok(())
-        })
-        .unwrap();
+        });
         m
     }
 
