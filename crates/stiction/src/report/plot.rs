@@ -3,7 +3,7 @@
 //! licence) is registered with plotters' `ab_glyph` backend, so no system fonts are needed.
 
 use super::pixel_path::visible_vertices;
-use super::stroke::Stroke;
+use super::stroke::{clip_polyline, Stroke};
 use super::ticks::Axis;
 use plotters::prelude::*;
 use std::path::Path;
@@ -193,11 +193,13 @@ where
             let visible = visible_vertices(&px);
             if let Some(strokes) = strokes.as_deref_mut() {
                 // a raster's curves are painted after plotters has drawn the rest (`stroke`),
-                // with round joins, through the same pixels as its segments
+                // with round joins, through the same pixels as its segments, cut at the frame
                 let (xr, yr) = chart.plotting_area().get_pixel_range();
-                let clip = |(x, y): (i32, i32)| (x.clamp(xr.start, xr.end), y.clamp(yr.start, yr.end));
-                let px = visible.iter().map(|&i| clip(px[i])).collect();
-                strokes.push(Stroke { px, rgb: color.rgb(), alpha: color.alpha(), half_width: HALF_WIDTH });
+                let path: Vec<(i32, i32)> = visible.iter().map(|&i| px[i]).collect();
+                for piece in clip_polyline(&path, (xr.start, xr.end), (yr.start, yr.end)) {
+                    let (rgb, alpha) = (color.rgb(), color.alpha());
+                    strokes.push(Stroke { px: piece, rgb, alpha, half_width: HALF_WIDTH });
+                }
             } else {
                 let path: Vec<(f64, f64)> = visible.iter().map(|&i| pts[k][i]).collect();
                 // segment by segment: a 2-px polyline gets mitred joins, and at a narrow

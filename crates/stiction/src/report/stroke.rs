@@ -45,6 +45,55 @@ pub(crate) fn paint(img: &mut [u8], (w, h): (u32, u32), strokes: &[Stroke]) {
     }
 }
 
+/// The pieces of the polyline `px` inside the rectangle `[x0, x1] × [y0, y1]`: each segment
+/// cut where it crosses the border (Liang–Barsky, the crossing rounded to the nearest pixel),
+/// a new piece wherever the line re-enters. A curve beyond a panel's limits (`ylim`) is cut
+/// at the frame, as plotters' paths are; clamping its vertices into the frame instead would
+/// tilt every segment that crosses it and draw the excursion along the frame.
+pub(crate) fn clip_polyline(
+    px: &[BackendCoord],
+    (x0, x1): (i32, i32),
+    (y0, y1): (i32, i32),
+) -> Vec<Vec<BackendCoord>> {
+    let inside = |(x, y): BackendCoord| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+    let mut pieces: Vec<Vec<BackendCoord>> = Vec::new();
+    let mut open = false;
+    if px.len() == 1 && inside(px[0]) {
+        pieces.push(px.to_vec());
+    }
+    for seg in px.windows(2) {
+        let (a, b) = (seg[0], seg[1]);
+        let (ax, ay, dx, dy) = (a.0 as f64, a.1 as f64, (b.0 - a.0) as f64, (b.1 - a.1) as f64);
+        // the parameter range [t0, t1] of a + t (b − a) inside the rectangle
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p, q) in
+            [(-dx, ax - x0 as f64), (dx, x1 as f64 - ax), (-dy, ay - y0 as f64), (dy, y1 as f64 - ay)]
+        {
+            if p == 0.0 {
+                if q < 0.0 {
+                    t0 = 2.0; // parallel to this edge and outside it
+                }
+            } else if p < 0.0 {
+                t0 = t0.max(q / p);
+            } else {
+                t1 = t1.min(q / p);
+            }
+        }
+        if t0 > t1 {
+            open = false;
+            continue;
+        }
+        let at = |t: f64| ((ax + t * dx).round() as i32, (ay + t * dy).round() as i32);
+        let (p0, p1) = (if t0 > 0.0 { at(t0) } else { a }, if t1 < 1.0 { at(t1) } else { b });
+        if !open || t0 > 0.0 {
+            pieces.push(vec![p0]);
+        }
+        pieces.last_mut().expect("a piece is open").push(p1);
+        open = t1 >= 1.0;
+    }
+    pieces
+}
+
 thread_local! {
     /// Coverage over a polyline's bounding box, all zeros between calls (reset through the
     /// list of touched pixels, so that a call costs what it touches, not the box's area).
@@ -309,5 +358,27 @@ mod tests {
         let _ = covered(&[(0, 0), (60, 60)], 1.0);
         assert_eq!(covered(&[(0, 0), (4, 0)], 1.0), brute(&[(0, 0), (4, 0)], 1.0));
         SCRATCH.with(|b| assert!(b.borrow().iter().all(|&c| c == 0.0)));
+    }
+
+    #[test]
+    fn a_polyline_is_cut_at_the_frame_with_the_slopes_it_has() {
+        let (xr, yr) = ((0, 100), (0, 50));
+        // inside: itself
+        let p = [(0, 0), (40, 20), (100, 50)];
+        assert_eq!(clip_polyline(&p, xr, yr), vec![p.to_vec()]);
+        // leaving through the top: cut where it crosses y = 50, not clamped to (100, 50)
+        assert_eq!(clip_polyline(&[(0, 0), (100, 200)], xr, yr), vec![vec![(0, 0), (25, 50)]]);
+        // out and back in: two pieces, each ending and starting on the frame
+        let q = [(0, 10), (20, 90), (40, 10), (60, 10)];
+        assert_eq!(
+            clip_polyline(&q, xr, yr),
+            vec![vec![(0, 10), (10, 50)], vec![(30, 50), (40, 10), (60, 10)]]
+        );
+        // wholly outside, or along an edge outside: nothing; a single point inside: itself
+        assert!(clip_polyline(&[(0, 60), (100, 80)], xr, yr).is_empty());
+        assert!(clip_polyline(&[(-5, 0), (-5, 50)], xr, yr).is_empty());
+        assert_eq!(clip_polyline(&[(3, 3)], xr, yr), vec![vec![(3, 3)]]);
+        // entering from below the frame and leaving through the top
+        assert_eq!(clip_polyline(&[(0, -50), (100, 150)], xr, yr), vec![vec![(25, 0), (50, 50)]]);
     }
 }
