@@ -4,8 +4,10 @@
 use stiction::analyses::EnergyResult;
 use stiction::Experiment;
 
+mod common;
+
 fn booked(name: &str) -> Vec<(String, String, EnergyResult)> {
-    let path = format!("{}/../../experiments/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = common::shipped(name);
     let e = Experiment::from_file(path)
         .and_then(|e| e.with("analysis.energy", toml::Table::new()))
         .and_then(|e| e.with("output.plots", toml::Value::Array(vec![])))

@@ -7,8 +7,10 @@
 use stiction::analyses::{EnergyResult, SampledMapResult};
 use stiction::Experiment;
 
+mod common;
+
 fn experiment(name: &str) -> Experiment {
-    let path = format!("{}/../../experiments/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = common::shipped(name);
     Experiment::from_file(path).and_then(|e| e.with("output.plots", toml::Value::Array(vec![]))).unwrap()
 }
 

@@ -6,9 +6,8 @@ use stiction::analysis::crossings::Probe;
 use stiction::scenario::Scenario;
 use stiction::{Experiment, SpecError};
 
-fn shipped(name: &str) -> String {
-    format!("{}/../../experiments/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::shipped;
 
 #[test]
 fn facade_runs_a_shipped_experiment_with_three_changes_and_its_json_is_the_result() {

@@ -5,9 +5,8 @@
 
 use stiction::Experiment;
 
-fn shipped(name: &str) -> String {
-    format!("{}/../../experiments/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::shipped;
 
 #[test]
 fn shipped_coulomb_runs_break_away_without_a_graze_under_every_stiff_method() {

@@ -1,4 +1,5 @@
-//! Helpers shared by the test files: a closed loop, a data file for a fit.
+//! Helpers shared by the test files: a shipped experiment's path, a closed loop, a data file
+//! for a fit.
 
 use stiction::model::control::*;
 use stiction::model::friction::FrictionModel;
@@ -7,6 +8,12 @@ use stiction::model::stick_slip::Treatment;
 use stiction::model::system::FrictionSystem;
 use stiction::sim::{Options, Sampling, Simulator, Solution};
 use stiction::solve::Tolerance;
+
+/// The path of the shipped experiment file `experiments/{name}.toml`.
+#[allow(dead_code)]
+pub fn shipped(name: &str) -> String {
+    format!("{}/../../experiments/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
 
 /// A unit of feedback on a mass `m` (no spring) with friction `f`, exact stick, from rest at
 /// `x0`, tolerances 1e-11/1e-13.
