@@ -115,6 +115,38 @@ proptest! {
         }
     }
 
+    /// The sample loop (runs forwards, backwards and at rest, each in its own loop) is,
+    /// bit for bit, one `interval` after another under the loop's force law, the flags of
+    /// each interval and an early stop included; asymmetric levels too.
+    #[test]
+    fn the_loop_is_one_interval_after_another(
+        (d, x0, v0) in drives(),
+        backward in prop_oneof![Just(None), (0.0f64..0.5).prop_map(Some)],
+        stop in 0usize..200,
+    ) {
+        let d = SampledDrive { f_neg: backward, ..d };
+        let (n, mut s) = (200, MapState { x: x0, v: v0, pending: 0.0 });
+        let mut seen = Vec::new();
+        let taken = d.iterate(&mut s, n, |k, st, info| {
+            seen.push((k, st, info));
+            k != stop
+        });
+        prop_assert_eq!(taken, stop + 1);
+        prop_assert_eq!(seen.len(), stop + 1);
+        let mut r = MapState { x: x0, v: v0, pending: 0.0 };
+        for (k, st, info) in &seen {
+            // the loop's force law (with kd = 0 no `− 0·v` term, which could flip a zero's sign)
+            let now = if d.kd != 0.0 { d.control(r.x, r.v) } else { -d.kp * r.x };
+            let u = if d.delay == 1 { std::mem::replace(&mut r.pending, now) } else { now };
+            let (x, v, want) = d.interval(r.x, r.v, u);
+            (r.x, r.v) = (x, v);
+            prop_assert_eq!(info, &want, "sample {}", k);
+            prop_assert!(st.x.to_bits() == r.x.to_bits() && st.v.to_bits() == r.v.to_bits()
+                && st.pending.to_bits() == r.pending.to_bits(), "sample {}: {:?} vs {:?}", k, st, r);
+        }
+        prop_assert_eq!(s, r);
+    }
+
     /// One pass gives what classify and envelope give in two.
     #[test]
     fn classify_with_envelope_is_classify_and_envelope((d, x0, _v0) in drives()) {

@@ -24,6 +24,8 @@
 
 use crate::core::ParamError;
 
+mod loops;
+
 /// The sampled drive. Units: `m` [kg], `c` [N·s/m], `f` [N], `kp` [N/m], `kd` [N·s/m], `ts` [s].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampledDrive {
@@ -404,12 +406,38 @@ impl Consts {
         rest: &Span,
         info: &mut Interval,
     ) -> (f64, f64) {
-        let holds = if ASYM { u <= self.f && u >= -self.f_neg } else { u.abs() <= self.f };
-        if holds {
+        if self.holds::<ASYM>(u) {
             info.stuck = true;
             return (x, 0.0);
         }
+        self.break_away::<DAMPED, ASYM>(x, u, rest)
+    }
+
+    /// Whether the held force `u` keeps a contact at rest stuck.
+    #[inline(always)]
+    fn holds<const ASYM: bool>(&self, u: f64) -> bool {
+        if ASYM {
+            u <= self.f && u >= -self.f_neg
+        } else {
+            u.abs() <= self.f
+        }
+    }
+
+    /// The slide from rest at `x` under a force `u` beyond the friction levels, over `rest`.
+    #[inline(always)]
+    fn break_away<const DAMPED: bool, const ASYM: bool>(&self, x: f64, u: f64, rest: &Span) -> (f64, f64) {
         self.advance::<DAMPED>(x, 0.0, u - self.dry::<ASYM>(u), rest)
+    }
+
+    /// [`Consts::break_away`] out of line and cold, for the loop over intervals at rest (one
+    /// break-away ends each run of it). Why: inlined, LLVM formed its two updates as one
+    /// two-lane operation and then carried `(x, v)` packed in one register through the
+    /// stuck intervals too, a pack and unpack on the loop-carried chain (the mostly stuck
+    /// map at 0.6× its speed).
+    #[cold]
+    #[inline(never)]
+    fn break_away_cold<const DAMPED: bool, const ASYM: bool>(&self, x: f64, u: f64) -> (f64, f64) {
+        self.break_away::<DAMPED, ASYM>(x, u, &self.full)
     }
 
     /// The kinetic friction force for motion in the direction of `s` (`s ≠ 0`): `F sgn s`,
@@ -425,51 +453,5 @@ impl Consts {
         } else {
             self.f.copysign(s)
         }
-    }
-
-    /// [`SampledDrive::iterate`]'s choice of loop for one friction law.
-    #[inline(always)]
-    fn dispatch<const ASYM: bool>(
-        &self,
-        d: &SampledDrive,
-        s: &mut MapState,
-        n: usize,
-        visit: impl FnMut(usize, MapState, Interval) -> bool,
-    ) -> usize {
-        match (d.c > 0.0, d.delay != 0, d.kd != 0.0) {
-            (true, false, false) => self.run::<true, false, false, ASYM>(s, n, visit),
-            (true, false, true) => self.run::<true, false, true, ASYM>(s, n, visit),
-            (true, true, false) => self.run::<true, true, false, ASYM>(s, n, visit),
-            (true, true, true) => self.run::<true, true, true, ASYM>(s, n, visit),
-            (false, false, false) => self.run::<false, false, false, ASYM>(s, n, visit),
-            (false, false, true) => self.run::<false, false, true, ASYM>(s, n, visit),
-            (false, true, false) => self.run::<false, true, false, ASYM>(s, n, visit),
-            (false, true, true) => self.run::<false, true, true, ASYM>(s, n, visit),
-        }
-    }
-
-    /// The sample loop of one case of [`SampledDrive::iterate`].
-    #[inline(always)]
-    fn run<const DAMPED: bool, const DELAY: bool, const KD: bool, const ASYM: bool>(
-        &self,
-        s: &mut MapState,
-        n: usize,
-        mut visit: impl FnMut(usize, MapState, Interval) -> bool,
-    ) -> usize {
-        // a local copy, so that the state lives in registers rather than behind `s`
-        let mut st = *s;
-        for k in 0..n {
-            let now = if KD { -self.kp * st.x - self.kd * st.v } else { -self.kp * st.x };
-            let u = if DELAY { std::mem::replace(&mut st.pending, now) } else { now };
-            let (x, v, info) = self.interval::<DAMPED, ASYM>(st.x, st.v, u);
-            st.x = x;
-            st.v = v;
-            if !visit(k, st, info) {
-                *s = st;
-                return k + 1;
-            }
-        }
-        *s = st;
-        n
     }
 }
