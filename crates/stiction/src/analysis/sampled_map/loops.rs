@@ -111,7 +111,7 @@ impl Consts {
     /// [`Consts::interval`] (bit-identical: `u − (−F)` is `u − F sgn v` for `v < 0`), but
     /// the friction force is a constant of the loop, not `F.copysign(v)`, whose two bit
     /// operations sat on the loop-carried chain from `v` to the next net force (C branches
-    /// on the sign; LLVM made a branch on it a select): undamped map 1.14× → 1.00× C's time.
+    /// on the sign; LLVM made a branch on it a select): undamped map 1.14× → 0.99× C's time.
     #[inline(always)]
     fn slide<const FWD: bool, const DAMPED: bool, const DELAY: bool, const KD: bool, const ASYM: bool>(
         &self,
