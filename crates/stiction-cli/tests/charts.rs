@@ -475,7 +475,7 @@ fn the_lugre_rig_map_shows_stick_slip_beside_linearly_stable_sliding() {
     for (v, s) in vp.iter().zip(&stable) {
         assert!(*s == 1.0 || *v < 3e-3, "unstable sliding at vp = {v}");
     }
-    assert!(stable.iter().any(|s| *s == 0.0), "some unstable points near vs");
+    assert!(stable.contains(&0.0), "some unstable points near vs");
     // at the fastest pull the rig slides: no cycle, stable
     for ((v, p), s) in vp.iter().zip(&period).zip(&stable) {
         if *v > 0.4 {

@@ -134,8 +134,8 @@ fn pd_coulomb_extremes_decay_about_the_shifted_equilibria_in_closed_form() {
 #[test]
 fn time_optimal_tsmc_converges_at_the_closed_form_time() {
     // m = 0.1, U = 1, alpha = 0.6 from (-1, 0): T = 2 sqrt((alpha + 1/2) m |x10| / U).
-    let (m, u, alpha) = (0.1, 1.0, 0.6);
-    let t_conv = 2.0 * ((alpha + 0.5) * m * 1.0 / u as f64).sqrt();
+    let (m, u, alpha): (f64, f64, f64) = (0.1, 1.0, 0.6);
+    let t_conv = 2.0 * ((alpha + 0.5) * m * 1.0 / u).sqrt();
     let law = SlidingMode { k: u, surface: Surface::TimeOptimal { alpha, m } };
     for ts in [1e-3, 1e-4] {
         let sampler = Sampler { ts, delay: 0, counts_per_unit: None, t_first: 0.0 };
@@ -210,7 +210,7 @@ fn sampled_updates_land_on_their_instants_over_a_million_samples() {
         Reference::Constant(0.0),
         Some(sampler),
         0.1,
-        1e6 as f64 * ts,
+        1e6 * ts,
         Sampling::None,
     );
     assert_eq!(sol.status, Status::Success);

@@ -182,7 +182,7 @@ fn an_analysis_of_ones_own_is_one_impl_and_one_registration() {
     let r = e.run().unwrap();
     // v(t) of the half cycles with positive velocity: peak (x_k - Fc/k) sqrt(k/m) > 0.5 twice
     assert_eq!(r.analysis.get::<usize>(), Some(&2));
-    assert_eq!(r.to_json().contains("\"up_crossings\": 2"), true);
+    assert!(r.to_json().contains("\"up_crossings\": 2"));
     let bad = e.with("analysis.up_crossings.level", f64::NAN).unwrap().run().unwrap_err();
     assert_eq!(bad.path, "analysis.up_crossings.level");
     // without registration the name is refused, with the known names
@@ -215,7 +215,7 @@ fn output_times_and_window_give_exactly_the_asked_rows() {
         rtol = 1e-11
         atol = 1e-13
     "#;
-    let times = [0.5, 1.0, 2.5, 3.14159, 9.75];
+    let times = [0.5, 1.0, 2.5, 3.1, 9.75];
     let e = Experiment::from_toml(src).unwrap();
     let r = e.clone().with("output.times", times.to_vec()).unwrap().run().unwrap();
     assert_eq!(r.t(), times);

@@ -55,7 +55,7 @@ fn the_recipe_recovers_lugre_from_steady_segments_and_reversals() {
         r.column("v").unwrap(),
         r.column("friction").unwrap(),
     );
-    let d = common::csv_case("recipe", "lugre.csv", &["t", "x", "v", "f"], &[&tt, &x, &v, &f]);
+    let d = common::csv_case("recipe", "lugre.csv", &["t", "x", "v", "f"], &[tt, x, v, f]);
     let src = format!(
         r#"
         [fit]

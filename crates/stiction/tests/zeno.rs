@@ -26,7 +26,7 @@ impl OdeSystem for Ball {
     }
     fn on_event(&mut self, _t: f64, x: &mut [f64], _index: usize) -> (EventAction, &'static str) {
         x[0] = 0.0;
-        x[1] = -self.restitution * x[1];
+        x[1] *= -self.restitution;
         (EventAction::Continue, "impact")
     }
 }

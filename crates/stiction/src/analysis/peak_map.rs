@@ -57,7 +57,7 @@ impl PeakMap {
     /// at `x`, `|x| ≤ f`).
     pub fn next_peak(&self, x: f64) -> Option<f64> {
         let xc = self.dead_zone.copysign(x);
-        (x.abs() > self.dead_zone).then(|| xc - self.q * (x - xc))
+        (x.abs() > self.dead_zone).then_some(xc - self.q * (x - xc))
     }
 }
 

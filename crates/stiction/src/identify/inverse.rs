@@ -34,7 +34,7 @@ pub(super) fn start(
     progress: &mut dyn FnMut(&lm::Progress),
 ) -> Result<Stage, SpecError> {
     let at = "fit.inverse_dynamics";
-    if spec.window % 2 == 0 || !(2..=4).contains(&spec.order) || spec.window < spec.order + 2 {
+    if spec.window.is_multiple_of(2) || !(2..=4).contains(&spec.order) || spec.window < spec.order + 2 {
         return Err(SpecError::at(
             at,
             format!(

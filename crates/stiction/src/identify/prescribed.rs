@@ -70,7 +70,7 @@ impl Problem for PrescribedProblem {
             ..Options::default()
         };
         let mut x0 = vec![self.x0];
-        x0.extend(std::iter::repeat(0.0).take(nz));
+        x0.extend(std::iter::repeat_n(0.0, nz));
         let t_end = *self.times.last().unwrap_or(&self.t0);
         let sol = Simulator::new(opts).run(&mut sys, self.t0, &x0, t_end);
         if !sol.status.is_success() {

@@ -426,7 +426,7 @@ fn static_setup(fit: &Fit, m: &ModelSpec, at: &str) -> Result<Setup, SpecError> 
             format!("{} steady segments in the fit window; need 2 or more", fit_pairs.len()),
         ));
     }
-    let val_pairs = d.validate.as_ref().map(|w| pairs(w)).unwrap_or_default();
+    let val_pairs = d.validate.as_ref().map(pairs).unwrap_or_default();
     // default free: the parameters the steady curve depends on at these velocities
     let values = model.values();
     let sensitive: Vec<String> = rows
@@ -455,7 +455,7 @@ fn static_setup(fit: &Fit, m: &ModelSpec, at: &str) -> Result<Setup, SpecError> 
         t: all.iter().map(|p| p.0).collect(),
         v: all.iter().map(|p| p.1).collect(),
         fit: 0..n_fit,
-        validation: (!val_pairs.is_empty()).then(|| n_fit..all.len()),
+        validation: (!val_pairs.is_empty()).then_some(n_fit..all.len()),
         ..Series::default()
     };
     Ok(Setup {

@@ -266,7 +266,7 @@ impl Simulator {
                 status = Status::MaxSteps { t, steps };
                 break;
             }
-            if steps % 1024 == 0 {
+            if steps.is_multiple_of(1024) {
                 if let Some(w) = o.max_wall_s {
                     if wall.elapsed().as_secs_f64() > w {
                         status = Status::WallTime { t, steps };
@@ -364,7 +364,7 @@ impl Simulator {
                                 g_tmp[i]
                             };
                             let te = root::locate(gi, ta, tb, g_lo[i], g_hi[i]);
-                            if first.map_or(true, |(tf, _)| te < tf) {
+                            if first.is_none_or(|(tf, _)| te < tf) {
                                 first = Some((te, i));
                             }
                         }

@@ -3,9 +3,10 @@
 use crate::solve::Stats;
 
 /// How a run ended. Numerical trouble is a value here, never a panic.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Status {
     /// Reached the end time.
+    #[default]
     Success,
     /// The step size fell below the representable minimum at `t`.
     StepSizeTooSmall {
@@ -107,12 +108,6 @@ pub struct Solution {
     pub status: Status,
     /// Ends of the accepted steps (recorded with [`StepGrid::Record`](super::StepGrid::Record)).
     pub steps: Vec<f64>,
-}
-
-impl Default for Status {
-    fn default() -> Self {
-        Status::Success
-    }
 }
 
 impl Solution {

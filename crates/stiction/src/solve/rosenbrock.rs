@@ -41,6 +41,7 @@ pub struct RosenbrockTableau {
 
 /// ROS34PW2 (Rang & Angermann 2005, Table 4.1).
 #[rustfmt::skip]
+#[allow(clippy::excessive_precision)] // the digits as published
 pub static ROS34PW2: RosenbrockTableau = RosenbrockTableau {
     stages: 4,
     gamma: 4.3586652150845900e-01,
@@ -80,6 +81,7 @@ pub static RODASP: RosenbrockTableau = RosenbrockTableau {
 
 /// RODASP's `β_ij` (strictly lower), from which `γ_ij = β_ij − α_ij`.
 #[rustfmt::skip]
+#[allow(clippy::excessive_precision)] // the digits as published
 const RODASP_BETA: [f64; 36] = [
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -118,6 +120,7 @@ const RODASP_GAMMA: [f64; 36] = {
 };
 
 #[rustfmt::skip]
+#[allow(clippy::excessive_precision)] // the digits as published
 const RODASP_ALPHA: [f64; 36] = [
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.75, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -301,7 +304,7 @@ impl Rosenbrock {
         let (x, x_new) = (&x[..n], &mut x_new[..n]);
         let retry = std::mem::replace(&mut self.pending, true);
         let max_age = if tab.w_method { JACOBIAN_MAX_AGE } else { 0 };
-        let stale = self.jac_age.map_or(true, |age| age > max_age);
+        let stale = self.jac_age.is_none_or(|age| age > max_age);
         if stale || (retry && !self.jac_here) {
             self.jacobian(sys, t, x, tol, stats);
             self.jac_age = Some(0);

@@ -97,7 +97,7 @@ impl Analysis for SlidingStability {
         let mut drive = KinematicDrive::new(f.clone(), Input::Constant(p.vp));
         let opts = Options { sampling: Sampling::None, ..Options::default() };
         let mut x0 = vec![0.0];
-        x0.extend(std::iter::repeat(0.0).take(nz));
+        x0.extend(std::iter::repeat_n(0.0, nz));
         let sol = Simulator::new(opts).run(&mut drive, 0.0, &x0, cfg.settle_s);
         if !sol.status.is_success() {
             return Err(format!("settling the friction states failed: {}", sol.status.name()));
