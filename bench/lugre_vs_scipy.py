@@ -83,7 +83,7 @@ def main():
             for rtol in [1e-4, 1e-5, 1e-6] + (tight if method == "LSODA" else [1e-7, 1e-8]):
                 w, x, st = scipy_run(method, rtol, rtol * af, max(1, repeat // 2))
                 e = err(x, ref)
-                (pts if af == 1e-2 else extra).append((e, w))
+                (pts if af == 1e-2 else extra).append((e, w, rtol, af))
                 print(f"{'scipy ' + method:<22}{rtol:>8.0e}{af:>10.0e}{e:>12.2e}{w:>18.4f}", flush=True)
         peers[method] = sorted(pts)
     # ours are sub-millisecond runs: many repeats for a stable median
@@ -96,7 +96,7 @@ def main():
                 (rows if af == 1e-2 else extra).append((ours_method, rtol, e, w, af))
                 print(f"{'stiction ' + ours_method:<22}{rtol:>8.0e}{af:>10.0e}{e:>12.2e}{w:>18.6f}   "
                       f"steps {d['steps']} rejected {d['rejected']}", flush=True)
-    lsoda_all = peers["LSODA"] + [p for p in extra if len(p) == 2]
+    lsoda_all = peers["LSODA"] + [p for p in extra if len(p) == 4]
     ours_all = rows + [p for p in extra if len(p) == 5]
 
     print("\nwall-time ratio scipy / stiction at matched error (log-log interpolation of scipy's curve):")
@@ -110,33 +110,52 @@ def main():
                 ws = math.exp(np.interp(math.log(e), le, lw))
                 print(f"  {m:<9} vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
     print("\n(the scipy right-hand side is plain Python, as a user would write it)")
-    threshold_summary(ours_all, sorted(lsoda_all))
+    threshold_summary(ours_all, sorted(lsoda_all), repeat)
 
 
-def threshold_summary(rows, lsoda_pts):
+def interleaved_ratio(lsoda_setting, ours_setting, rounds):
+    """LSODA's time over ours for two chosen settings, timed in alternation (LSODA, ours,
+    LSODA, ...) so that both see the same load: the median of the per-round ratios and their
+    range. A round times LSODA as the median of 3 runs and ours as the median of 51."""
+    (l_rtol, l_af), (m, rtol, af) = lsoda_setting, ours_setting
+    ratios = []
+    for _ in range(rounds):
+        wl, _, _ = scipy_run("LSODA", l_rtol, l_rtol * l_af, 3)
+        wo, _, _ = ours(rtol, 51, m, rtol * af)
+        ratios.append(wl / wo)
+    return float(np.median(ratios)), min(ratios), max(ratios)
+
+
+def threshold_summary(rows, lsoda_pts, repeat):
     """The issue's targets: the cheapest setting of each solver whose error is at most 1e-6
-    (1e-8), and scipy LSODA's time over ours (target >= 300x at 1e-6, >= 100x at 1e-8)."""
+    (1e-8), and scipy LSODA's time over ours (target >= 300x at 1e-6, >= 100x at 1e-8). The
+    ratio is re-measured for the two chosen settings in interleaved rounds: the scan above
+    times all of scipy's rows before ours, and a change of the machine's load between the
+    two moves the ratio of the scan's times by more than the targets' margins."""
     print("\ncheapest run reaching each error bound (over every rtol and atol above):")
     for bound, target in [(1e-6, 300.0), (1e-8, 100.0)]:
         ours_best = {}
         for m, rtol, e, w, af in rows:
             if e <= bound and (m not in ours_best or w < ours_best[m][1]):
                 ours_best[m] = (rtol, w, e, af)
-        lsoda = [(w, e) for e, w in lsoda_pts if e <= bound]
+        lsoda = [(w, e, lr, laf) for e, w, lr, laf in lsoda_pts if e <= bound]
         best = min(ours_best.items(), key=lambda kv: kv[1][1]) if ours_best else None
         for m, (rtol, w, e, af) in sorted(ours_best.items()):
             print(f"  <= {bound:.0e}: stiction {m:<9} rtol {rtol:.0e} atol {rtol * af:.0e}: {w * 1e3:.3f} ms (error {e:.1e})")
         if not lsoda:
-            w_tight = min(lsoda_pts, key=lambda p: p[0])
+            w_tight = min(lsoda_pts, key=lambda p: p[0])[:2]
             print(f"  <= {bound:.0e}: scipy LSODA reaches no error <= {bound:.0e} (its best {w_tight[0]:.1e} "
                   f"in {w_tight[1]:.4f} s): ratio at least {w_tight[1] / best[1][1]:.0f}x" if best else "")
             continue
-        wl, el = min(lsoda)
-        print(f"  <= {bound:.0e}: scipy LSODA: {wl * 1e3:.1f} ms (error {el:.1e})")
+        wl, el, lr, laf = min(lsoda)
+        print(f"  <= {bound:.0e}: scipy LSODA rtol {lr:.0e} atol {lr * laf:.0e}: {wl * 1e3:.1f} ms (error {el:.1e})")
         if best:
-            ratio = wl / best[1][1]
-            verdict = "met" if ratio >= target else "not met"
-            print(f"  <= {bound:.0e}: LSODA / stiction ({best[0]}) = {ratio:.0f}x (target {target:.0f}x: {verdict})")
+            scan = wl / best[1][1]
+            rounds = max(3, repeat)
+            med, lo, hi = interleaved_ratio((lr, laf), (best[0], best[1][0], best[1][3]), rounds)
+            verdict = "met" if med >= target else "not met"
+            print(f"  <= {bound:.0e}: LSODA / stiction ({best[0]}) = {med:.0f}x, median of {rounds} interleaved "
+                  f"rounds ({lo:.0f}-{hi:.0f}x; {scan:.0f}x from the scan's times) (target {target:.0f}x: {verdict})")
 
 
 if __name__ == "__main__":
