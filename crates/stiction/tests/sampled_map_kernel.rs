@@ -123,8 +123,11 @@ proptest! {
         (d, x0, v0) in drives(),
         backward in prop_oneof![Just(None), (0.0f64..0.5).prop_map(Some)],
         stop in 0usize..200,
+        negative_zero in any::<bool>(),
     ) {
         let d = SampledDrive { f_neg: backward, ..d };
+        // a start at rest may carry −0 (the loops and `interval` must agree on it too)
+        let v0 = if v0 == 0.0 && negative_zero { -0.0 } else { v0 };
         let (n, mut s) = (200, MapState { x: x0, v: v0, pending: 0.0 });
         let mut seen = Vec::new();
         let taken = d.iterate(&mut s, n, |k, st, info| {

@@ -63,7 +63,11 @@ impl Consts {
         k
     }
 
-    /// Intervals that start at rest, for as long as they do: stuck, or the start of a slide.
+    /// Intervals that start at rest (`st.v == 0`), for as long as they do: stuck, up to the
+    /// break-away that ends the run. The loop tests neither the velocity (zero throughout)
+    /// nor a second condition after a stuck interval: with them, the four-branch loop ran
+    /// at 0.72× or 1.28× C's time per mostly stuck step depending only on where the linker
+    /// happened to place it (the same instructions 0xa0 bytes apart).
     #[inline(always)]
     fn rest<const DAMPED: bool, const DELAY: bool, const KD: bool, const ASYM: bool>(
         &self,
@@ -72,20 +76,19 @@ impl Consts {
         n: usize,
         visit: &mut impl FnMut(usize, MapState, Interval) -> bool,
     ) -> bool {
-        // locals, written back on leaving (in registers, not behind the references)
-        let (mut s, mut j) = (*st, *k);
+        // locals, written back on leaving (in registers, not behind the references);
+        // a −0 start leaves as +0, as through `interval`
+        let (mut s, mut j) = (MapState { v: 0.0, ..*st }, *k);
         let mut go_on = true;
-        while j < n && s.v == 0.0 {
+        while j < n {
             let u = self.force::<DELAY, KD>(&mut s);
-            let stuck = self.holds::<ASYM>(u);
-            let info = Interval { u, stuck, ..Interval::default() };
-            if stuck {
-                s.v = 0.0; // (a −0 start stays +0, as through `interval`)
-            } else {
-                (s.x, s.v) = self.break_away_cold::<DAMPED, ASYM>(s.x, u);
-            }
             j += 1;
-            if !visit(j - 1, s, info) {
+            if !self.holds::<ASYM>(u) {
+                (s.x, s.v) = self.break_away_cold::<DAMPED, ASYM>(s.x, u);
+                go_on = visit(j - 1, s, Interval { u, ..Interval::default() });
+                break;
+            }
+            if !visit(j - 1, s, Interval { u, stuck: true, ..Interval::default() }) {
                 go_on = false;
                 break;
             }
