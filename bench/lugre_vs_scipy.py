@@ -48,9 +48,13 @@ def scipy_run(method, rtol, atol, repeat):
 
 
 def ours(rtol, repeat, method="ros34pw2", atol=None):
+    """Our rig at `method` (a stepper name, `+predictive` for the predictive step-size
+    controller instead of the integral one)."""
     exe = os.path.join(ROOT, "target", "release", "examples", "lugre_rig_timing")
     atol = rtol * 1e-2 if atol is None else atol
-    out = subprocess.check_output([exe, f"{rtol:e}", str(repeat), method, "integral", f"{atol:e}"], text=True)
+    stepper, _, control = method.partition("+")
+    out = subprocess.check_output([exe, f"{rtol:e}", str(repeat), stepper, control or "integral", f"{atol:e}"],
+                                  text=True)
     d = json.loads(out)
     t = np.array(d["t"])
     if len(t) != len(GRID) or np.max(np.abs(t - GRID)) > 1e-9:
@@ -88,7 +92,11 @@ def main():
         peers[method] = sorted(pts)
     # ours are sub-millisecond runs: many repeats for a stable median
     ours_repeat = max(repeat, 51)
-    for ours_method in ["ros34pw2", "rodasp", "rodas5p"]:
+    # the Rodas methods also with the predictive controller (Gustafsson): on this rig the
+    # integral controller's steps grow too far into the creep before each break-away, whose
+    # error the embedded estimates underrate (examples/rig_local_errors.rs), and the error is
+    # then erratic in rtol; the predictive controller's is regular
+    for ours_method in ["ros34pw2", "rodasp", "rodas5p", "rodasp+predictive", "rodas5p+predictive"]:
         for af in [1e-2, 1e-4]:
             for rtol in [1e-4, 1e-5, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9, 1e-10]:
                 w, x, d = ours(rtol, ours_repeat, ours_method, rtol * af)
@@ -108,7 +116,7 @@ def main():
         for m, rtol, e, w, _ in rows:
             if le[0] <= math.log(e) <= le[-1]:
                 ws = math.exp(np.interp(math.log(e), le, lw))
-                print(f"  {m:<9} vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
+                print(f"  {m:<18} vs {method:<6} at error {e:.1e}: scipy {ws:.4f} s, stiction {w:.6f} s, ratio {ws / w:8.1f}x")
     print("\n(the scipy right-hand side is plain Python, as a user would write it)")
     threshold_summary(ours_all, sorted(lsoda_all), repeat)
 
@@ -141,7 +149,7 @@ def threshold_summary(rows, lsoda_pts, repeat):
         lsoda = [(w, e, lr, laf) for e, w, lr, laf in lsoda_pts if e <= bound]
         best = min(ours_best.items(), key=lambda kv: kv[1][1]) if ours_best else None
         for m, (rtol, w, e, af) in sorted(ours_best.items()):
-            print(f"  <= {bound:.0e}: stiction {m:<9} rtol {rtol:.0e} atol {rtol * af:.0e}: {w * 1e3:.3f} ms (error {e:.1e})")
+            print(f"  <= {bound:.0e}: stiction {m:<18} rtol {rtol:.0e} atol {rtol * af:.0e}: {w * 1e3:.3f} ms (error {e:.1e})")
         if not lsoda:
             w_tight = min(lsoda_pts, key=lambda p: p[0])[:2]
             print(f"  <= {bound:.0e}: scipy LSODA reaches no error <= {bound:.0e} (its best {w_tight[0]:.1e} "

@@ -6,12 +6,12 @@
 //! Prints one line per step: index, start time [s], step [s], scaled true error, v at both
 //! ends [m/s]; then a summary line on stderr.
 //!
-//! `cargo run --release --example rig_local_errors -- RTOL [rodas5p|rodasp|ros34pw2]`
+//! `cargo run --release --example rig_local_errors -- RTOL [rodas5p|rodasp|ros34pw2] [integral|pi|predictive]`
 //! (atol = rtol·1e-2, as in bench/lugre_vs_scipy.py).
 
 use stiction::model::presets::lugre_stick_slip_rig;
 use stiction::sim::{Options, Sampling, Simulator};
-use stiction::solve::{Method, Tolerance};
+use stiction::solve::{Method, StepControl, Tolerance};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -21,9 +21,14 @@ fn main() {
         Some("ros34pw2") => Method::Ros34pw2,
         _ => Method::Rodas5p,
     };
+    let step_control = match args.get(3).map(String::as_str) {
+        Some("pi") => StepControl::Pi,
+        Some("predictive") => StepControl::Predictive,
+        _ => StepControl::Integral,
+    };
     let atol = rtol * 1e-2;
     let tol = Tolerance { rtol, atol };
-    let opts = Options { method, tol, sampling: Sampling::EverySteps, ..Options::default() };
+    let opts = Options { method, tol, step_control, sampling: Sampling::EverySteps, ..Options::default() };
     let mut sys = lugre_stick_slip_rig();
     let x0 = sys.initial_state(&[0.0, 0.0]);
     let sol = Simulator::new(opts).run(&mut sys, 0.0, &x0, 30.0);
@@ -49,7 +54,7 @@ fn main() {
         println!("{k} {:.9} {:.3e} {e:.3e} {:.3e} {:.3e}", sol.t[k], sol.t[k + 1] - sol.t[k], xa[1], xb[1]);
     }
     eprintln!(
-        "{}: rtol {rtol:e}, {} accepted steps, {over} with a true local error above the tolerance, the worst {worst:.1} times it",
+        "{} ({step_control:?}): rtol {rtol:e}, {} accepted steps, {over} with a true local error above the tolerance, the worst {worst:.1} times it",
         method.name(),
         sol.t.len() - 1
     );
