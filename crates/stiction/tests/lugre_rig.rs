@@ -1,5 +1,6 @@
 //! LuGre stick-slip rig (paper Figs. 5-6, Table I): step-size independence of the exact
-//! default, and the lecture's "three solvers, three answers" for a naive explicit Euler.
+//! default, the lecture's "three solvers, three answers" for a naive explicit Euler, and the
+//! step-size controllers on it.
 
 use stiction::analysis::crossings::Crossings;
 use stiction::analysis::period::from_crossings;
@@ -139,4 +140,36 @@ fn rodas5p_gives_the_same_stick_slip_in_fewer_steps_than_rodasp() {
         r5.stats.accepted,
         r4.stats.accepted
     );
+}
+
+/// With the predictive step-size controller Rodas5P's error on the rig follows its tolerance:
+/// the largest position error on a 0.1 s grid (relative to the largest position) against a
+/// 1e-12 run stays within 3 rtol for rtol 1.5e-9 … 5e-9 (measured 0.6–1.5 rtol). The integral
+/// controller's goes to 5–13 rtol at four of these six (its steps grow into the creep before
+/// each break-away, where the embedded estimate underrates the error:
+/// `examples/rig_local_errors.rs`), which docs/experiment-files.md reports.
+#[test]
+fn with_predictive_control_the_rig_error_follows_the_tolerance() {
+    let grid = |step_control, rtol: f64, atol: f64| -> Vec<f64> {
+        let mut sys = lugre_stick_slip_rig();
+        let x0 = sys.initial_state(&[0.0, 0.0]);
+        let o = Options {
+            method: Method::Rodas5p,
+            step_control,
+            tol: Tolerance { rtol, atol },
+            sampling: Sampling::Interval(0.1),
+            ..Options::default()
+        };
+        let sol = Simulator::new(o).run(&mut sys, 0.0, &x0, 30.0);
+        assert_eq!(sol.status, Status::Success);
+        sol.x[0].clone()
+    };
+    let reference = grid(StepControl::Integral, 1e-12, 1e-14);
+    let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for rtol in [1.5e-9, 2e-9, 2.5e-9, 3e-9, 4e-9, 5e-9] {
+        let x = grid(StepControl::Predictive, rtol, rtol * 1e-2);
+        assert_eq!(x.len(), reference.len());
+        let err = x.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
+        assert!(err <= 3.0 * rtol, "rtol {rtol:e}: error {err:e}");
+    }
 }
