@@ -123,13 +123,7 @@ impl Consts {
         n: usize,
         visit: &mut impl FnMut(usize, MapState, Interval) -> bool,
     ) -> bool {
-        let dry = if FWD {
-            self.f
-        } else if ASYM {
-            -self.f_neg
-        } else {
-            -self.f
-        };
+        let dry = self.dry::<ASYM>(if FWD { 1.0 } else { -1.0 });
         let (mut s, mut j) = (*st, *k);
         let mut go_on = true;
         // an interval that may hold a velocity zero ends the loop, so that the cold call is
