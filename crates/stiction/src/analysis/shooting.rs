@@ -218,13 +218,12 @@ fn map_and_jacobian(
     center: bool,
 ) -> Result<MapAndJacobian, String> {
     let n = y.len();
+    // each coordinate's difference step, for its two runs and its column
+    let steps: Vec<f64> = scale.iter().map(|s| fd_step * s).collect();
     let jobs: Vec<Option<(usize, f64)>> = center
         .then_some(None)
         .into_iter()
-        .chain((0..n).flat_map(|j| {
-            let h = fd_step * scale[j];
-            [Some((j, h)), Some((j, -h))]
-        }))
+        .chain(steps.iter().enumerate().flat_map(|(j, &h)| [Some((j, h)), Some((j, -h))]))
         .collect();
     let runs: Vec<Result<(Vec<f64>, f64), String>> = jobs
         .par_iter()
@@ -240,8 +239,7 @@ fn map_and_jacobian(
     let mut runs = runs.into_iter();
     let at_y = if center { Some(runs.next().expect("the centre run")?) } else { None };
     let mut dp = DMatrix::zeros(n, n);
-    for j in 0..n {
-        let h = fd_step * scale[j];
+    for (j, h) in steps.into_iter().enumerate() {
         let (pp, pm_) = (runs.next().expect("a +h run")?.0, runs.next().expect("a -h run")?.0);
         for i in 0..n {
             dp[(i, j)] = (pp[i] - pm_[i]) / (2.0 * h);
