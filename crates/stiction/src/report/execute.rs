@@ -4,7 +4,7 @@
 //! the analyses (a limit cycle's shooting, an FRF) still run.
 
 use super::recorders::{CsvRecorder, PlotBuffer, Progress, Tee};
-use super::{frf_out, hunting_plot, io, legend, plot_jobs, render, rest_errors, summary_plot};
+use super::{frf_out, hunting_plot, io, legend, plot_jobs, render, rest_errors, summary_plot, PlotJob};
 use super::{ReportError, RunOptions};
 use crate::experiment::analyses::{FrfResult, HuntingResult, StuckResult};
 use crate::experiment::{Run, RunResult, Simulated};
@@ -50,12 +50,7 @@ pub fn execute(runs: &mut [Run], o: &RunOptions) -> Result<Vec<RunResult>, Repor
     } else {
         Vec::new()
     };
-    let mut overlay_drawn = Ok(Vec::new());
-    let done: Vec<Result<RunResult, ReportError>> = rayon::in_place_scope(|scope| {
-        if !overlay.is_empty() {
-            let slot = &mut overlay_drawn;
-            scope.spawn(move |_| *slot = render(overlay));
-        }
+    let (done, overlay_drawn): (Vec<Result<RunResult, ReportError>>, _) = beside(overlay, || {
         runs.par_iter_mut()
             .zip(parts.into_par_iter())
             .zip(buffers.par_iter())
@@ -179,16 +174,7 @@ fn finish(run: &mut Run, part: Started, buf: &PlotBuffer, o: &RunOptions) -> Res
     let Started { simulated, formats, plots, csv } = part;
     let jobs: Vec<_> =
         plots.iter().flat_map(|p| plot_jobs(sc, &[(&sc.label, buf)], &o.out_dir, p.ext(), "")).collect();
-    let mut drawn = Ok(Vec::new());
-    let mut result = if jobs.is_empty() {
-        run.analyse(simulated)
-    } else {
-        let slot = &mut drawn;
-        rayon::in_place_scope(|scope| {
-            scope.spawn(move |_| *slot = render(jobs));
-            run.analyse(simulated)
-        })
-    };
+    let (mut result, drawn) = beside(jobs, || run.analyse(simulated));
     let mut files = Vec::new();
     if let Some((c, path)) = csv {
         c.finish().map_err(io(&path))?;
@@ -216,4 +202,20 @@ fn finish(run: &mut Run, part: Started, buf: &PlotBuffer, o: &RunOptions) -> Res
         std::fs::write(&p, result.to_json()).map_err(io(&p))?;
     }
     Ok(result)
+}
+
+/// `work`, with the figures `jobs` rendered beside it as a task of a `rayon::in_place_scope`
+/// (not a thread joined by a rayon worker: see [`execute`]); nothing is spawned where there
+/// is nothing to draw. Returns what `work` returned and the files drawn.
+fn beside<R>(jobs: Vec<PlotJob<'_>>, work: impl FnOnce() -> R) -> (R, Result<Vec<PathBuf>, ReportError>) {
+    if jobs.is_empty() {
+        return (work(), Ok(Vec::new()));
+    }
+    let mut drawn = Ok(Vec::new());
+    let slot = &mut drawn;
+    let done = rayon::in_place_scope(|scope| {
+        scope.spawn(move |_| *slot = render(jobs));
+        work()
+    });
+    (done, drawn)
 }

@@ -196,8 +196,8 @@ where
                 // with round joins, through the same pixels as its segments, cut at the frame
                 let (xr, yr) = chart.plotting_area().get_pixel_range();
                 let path: Vec<(i32, i32)> = visible.iter().map(|&i| px[i]).collect();
+                let (rgb, alpha) = (color.rgb(), color.alpha());
                 for piece in clip_polyline(&path, (xr.start, xr.end), (yr.start, yr.end)) {
-                    let (rgb, alpha) = (color.rgb(), color.alpha());
                     strokes.push(Stroke { px: piece, rgb, alpha, half_width: HALF_WIDTH });
                 }
             } else {
