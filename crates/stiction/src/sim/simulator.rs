@@ -5,7 +5,7 @@
 use super::recorder::{Flow, MemoryRecorder, Recorder, Sampling};
 use super::solution::{Event, Solution, Status};
 use crate::core::{EventAction, OdeSystem};
-use crate::solve::control::{pi_factor, predictive_factor, step_factor, StepControl};
+use crate::solve::control::{pi_factor, predictive_step, step_factor, StepControl};
 use crate::solve::erk::Erk;
 use crate::solve::rodas::{Rodas, RODAS5P};
 use crate::solve::rosenbrock::{Rosenbrock, RODASP, ROS34PW2};
@@ -325,7 +325,7 @@ impl Simulator {
                 let next = h * match (o.step_control, last_step) {
                     (StepControl::Pi, Some((_, ep))) if !after_reject => pi_factor(err, ep, q),
                     (StepControl::Predictive, Some((hp, ep))) => {
-                        step_factor(err, q, after_reject).min(predictive_factor(h / hp, err, ep, q))
+                        predictive_step(h / hp, err, ep, q, after_reject)
                     }
                     _ => step_factor(err, q, after_reject),
                 };

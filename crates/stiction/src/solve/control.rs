@@ -71,6 +71,31 @@ pub fn predictive_factor(ratio: f64, err: f64, err_prev: f64, q: u32) -> f64 {
     (SAFETY * ratio * (err_prev.max(1e-2) / (e * e)).powf(1.0 / k)).clamp(FAC_MIN, FAC_MAX)
 }
 
+/// The predictive controller's factor after an accepted step: the smaller of
+/// [`step_factor`] and [`predictive_factor`], with one root instead of two. Why: the roots
+/// are `powf` for Rodas5P (`k = 5`), two per accepted step were ~5 % of a LuGre rig run. The
+/// integral factor `0.9 err^{−1/k}` is the smaller exactly when `err < (h/h_prev)^k err_prev`
+/// (raise both to the power `k`), so only the smaller one is formed; the result is the bits of
+/// the two-root minimum except where the two factors agree to rounding (tested).
+pub fn predictive_step(ratio: f64, err: f64, err_prev: f64, q: u32, after_reject: bool) -> f64 {
+    if !err.is_finite() || !ratio.is_finite() {
+        return step_factor(err, q, after_reject).min(0.25);
+    }
+    let k = q as i32 + 1;
+    let max = if after_reject { 1.0 } else { FAC_MAX };
+    let edge = (SAFETY / FAC_MAX).powi(k) * (1.0 - 1e-12);
+    let ep = err_prev.max(1e-2);
+    // err > edge ≥ 1e-10 here, so the predictive formula's floor on err does not apply
+    let raw = if err > edge && err < ratio.powi(k) * ep {
+        SAFETY * inverse_root(err, q + 1)
+    } else {
+        let int = if err <= edge { FAC_MAX } else { f64::INFINITY };
+        let e = err.max(1e-10);
+        int.min(SAFETY * ratio * (ep / (e * e)).powf(1.0 / k as f64))
+    };
+    raw.clamp(FAC_MIN, max)
+}
+
 /// `err^(−1/k)`: by square roots for k = 4 (the Rosenbrock methods' embedded order 3) and
 /// the cube root for k = 3, `powf` otherwise. Why: one `powf` per attempt was 3–5 % of a
 /// stiff run (perf: the LuGre rig, the FRF); `sqrt` is a single instruction. Equal to `powf`
@@ -133,6 +158,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn one_root_gives_the_minimum_of_the_two_factors() {
+        // the two-root minimum the simulator formed before, on a grid of errors, previous
+        // errors and step ratios, the edges and non-finite values included
+        let errs: Vec<f64> =
+            (-120..=12).map(|j| 10f64.powf(j as f64 / 10.0)).chain([0.0, f64::NAN]).collect();
+        let (mut n, mut differ) = (0, 0);
+        for q in 1..=5 {
+            for &e in &errs {
+                for ep in [1e-6, 1e-3, 0.01, 0.05, 0.3, 0.9, 1.0] {
+                    for r in [0.05, 0.2, 0.5, 0.99, 1.0, 1.7, 4.0, 25.0, f64::INFINITY] {
+                        for rej in [false, true] {
+                            let two = step_factor(e, q, rej).min(predictive_factor(r, e, ep, q));
+                            let one = predictive_step(r, e, ep, q, rej);
+                            n += 1;
+                            differ += usize::from(one.to_bits() != two.to_bits());
+                            assert!(
+                                (one - two).abs() <= 4.0 * f64::EPSILON * two,
+                                "q {q} e {e:e} ep {ep} r {r}: {one} vs {two}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(differ * 1000 < n, "{differ} of {n} differ in their bits");
     }
 
     #[test]

@@ -186,4 +186,7 @@ impl FrictionModel for Gms {
     fn clone_box(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }

@@ -15,6 +15,9 @@ macro_rules! plumbing {
         fn clone_box(&self) -> Box<dyn $crate::model::friction::FrictionModel> {
             Box::new(self.clone())
         }
+        fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
     };
 }
 pub(crate) use plumbing;
@@ -174,6 +177,10 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
 
     /// Boxed clone.
     fn clone_box(&self) -> Box<dyn FrictionModel>;
+
+    /// The law as `Any` (the system holds the common laws as concrete types:
+    /// `model::system::parts`).
+    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 impl Clone for Box<dyn FrictionModel> {

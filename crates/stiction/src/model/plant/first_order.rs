@@ -65,4 +65,7 @@ impl Plant for FirstOrderDrive {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }

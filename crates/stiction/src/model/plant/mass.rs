@@ -64,4 +64,7 @@ impl Plant for Mass {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }

@@ -43,6 +43,9 @@ pub trait Plant: Send + Sync + std::fmt::Debug {
     }
     /// Clone into a box.
     fn clone_box(&self) -> Box<dyn Plant>;
+    /// The plant as `Any` (the system holds the common plants as concrete types:
+    /// `model::system::parts`).
+    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 /// Partials of the two-state plants `[x, v]` with `inertia · v̇ = gain_u u − F − k x − d v`

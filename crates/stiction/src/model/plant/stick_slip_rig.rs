@@ -80,4 +80,7 @@ impl Plant for StickSlipRig {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }

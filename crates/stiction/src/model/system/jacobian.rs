@@ -16,9 +16,11 @@
 //! central differences of `u(pos, v)` (two evaluations of the law, not of the system).
 //! Everything else answers `false` and is differenced by the stepper as before.
 
+use super::parts::with_parts;
 use super::FrictionSystem;
 use crate::model::control::Actuation;
-use crate::model::friction::{partials, Contact};
+use crate::model::friction::{partials, Contact, FrictionModel};
+use crate::model::plant::Plant;
 use crate::model::stick_slip::Mode;
 
 /// Largest plant and internal-state sizes assembled on the stack.
@@ -46,14 +48,20 @@ impl FrictionSystem {
     /// input's derivative; a sampled law's held value does not move, its disturbance may; a
     /// continuous stateless law by a central difference in `t`). Friction rows are zero.
     pub(super) fn analytic_time_derivative(&self, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
-        let (np, n) = (self.np, self.np + self.nz);
         if !self.offers_jacobian() {
             return false;
         }
+        with_parts!(&self.parts, |p, _f| self.time_derivative_of(p, t, x, ft))
+    }
+
+    /// [`Self::analytic_time_derivative`] with the plant as given.
+    #[inline(always)]
+    fn time_derivative_of<P: Plant + ?Sized>(&self, plant: &P, t: f64, x: &[f64], ft: &mut [f64]) -> bool {
+        let (np, n) = (self.np, self.np + self.nz);
         let (mut jx, mut du, mut df) = ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
         let mut dt = [0.0; MAX_P];
-        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df)
-            || !self.plant.time_partial(t, &x[..np], &mut dt)
+        if !plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df)
+            || !plant.time_partial(t, &x[..np], &mut dt)
         {
             return false;
         }
@@ -81,23 +89,34 @@ impl FrictionSystem {
         if !self.offers_jacobian() {
             return false;
         }
-        // one body, the common sizes as constants (as the Rosenbrock stepper does)
-        match (self.np, self.nz) {
-            (2, 1) => self.jacobian_body(t, x, jac, 2, 1),
-            (3, 1) => self.jacobian_body(t, x, jac, 3, 1),
-            (np, nz) => self.jacobian_body(t, x, jac, np, nz),
-        }
+        // one body, the common sizes as constants (as the Rosenbrock stepper does), the
+        // common parts as concrete types (`parts.rs`)
+        with_parts!(&self.parts, |p, f| match (self.np, self.nz) {
+            (2, 1) => self.jacobian_body(p, f, t, x, jac, 2, 1),
+            (3, 1) => self.jacobian_body(p, f, t, x, jac, 3, 1),
+            (np, nz) => self.jacobian_body(p, f, t, x, jac, np, nz),
+        })
     }
 
     #[inline(always)]
-    fn jacobian_body(&self, t: f64, x: &[f64], jac: &mut [f64], np: usize, nz: usize) -> bool {
+    #[allow(clippy::too_many_arguments)]
+    fn jacobian_body<P: Plant + ?Sized, F: FrictionModel + ?Sized>(
+        &self,
+        plant: &P,
+        friction: &F,
+        t: f64,
+        x: &[f64],
+        jac: &mut [f64],
+        np: usize,
+        nz: usize,
+    ) -> bool {
         let n = np + nz;
         let (mut jx, mut du, mut df) = ([0.0; MAX_P * MAX_P], [0.0; MAX_P], [0.0; MAX_P]);
-        if !self.plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df) {
+        if !plant.jacobian(t, &x[..np], &mut jx, &mut du, &mut df) {
             return false;
         }
         let Some(ip) = self.ip else { return false };
-        let (pos, v) = self.kinematics(x);
+        let (pos, v) = self.kinematics_of(plant, x);
         let c = Contact::moving(pos, v);
         let z = &x[np..n];
         let mut p = [0.0; (1 + MAX_Z) * (2 + MAX_Z)];
@@ -112,10 +131,10 @@ impl FrictionSystem {
             // sliding in direction d: F_ss(v) while v has the sign of d (and at v = 0, the
             // slip's start, where the motion goes that way), past zero the constant
             // F_ss(d·0⁺) (the rhs's `slip_force`)
-            if c.v * self.mode.direction() >= 0.0 && !self.friction.partials(&c, z, &mut p[..2]) {
+            if c.v * self.mode.direction() >= 0.0 && !friction.partials(&c, z, &mut p[..2]) {
                 return false;
             }
-        } else if !self.friction.partials(&c, z, &mut p[..partials::len(nz)]) {
+        } else if !friction.partials(&c, z, &mut p[..partials::len(nz)]) {
             return false;
         }
         // ∂u/∂pos, ∂u/∂v: zero for a prescribed input and a sampled (held) law

@@ -8,6 +8,7 @@
 //! keeps the mode machine independent of the plant's equations.
 
 mod jacobian;
+mod parts;
 mod relay;
 
 use super::control::{Actuation, RelayMode};
@@ -16,14 +17,15 @@ use super::input::Input;
 use super::plant::Plant;
 use super::stick_slip::{guard, transition, treated_force, Mode, Treatment};
 use crate::core::{EventAction, OdeSystem};
+use parts::{with_parts, Parts};
 use relay::RelayState;
 use std::cell::Cell;
 
 /// Plant + friction + input + treatment.
 #[derive(Debug, Clone)]
 pub struct FrictionSystem {
-    plant: Box<dyn Plant>,
-    friction: Box<dyn FrictionModel>,
+    /// The plant and the friction law (concrete types for the common pairs: `parts.rs`).
+    parts: Parts,
     treatment: Treatment,
     act: Actuation,
     /// Static bounds `(Fs⁻, Fs⁺)` of a set-valued map.
@@ -82,8 +84,7 @@ impl FrictionSystem {
             nz: friction.n_states(),
             iv: plant.velocity_index(),
             ip: plant.position_index(),
-            plant,
-            friction,
+            parts: Parts::new(plant, friction),
             treatment,
             act,
             fs,
@@ -101,7 +102,11 @@ impl FrictionSystem {
     }
     /// The friction model.
     pub fn friction(&self) -> &dyn FrictionModel {
-        self.friction.as_ref()
+        self.parts.friction()
+    }
+    /// The plant.
+    fn plant(&self) -> &dyn Plant {
+        self.parts.plant()
     }
     /// The actuation (input or feedback, with its sampled state).
     pub fn actuation(&self) -> &Actuation {
@@ -113,12 +118,12 @@ impl FrictionSystem {
     }
     /// Remarks on the combination (e.g. LuGre passivity, a treatment that does not apply).
     pub fn warnings(&self) -> Vec<ParamWarning> {
-        let mut w = self.friction.warnings();
+        let mut w = self.friction().warnings();
         if self.fs.is_none() && self.treatment != Treatment::Exact {
             w.push(ParamWarning(format!(
                 "treatment `{}` has no effect on `{}`: it is single-valued at rest",
                 self.treatment.name(),
-                self.friction.name()
+                self.friction().name()
             )));
         }
         if let Some(why) = self.relay_unsupported() {
@@ -144,9 +149,15 @@ impl FrictionSystem {
     /// Contact position and velocity.
     #[inline(always)]
     fn kinematics(&self, x: &[f64]) -> (f64, f64) {
+        self.kinematics_of(self.plant(), x)
+    }
+
+    /// [`Self::kinematics`] with the plant as given (the hot bodies pass a concrete one).
+    #[inline(always)]
+    fn kinematics_of<P: Plant + ?Sized>(&self, plant: &P, x: &[f64]) -> (f64, f64) {
         let pos = match self.ip {
             Some(i) => x[i],
-            None => self.plant.contact_position(&x[..self.np]),
+            None => plant.contact_position(&x[..self.np]),
         };
         (pos, x[self.iv])
     }
@@ -189,16 +200,16 @@ impl FrictionSystem {
     /// of `rhs`'s own time on the LuGre rig (perf annotate).
     #[inline(always)]
     fn contact(&self, t: f64, x: &[f64]) -> (Contact, f64) {
-        self.contact_under(t, x, self.u(t, x))
+        self.contact_under(self.plant(), t, x, self.u(t, x))
     }
 
     /// [`Self::contact`] under a known input `u`.
     #[inline(always)]
-    fn contact_under(&self, t: f64, x: &[f64], u: f64) -> (Contact, f64) {
+    fn contact_under<P: Plant + ?Sized>(&self, plant: &P, t: f64, x: &[f64], u: f64) -> (Contact, f64) {
         if self.needs_f_app {
-            self.contact_with_f_app(t, x, u)
+            self.contact_with_f_app(plant, t, x, u)
         } else {
-            let (pos, v) = self.kinematics(x);
+            let (pos, v) = self.kinematics_of(plant, x);
             (Contact::moving(pos, v), u)
         }
     }
@@ -206,15 +217,15 @@ impl FrictionSystem {
     /// Contact kinematics with the applied force `f_app = α/β` under input `u` (see the
     /// module docs).
     #[inline(always)]
-    fn contact_with_f_app(&self, t: f64, x: &[f64], u: f64) -> (Contact, f64) {
-        let a = self.plant_vdot(t, x, u, 0.0);
-        let beta = a - self.plant_vdot(t, x, u, 1.0);
-        let (pos, v) = self.kinematics(x);
+    fn contact_with_f_app<P: Plant + ?Sized>(&self, plant: &P, t: f64, x: &[f64], u: f64) -> (Contact, f64) {
+        let a = self.plant_vdot(plant, t, x, u, 0.0);
+        let beta = a - self.plant_vdot(plant, t, x, u, 1.0);
+        let (pos, v) = self.kinematics_of(plant, x);
         (Contact { x: pos, v, f_app: a / beta }, u)
     }
 
     /// Velocity rate of the plant for plant input `u` and friction force `f`.
-    fn plant_vdot(&self, t: f64, x: &[f64], u: f64, f: f64) -> f64 {
+    fn plant_vdot<P: Plant + ?Sized>(&self, plant: &P, t: f64, x: &[f64], u: f64, f: f64) -> f64 {
         let np = self.np;
         let mut d = [0.0; 16];
         let mut buf;
@@ -224,7 +235,7 @@ impl FrictionSystem {
             buf = vec![0.0; np];
             &mut buf
         };
-        self.plant.rhs(t, &x[..np], u, f, dx);
+        plant.rhs(t, &x[..np], u, f, dx);
         dx[self.iv]
     }
 
@@ -235,46 +246,50 @@ impl FrictionSystem {
         }
         let np = self.np;
         let f = self.force(c, &x[np..np + self.nz]);
-        self.plant_vdot(t, x, u, f)
+        self.plant_vdot(self.plant(), t, x, u, f)
     }
 
     fn force(&self, c: &Contact, z: &[f64]) -> f64 {
         match self.fs {
-            Some(fs) => treated_force(self.friction.as_ref(), self.treatment, self.mode, c.v, c.f_app, fs),
-            None => self.friction.force(c, z),
+            Some(fs) => treated_force(self.friction(), self.treatment, self.mode, c.v, c.f_app, fs),
+            None => self.friction().force(c, z),
         }
     }
-}
 
-impl OdeSystem for FrictionSystem {
-    fn dim(&self) -> usize {
-        self.np + self.nz + self.act.n_states()
-    }
-
-    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+    /// The rates with the parts as given ([`OdeSystem::rhs`] passes the concrete pair).
+    #[inline(always)]
+    fn rhs_of<P: Plant + ?Sized, F: FrictionModel + ?Sized>(
+        &self,
+        plant: &P,
+        friction: &F,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) {
         let (np, nz) = (self.np, self.nz);
         // a continuous loop with states: the reference and the law once, for u and the rates
         let with_states = self.act.n_states() > 0;
         let fused = (with_states && self.relay.is_none())
             .then(|| {
-                let (pos, v) = self.kinematics(x);
+                let (pos, v) = self.kinematics_of(plant, x);
                 self.act.continuous_loop(t, pos, v, &x[np + nz..])
             })
             .flatten();
         let (c, u) = match &fused {
-            Some(ev) => self.contact_under(t, x, ev.u),
-            None => self.contact(t, x),
+            Some(ev) => self.contact_under(plant, t, x, ev.u),
+            None => self.contact_under(plant, t, x, self.u(t, x)),
         };
         let z = &x[np..np + nz];
         let (dp, dz) = dx.split_at_mut(np);
         let f = match self.fs {
             Some(fs) => {
-                self.friction.derivatives(&c, z, &mut dz[..nz]);
-                treated_force(self.friction.as_ref(), self.treatment, self.mode, c.v, c.f_app, fs)
+                // set-valued maps are never among the concrete pairs: through `dyn`
+                friction.derivatives(&c, z, &mut dz[..nz]);
+                treated_force(self.friction(), self.treatment, self.mode, c.v, c.f_app, fs)
             }
-            None => self.friction.force_and_derivatives(&c, z, &mut dz[..nz]),
+            None => friction.force_and_derivatives(&c, z, &mut dz[..nz]),
         };
-        self.plant.rhs(t, &x[..np], u, f, dp);
+        plant.rhs(t, &x[..np], u, f, dp);
         if self.exact().is_some() && self.mode == Mode::Stuck {
             dx[self.iv] = 0.0;
         }
@@ -287,6 +302,16 @@ impl OdeSystem for FrictionSystem {
             }
         }
     }
+}
+
+impl OdeSystem for FrictionSystem {
+    fn dim(&self) -> usize {
+        self.np + self.nz + self.act.n_states()
+    }
+
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        with_parts!(&self.parts, |p, f| self.rhs_of(p, f, t, x, dx))
+    }
 
     fn jacobian(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         self.analytic_jacobian(t, x, jac)
@@ -298,7 +323,7 @@ impl OdeSystem for FrictionSystem {
 
     fn n_events(&self) -> usize {
         usize::from(self.exact().is_some())
-            + self.friction.n_switches()
+            + self.friction().n_switches()
             + self.act.n_guards()
             + self.n_relay()
     }
@@ -315,8 +340,8 @@ impl OdeSystem for FrictionSystem {
             g[0] = guard(self.mode, c.v, c.f_app, fs);
             k = 1;
         }
-        let (nz, ns) = (self.nz, self.friction.n_switches());
-        self.friction.switches(&c, &x[np..np + nz], &mut g[k..k + ns]);
+        let (nz, ns) = (self.nz, self.friction().n_switches());
+        self.friction().switches(&c, &x[np..np + nz], &mut g[k..k + ns]);
         let nc = self.act.n_guards();
         if nc > 0 {
             let a = self.accel(t, x, &c, u);
@@ -346,7 +371,7 @@ impl OdeSystem for FrictionSystem {
             index -= 1;
         }
         let (c, u) = self.contact(t, x);
-        let (nz, ns, nc) = (self.nz, self.friction.n_switches(), self.act.n_guards());
+        let (nz, ns, nc) = (self.nz, self.friction().n_switches(), self.act.n_guards());
         if index >= ns + nc {
             return (EventAction::Continue, self.relay_event(t, x, index - ns - nc));
         }
@@ -355,7 +380,7 @@ impl OdeSystem for FrictionSystem {
             let label = self.act.on_guard(index - ns, t, c.x, c.v, a, &mut x[np + nz..]);
             return (EventAction::Continue, label);
         }
-        self.friction.on_switch(index, &c, &mut x[np..np + nz]);
+        self.friction().on_switch(index, &c, &mut x[np..np + nz]);
         (EventAction::Continue, "element_switch")
     }
 
@@ -365,7 +390,7 @@ impl OdeSystem for FrictionSystem {
         self.act.on_instant(t, pos, v); // a sample due at the start time
         let (c, _) = self.contact(t, x);
         self.mode = Mode::from_velocity(c.v);
-        self.friction.init_modes(&c, &mut x[np..np + nz]);
+        self.friction().init_modes(&c, &mut x[np..np + nz]);
         self.relay_init(t, x);
     }
 
@@ -387,8 +412,8 @@ impl OdeSystem for FrictionSystem {
     }
 
     fn state_names(&self) -> Vec<String> {
-        let mut n = self.plant.state_names();
-        n.extend(self.friction.state_names());
+        let mut n = self.plant().state_names();
+        n.extend(self.friction().state_names());
         n.extend(self.act.state_names());
         n
     }
@@ -406,7 +431,7 @@ impl OdeSystem for FrictionSystem {
 
     fn outputs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         let np = self.np;
-        let (c, u) = self.contact_with_f_app(t, x, self.u(t, x));
+        let (c, u) = self.contact_with_f_app(self.plant(), t, x, self.u(t, x));
         y[0] = u;
         y[1] = self.force(&c, &x[np..np + self.nz]);
         y[2] = c.f_app;

@@ -33,7 +33,7 @@ impl FrictionSystem {
 
     /// Velocity rate of the plant for controller output `u` and friction force `f`.
     fn vdot(&self, t: f64, x: &[f64], u: f64, f: f64) -> f64 {
-        self.plant_vdot(t, x, self.act.apply(t, u), f)
+        self.plant_vdot(self.plant(), t, x, self.act.apply(t, u), f)
     }
 
     /// `(a, b)` of `v̇ = a + b u` over `[lo, hi]` for friction force `f`.
@@ -78,7 +78,7 @@ impl FrictionSystem {
     /// depend on the applied force (not Karnopp).
     pub fn relay_unsupported(&self) -> Option<&'static str> {
         self.relay?;
-        if self.friction.needs_applied_force()
+        if self.friction().needs_applied_force()
             || (self.fs.is_some() && matches!(self.treatment, Treatment::Karnopp { .. }))
         {
             return Some(
