@@ -144,10 +144,13 @@ fn rodas5p_gives_the_same_stick_slip_in_fewer_steps_than_rodasp() {
 
 /// With the predictive step-size controller Rodas5P's error on the rig follows its tolerance:
 /// the largest position error on a 0.1 s grid (relative to the largest position) against a
-/// 1e-12 run stays within 3 rtol for rtol 1.5e-9 … 5e-9 (measured 0.6–1.5 rtol). The integral
-/// controller's goes to 5–13 rtol at four of these six (its steps grow into the creep before
-/// each break-away, where the embedded estimate underrates the error:
-/// `examples/rig_local_errors.rs`), which docs/experiment-files.md reports.
+/// 1e-12 run, over twelve tolerances from 1e-9 to 1e-8, stays within 5 rtol, half of them
+/// within 2 rtol (measured: 0.2–4.3 rtol, median 1.6; before the reciprocals and the 3×3
+/// inverse of 12-24, with other last bits, 0.6–4.3, median 1.35). The integral controller's
+/// median is above 5 rtol (measured 13; before 8.8, up to 33): its steps grow into the creep
+/// before each break-away, where the embedded estimate underrates the error
+/// (`examples/rig_local_errors.rs`), which docs/experiment-files.md reports. Which single
+/// tolerance lands where moves with the last bits of the arithmetic; these summaries did not.
 #[test]
 fn with_predictive_control_the_rig_error_follows_the_tolerance() {
     let grid = |step_control, rtol: f64, atol: f64| -> Vec<f64> {
@@ -166,10 +169,20 @@ fn with_predictive_control_the_rig_error_follows_the_tolerance() {
     };
     let reference = grid(StepControl::Integral, 1e-12, 1e-14);
     let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for rtol in [1.5e-9, 2e-9, 2.5e-9, 3e-9, 4e-9, 5e-9] {
-        let x = grid(StepControl::Predictive, rtol, rtol * 1e-2);
-        assert_eq!(x.len(), reference.len());
-        let err = x.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale;
-        assert!(err <= 3.0 * rtol, "rtol {rtol:e}: error {err:e}");
-    }
+    let in_rtol = |control| -> Vec<f64> {
+        let mut r: Vec<f64> = [1e-9, 1.5e-9, 2e-9, 2.5e-9, 3e-9, 3.5e-9, 4e-9, 4.5e-9, 5e-9, 6e-9, 8e-9, 1e-8]
+            .iter()
+            .map(|&rtol| {
+                let x = grid(control, rtol, rtol * 1e-2);
+                assert_eq!(x.len(), reference.len());
+                x.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale / rtol
+            })
+            .collect();
+        r.sort_by(f64::total_cmp);
+        r
+    };
+    let (pred, int) = (in_rtol(StepControl::Predictive), in_rtol(StepControl::Integral));
+    let median = |r: &[f64]| 0.5 * (r[5] + r[6]);
+    assert!(pred[11] <= 5.0 && median(&pred) <= 2.0, "predictive: errors / rtol {pred:.2?}");
+    assert!(median(&int) > 5.0, "integral: errors / rtol {int:.2?}");
 }

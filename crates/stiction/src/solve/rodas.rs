@@ -18,7 +18,7 @@
 //! consistent (`Γ` from `C` and `γ` reproduces `c` and `d`), satisfy the order conditions up
 //! to 4 in the `(α, γ)` form, and show order 5 in a convergence test.
 
-use super::linalg::lu_solve;
+use super::linalg::solve;
 use super::rosenbrock::{factor_w, jacobian, JacobianWork};
 use super::{Stats, Stepper, Tolerance};
 use crate::core::OdeSystem;
@@ -207,7 +207,7 @@ impl Rodas {
                 }
                 ui[m] = acc;
             }
-            lu_solve(w, n, piv, ui);
+            solve(w, n, piv, ui);
         }
         // x₁ = last stage point + u_s; the error is u_s
         let last = s - 1;

@@ -11,7 +11,7 @@
 //! systems are tiny (n ≲ 30), and a W-method needs one LU per step and no Newton iteration,
 //! so it never fails to converge — the failure mode of Radau5 seen on sweeps (issue notes).
 
-use super::linalg::{lu_factor, lu_solve};
+use super::linalg::{factor, solve};
 use super::{hermite, Stats, Stepper, Tolerance};
 use crate::core::OdeSystem;
 
@@ -264,7 +264,7 @@ pub(crate) fn jacobian<S: OdeSystem + ?Sized>(
     stats.jacobians += 1;
 }
 
-/// `W = I − hγ J` (`hg = hγ`) written into `w` and factorised in place for [`lu_solve`];
+/// `W = I − hγ J` (`hg = hγ`) written into `w` and factorised in place for [`solve`];
 /// `false` if singular. Shared by both Rosenbrock forms.
 #[inline(always)]
 pub(crate) fn factor_w(
@@ -282,7 +282,7 @@ pub(crate) fn factor_w(
         w[i * n + i] += 1.0;
     }
     stats.factorizations += 1;
-    lu_factor(w, n, piv)
+    factor(w, n, piv)
 }
 
 impl Rosenbrock {
@@ -361,7 +361,7 @@ impl Rosenbrock {
                 }
                 ki[r] = h * tmp[r] + h * jg + h * h * gamma_i * ft[r];
             }
-            lu_solve(w, n, piv, ki);
+            solve(w, n, piv, ki);
         }
         for m in 0..n {
             let mut acc = 0.0;

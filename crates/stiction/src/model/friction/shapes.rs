@@ -25,15 +25,20 @@ pub fn stribeck(fc: f64, fs: f64, vs: f64, delta: f64, v: f64) -> f64 {
 /// of a LuGre rig run). The curve is bit-identical to [`stribeck_gauss`] (tested).
 #[inline]
 pub fn stribeck_gauss_and_slope(fc: f64, fs: f64, vs: f64, v: f64) -> (f64, f64) {
-    let r = v / vs;
+    let r = v * (1.0 / vs);
     let e = exp_neg(r * r);
     (fc + (fs - fc) * e, (fs - fc) * e * (-2.0 * v / (vs * vs)))
 }
 
 /// Gaussian Stribeck magnitude (δ = 2), the LuGre paper's `σ0 g(v)` [N].
+///
+/// `v · (1/vs)` rather than `v / vs`: the reciprocal depends on a parameter only and is formed
+/// beside the chain of dependent operations from a stage's velocity to its rates, where a
+/// division's latency (~13 cycles) sat; with the plants' `1/m` 0.92× the time per attempt of
+/// a LuGre rig run (it differs from the quotient by ≤ 1 ulp).
 #[inline]
 pub fn stribeck_gauss(fc: f64, fs: f64, vs: f64, v: f64) -> f64 {
-    let r = v / vs;
+    let r = v * (1.0 / vs);
     fc + (fs - fc) * exp_neg(r * r)
 }
 
@@ -48,7 +53,7 @@ mod tests {
             let v = f64::from(k) * 1.37e-6 * (1.0 + f64::from(k.abs()) / 40.0);
             let (g, dg) = stribeck_gauss_and_slope(fc, fs, vs, v);
             assert_eq!(g.to_bits(), stribeck_gauss(fc, fs, vs, v).to_bits(), "v = {v:e}");
-            let slope = (fs - fc) * (-(v / vs).powi(2)).exp() * (-2.0 * v / (vs * vs));
+            let slope = (fs - fc) * (-(v * (1.0 / vs)).powi(2)).exp() * (-2.0 * v / (vs * vs));
             assert_eq!(dg.to_bits(), slope.to_bits(), "v = {v:e}");
         }
     }

@@ -55,7 +55,8 @@ impl Plant for Mass {
     }
     fn rhs(&self, _t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]) {
         dx[0] = x[1];
-        dx[1] = (u - friction - self.k * x[0]) / self.m;
+        // times 1/m: off the rates' dependent chain (see `friction::shapes::stribeck_gauss`)
+        dx[1] = (u - friction - self.k * x[0]) * (1.0 / self.m);
     }
     fn jacobian(&self, _t: f64, _x: &[f64], jx: &mut [f64], du: &mut [f64], df: &mut [f64]) -> bool {
         super::second_order_jacobian(self.m, self.k, 0.0, jx, du, df);

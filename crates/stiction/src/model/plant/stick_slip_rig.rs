@@ -71,7 +71,8 @@ impl Plant for StickSlipRig {
     }
     fn rhs(&self, t: f64, x: &[f64], u: f64, friction: f64, dx: &mut [f64]) {
         dx[0] = x[1];
-        dx[1] = (self.k * (self.y(t) - x[0]) + u - friction) / self.m;
+        // times 1/m: off the rates' dependent chain (see `friction::shapes::stribeck_gauss`)
+        dx[1] = (self.k * (self.y(t) - x[0]) + u - friction) * (1.0 / self.m);
     }
     fn jacobian(&self, _t: f64, _x: &[f64], jx: &mut [f64], du: &mut [f64], df: &mut [f64]) -> bool {
         super::second_order_jacobian(self.m, self.k, 0.0, jx, du, df);
