@@ -170,14 +170,15 @@ fn with_predictive_control_the_rig_error_follows_the_tolerance() {
     let reference = grid(StepControl::Integral, 1e-12, 1e-14);
     let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let in_rtol = |control| -> Vec<f64> {
-        let mut r: Vec<f64> = [1e-9, 1.5e-9, 2e-9, 2.5e-9, 3e-9, 3.5e-9, 4e-9, 4.5e-9, 5e-9, 6e-9, 8e-9, 1e-8]
-            .iter()
-            .map(|&rtol| {
-                let x = grid(control, rtol, rtol * 1e-2);
-                assert_eq!(x.len(), reference.len());
-                x.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale / rtol
-            })
-            .collect();
+        let mut r: Vec<f64> =
+            [1e-9, 1.5e-9, 2e-9, 2.5e-9, 3e-9, 3.5e-9, 4e-9, 4.5e-9, 5e-9, 6e-9, 8e-9, 1e-8]
+                .iter()
+                .map(|&rtol| {
+                    let x = grid(control, rtol, rtol * 1e-2);
+                    assert_eq!(x.len(), reference.len());
+                    x.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale / rtol
+                })
+                .collect();
         r.sort_by(f64::total_cmp);
         r
     };

@@ -54,9 +54,6 @@ impl FrictionModel for Opaque {
     fn clone_box(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 fn assert_same_bits(a: &Solution, b: &Solution, what: &str) {

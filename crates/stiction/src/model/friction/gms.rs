@@ -186,7 +186,4 @@ impl FrictionModel for Gms {
     fn clone_box(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }

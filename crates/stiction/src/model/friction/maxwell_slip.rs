@@ -116,7 +116,4 @@ impl FrictionModel for MaxwellSlip {
     fn clone_box(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }

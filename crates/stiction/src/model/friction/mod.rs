@@ -15,9 +15,6 @@ macro_rules! plumbing {
         fn clone_box(&self) -> Box<dyn $crate::model::friction::FrictionModel> {
             Box::new(self.clone())
         }
-        fn as_any(&self) -> &dyn std::any::Any {
-            self
-        }
     };
 }
 pub(crate) use plumbing;
@@ -81,7 +78,7 @@ impl Contact {
 /// [`FrictionModel::static_limit`]; the simulator's mode machine then holds a true stick and
 /// takes the stuck force from the force balance. Their `force` at `v = 0` returns the
 /// single-valued `sgn(0) = 0` value, which only a naive treatment uses.
-pub trait FrictionModel: Send + Sync + std::fmt::Debug {
+pub trait FrictionModel: super::AsAny + Send + Sync + std::fmt::Debug {
     /// Registry name, e.g. `"lugre"`.
     fn name(&self) -> &'static str;
 
@@ -177,10 +174,6 @@ pub trait FrictionModel: Send + Sync + std::fmt::Debug {
 
     /// Boxed clone.
     fn clone_box(&self) -> Box<dyn FrictionModel>;
-
-    /// The law as `Any` (the system holds the common laws as concrete types:
-    /// `model::system::parts`).
-    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 impl Clone for Box<dyn FrictionModel> {

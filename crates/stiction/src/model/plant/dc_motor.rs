@@ -113,7 +113,4 @@ impl Plant for DcMotor {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }

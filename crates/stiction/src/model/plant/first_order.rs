@@ -65,7 +65,4 @@ impl Plant for FirstOrderDrive {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }

@@ -65,7 +65,4 @@ impl Plant for Mass {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }

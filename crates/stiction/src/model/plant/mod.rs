@@ -12,7 +12,7 @@ pub use mass::{Mass, MassParams};
 pub use stick_slip_rig::{StickSlipRig, StickSlipRigParams};
 
 /// Mechanics with one friction contact whose relative velocity is a state.
-pub trait Plant: Send + Sync + std::fmt::Debug {
+pub trait Plant: super::AsAny + Send + Sync + std::fmt::Debug {
     /// Number of states.
     fn dim(&self) -> usize;
     /// State names.
@@ -43,9 +43,6 @@ pub trait Plant: Send + Sync + std::fmt::Debug {
     }
     /// Clone into a box.
     fn clone_box(&self) -> Box<dyn Plant>;
-    /// The plant as `Any` (the system holds the common plants as concrete types:
-    /// `model::system::parts`).
-    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 /// Partials of the two-state plants `[x, v]` with `inertia · v̇ = gain_u u − F − k x − d v`

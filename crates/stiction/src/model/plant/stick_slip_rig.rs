@@ -81,7 +81,4 @@ impl Plant for StickSlipRig {
     fn clone_box(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }

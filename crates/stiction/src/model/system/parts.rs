@@ -31,7 +31,9 @@ pub(super) enum Parts {
 impl Parts {
     /// The concrete pair where the boxes hold one, else the boxes.
     pub(super) fn new(plant: Box<dyn Plant>, friction: Box<dyn FrictionModel>) -> Self {
-        let (p, f) = (plant.as_any(), friction.as_any());
+        // through the trait objects (`as_ref`): on the boxes themselves the blanket `AsAny`
+        // would answer for `Box<dyn …>`, and no downcast would ever match
+        let (p, f) = (plant.as_ref().as_any(), friction.as_ref().as_any());
         if let Some(l) = f.downcast_ref::<LuGre>() {
             if let Some(m) = p.downcast_ref::<Mass>() {
                 return Parts::MassLuGre(m.clone(), l.clone());
@@ -76,3 +78,24 @@ macro_rules! with_parts {
     };
 }
 pub(super) use with_parts;
+
+#[cfg(test)]
+mod tests {
+    use super::Parts;
+    use crate::model::friction::{Coulomb, LuGre};
+    use crate::model::plant::{FirstOrderDrive, Mass, StickSlipRig};
+
+    #[test]
+    fn the_common_pairs_are_recognised_and_the_rest_stays_boxed() {
+        let mass = || Box::new(Mass::new(2.0, 0.5).unwrap());
+        let lugre = || Box::new(LuGre { sigma0: 2e5, ..LuGre::table1() });
+        match Parts::new(mass(), lugre()) {
+            Parts::MassLuGre(m, l) => assert_eq!((m.m, m.k, l.sigma0), (2.0, 0.5, 2e5)),
+            other => panic!("mass + LuGre: {other:?}"),
+        }
+        assert!(matches!(Parts::new(Box::new(StickSlipRig::paper()), lugre()), Parts::RigLuGre(..)));
+        assert!(matches!(Parts::new(mass(), Box::new(Coulomb::new(1.0, 1.2).unwrap())), Parts::Boxed(..)));
+        let drive = Box::new(FirstOrderDrive::new(1.0, 0.1).unwrap());
+        assert!(matches!(Parts::new(drive, lugre()), Parts::Boxed(..)));
+    }
+}
