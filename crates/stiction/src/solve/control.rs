@@ -81,19 +81,20 @@ pub fn predictive_step(ratio: f64, err: f64, err_prev: f64, q: u32, after_reject
     if !err.is_finite() || !ratio.is_finite() {
         return step_factor(err, q, after_reject).min(0.25);
     }
-    let k = q as i32 + 1;
-    let max = if after_reject { 1.0 } else { FAC_MAX };
-    let edge = (SAFETY / FAC_MAX).powi(k) * (1.0 - 1e-12);
-    let ep = err_prev.max(1e-2);
-    // err > edge ≥ 1e-10 here, so the predictive formula's floor on err does not apply
-    let raw = if err > edge && err < ratio.powi(k) * ep {
-        SAFETY * inverse_root(err, q + 1)
+    // at or below the edge the integral factor is its cap, reached without a root; above it
+    // (where err > edge ≥ 1e-10, the predictive formula's floor on err does not apply) the
+    // comparison picks the smaller factor
+    if err > growth_edge(q) && err < ratio.powi(q as i32 + 1) * err_prev.max(1e-2) {
+        step_factor(err, q, after_reject)
     } else {
-        let int = if err <= edge { FAC_MAX } else { f64::INFINITY };
-        let e = err.max(1e-10);
-        int.min(SAFETY * ratio * (ep / (e * e)).powf(1.0 / k as f64))
-    };
-    raw.clamp(FAC_MIN, max)
+        predictive_factor(ratio, err, err_prev, q).min(if after_reject { 1.0 } else { FAC_MAX })
+    }
+}
+
+/// The error at or below which [`step_factor`]'s growth is clamped to `FAC_MAX` anyway:
+/// `(SAFETY/FAC_MAX)^(q+1)`, less a margin of 1e-12 that no root's rounding can cross.
+fn growth_edge(q: u32) -> f64 {
+    (SAFETY / FAC_MAX).powi(q as i32 + 1) * (1.0 - 1e-12)
 }
 
 /// `err^(−1/k)`: by square roots for k = 4 (the Rosenbrock methods' embedded order 3) and
@@ -115,14 +116,9 @@ pub fn step_factor(err: f64, q: u32, after_reject: bool) -> f64 {
     if !err.is_finite() {
         return 0.25;
     }
-    // where the factor is clamped to FAC_MAX anyway (err ≤ (SAFETY/FAC_MAX)^(q+1), with a
-    // margin of 1e-12 that no root's rounding can cross: the result is the same bits), no
-    // root: a step held short by a sample instant or output time is usually such a step
-    let f = if err <= (SAFETY / FAC_MAX).powi(q as i32 + 1) * (1.0 - 1e-12) {
-        FAC_MAX
-    } else {
-        SAFETY * inverse_root(err, q + 1)
-    };
+    // where the factor is clamped to FAC_MAX anyway (`growth_edge`: the result is the same
+    // bits), no root: a step held short by a sample instant or output time is usually such a step
+    let f = if err <= growth_edge(q) { FAC_MAX } else { SAFETY * inverse_root(err, q + 1) };
     let max = if after_reject { 1.0 } else { FAC_MAX };
     f.clamp(FAC_MIN, max)
 }
