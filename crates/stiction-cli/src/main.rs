@@ -428,7 +428,12 @@ fn main() -> ExitCode {
                     println!("wrote {}", f.display());
                 }
             }
-            ExitCode::SUCCESS
+            // a model that could not be fitted at all is a numerical failure (exit 1)
+            if rep.models.iter().any(|m| m.verdict.code == 4) {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            }
         }
         Command::Validate { file, set } => match load(&file, &set).and_then(|e| e.runs()) {
             Ok(runs) => {

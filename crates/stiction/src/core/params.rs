@@ -171,6 +171,27 @@ pub fn validate(model: &'static str, specs: &[ParamSpec], values: &[f64]) -> Res
     Ok(())
 }
 
+/// An inequality between a model's parameters, written as a ratio in a range:
+/// `p[target] / Π_a p[a]^e_a ∈ [lo, hi]` — `fs >= fc` is `fs / fc ∈ [1, ∞)`, the
+/// elasto-plastic `z_ba < fc/σ0` is `z_ba σ0 / fc ∈ [0, 1)`. Identification fits the ratio in
+/// place of the target, so that no trial point can break the inequality (`identify::reparam`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Relation {
+    /// The parameter the inequality bounds.
+    pub target: &'static str,
+    /// The parameters it is relative to, with their exponents.
+    pub scale: &'static [(&'static str, f64)],
+    /// Smallest ratio.
+    pub lo: f64,
+    /// Largest ratio (below 1 for a strict `< 1`).
+    pub hi: f64,
+    /// The inequality as users read it.
+    pub text: &'static str,
+}
+
+/// `fs >= fc` as a [`Relation`].
+pub const FS_GE_FC: Relation = Relation { target: "fs", scale: &[("fc", 1.0)], lo: 1.0, hi: f64::INFINITY, text: "fs >= fc" };
+
 /// Require `value >= bound` for the relation named `relation` (e.g. `"fs >= fc"`).
 pub fn require_ge(name: &str, value: f64, relation: &str, bound: f64) -> Result<(), ParamError> {
     if value >= bound {

@@ -24,18 +24,24 @@
 mod damped;
 pub mod data;
 mod differences;
+pub mod hac;
 pub mod differentiate;
+mod driver;
 pub mod free;
 pub mod inverse;
 mod jump;
 pub mod lm;
+pub mod noise_floor;
 pub mod prescribed;
 pub mod recipe;
+pub mod reparam;
 pub mod result;
+mod setup;
 pub mod simulated;
 pub mod spec;
 pub mod static_fit;
 pub mod stats;
+pub mod whiteness;
 
 pub use result::{FitReport, ModelFit, ParamFit};
 pub use spec::{FitFile, Mode};
@@ -136,7 +142,7 @@ impl Fit {
         for (k, m) in self.file.model.iter().enumerate() {
             let at = format!("model[{k}]");
             let mut tick = |p: &lm::Progress| progress(&m.label, p);
-            models.push(result::fit_model(self, m, &at, &mut tick)?);
+            models.push(driver::fit_model(self, m, &at, &mut tick)?);
         }
         Ok(FitReport::new(self, models))
     }

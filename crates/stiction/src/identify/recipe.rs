@@ -11,7 +11,8 @@
 //! The result is stage 3's fit, with the stages' parameters kept in [`ModelFit::stages`].
 
 use super::lm;
-use super::result::{fit_model, ModelFit, Stage};
+use super::driver::fit_model;
+use super::result::{ModelFit, Stage};
 use super::spec::{Mode, ModelSpec, SegmentSpec};
 use super::Fit;
 use crate::scenario::SpecError;

@@ -98,6 +98,12 @@ pub struct FitSpec {
     /// parameters (see [`super::inverse`]).
     #[serde(default)]
     pub inverse_dynamics: Option<InverseSpec>,
+    /// Growing horizon (simulation and prescribed modes): fit the first `1/2^h`, then
+    /// `1/2^(h−1)`, … of the fitting window, each stage starting where the last ended, before
+    /// the whole window (default 3: an eighth, a quarter, a half; 0: the whole window at once).
+    /// See docs/identification.md, "Growing horizon".
+    #[serde(default = "three")]
+    pub horizons: usize,
 }
 
 /// `[fit.inverse_dynamics]`: the equation-error stage before a simulation fit.

@@ -8,10 +8,27 @@
 //! [`COND_LIMIT`], parameters whose 95 % interval is wider than their value, pairs correlated
 //! beyond [`CORR_LIMIT`], and parameters held on a bound. Residuals of time series are
 //! correlated more often than not: the intervals are then too narrow, and the verdict is
-//! the more useful part.
+//! the more useful part — and beside the classical covariance the Newey–West one ([`super::hac`])
+//! is given, whose intervals survive correlated residuals.
+//!
+//! Before any of that the verdict asks whether the model explains the data at all
+//! ([`Diagnostics`]): the residual RMS against a model-free noise floor
+//! ([`super::noise_floor`]) and the residuals' correlation time ([`super::whiteness`]). A fit
+//! whose residual is 3 × the floor or more, or whose residuals stay correlated over more than
+//! [`super::whiteness::TAU_LIMIT`] samples, is a **lack of fit** (code 2), never
+//! "identifiable": its intervals assume a model that the data contradicts. A fit the
+//! optimiser left at its iteration limit is **not converged** (code 3).
 
+use super::noise_floor::NoiseFloor;
+use super::whiteness::Whiteness;
 use nalgebra::DMatrix;
 use serde::Serialize;
+
+/// A residual RMS of this many noise floors or more is a lack of fit.
+pub const LACK_OF_FIT_RATIO: f64 = 3.0;
+/// Residuals below this fraction of the measurement's range are not judged for lack of fit
+/// (round-off and integration error of noise-free synthetic data).
+pub const JUDGED_BELOW: f64 = 1e-9;
 
 /// Condition number of the column-scaled Jacobian above which a fit is ill-conditioned.
 pub const COND_LIMIT: f64 = 1e8;
@@ -59,15 +76,65 @@ pub struct Statistics {
     pub dof: usize,
     /// Residual standard deviation `s`.
     pub sigma: f64,
+    /// Newey–West standard errors ([`super::hac`]; natural units).
+    pub se_hac: Vec<f64>,
+    /// Their 95 % intervals.
+    pub ci95_hac: Vec<[f64; 2]>,
+    /// Lags of the Newey–West sum (0: residuals uncorrelated at lag one).
+    pub hac_lags: usize,
+}
+
+/// What the residuals say about the model, independently of the parameters.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnostics {
+    /// Residual RMS on the fit window.
+    pub rms: f64,
+    /// Range (max − min) of the measurement on the fit window.
+    pub range: f64,
+    /// The model-free noise floor of the measurement (`None`: too few samples, or segment means).
+    pub noise_floor: Option<NoiseFloor>,
+    /// `rms / noise_floor.sigma`.
+    pub residual_over_floor: Option<f64>,
+    /// Whiteness of the residuals in time order.
+    pub whiteness: Option<Whiteness>,
+    /// Why the optimiser stopped.
+    pub stop: &'static str,
+}
+
+impl Diagnostics {
+    /// The diagnostics of residuals `r` of a measurement `y` at times `t` (`time_series`:
+    /// consecutive samples of one signal, so that a floor and a correlation mean something).
+    pub fn of(t: &[f64], y: &[f64], r: &[f64], time_series: bool, stop: &'static str) -> Self {
+        let g = Goodness::of(r, y);
+        let range = g.rms / g.nrmse;
+        let noise_floor = if time_series { super::noise_floor::noise_floor(t, y) } else { None };
+        let residual_over_floor = noise_floor.map(|f| g.rms / f.sigma);
+        let whiteness = if time_series { super::whiteness::whiteness(r) } else { None };
+        Diagnostics { rms: g.rms, range, noise_floor, residual_over_floor, whiteness, stop }
+    }
+    /// The model does not explain the data: the residual is beyond the noise floor, or the
+    /// residuals hold slow structure.
+    pub fn lack_of_fit(&self) -> bool {
+        if !(self.rms > JUDGED_BELOW * self.range) {
+            return false;
+        }
+        self.residual_over_floor.is_some_and(|q| !(q < LACK_OF_FIT_RATIO))
+            || self.whiteness.as_ref().is_some_and(|w| w.fails_badly)
+    }
 }
 
 /// The identifiability verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
-    /// `"identifiable"` or `"ill_conditioned"`.
+    /// `"identifiable"`, `"ill_conditioned"`, `"lack_of_fit"`, `"not_converged"` or
+    /// `"failed"` (no start could be evaluated).
     pub status: &'static str,
-    /// 0 when identifiable, 1 when ill-conditioned (the JSON's numeric status).
+    /// 0 identifiable, 1 ill-conditioned, 2 lack of fit, 3 not converged, 4 failed (the JSON's
+    /// numeric status; a lack of fit outranks the others, then not converged, then
+    /// ill-conditioned).
     pub code: u8,
+    /// The residual and noise diagnostics the status was judged by.
+    pub diagnostics: Diagnostics,
     /// Parameters whose 95 % interval is wider than their value (or unbounded).
     pub undetermined: Vec<String>,
     /// Pairs correlated beyond [`CORR_LIMIT`], with the correlation.
@@ -99,7 +166,7 @@ pub fn statistics(j: &DMatrix<f64>, r: &[f64], p: &[f64]) -> Statistics {
     let vt = svd.v_t.as_ref().expect("v_t requested");
     // (JᵀJ)⁻¹ = D V Σ⁻² Vᵀ D, with singular values below round-off treated as zero
     let tiny = smax * 1e-14 * (n.max(k) as f64);
-    let mut cov = DMatrix::zeros(k, k);
+    let mut bread = DMatrix::zeros(k, k);
     for a in 0..k {
         for b in 0..k {
             let mut s = 0.0;
@@ -110,17 +177,24 @@ pub fn statistics(j: &DMatrix<f64>, r: &[f64], p: &[f64]) -> Statistics {
                     s += term * w;
                 }
             }
-            cov[(a, b)] = s * s2 / (norms[a] * norms[b]);
+            bread[(a, b)] = s / (norms[a] * norms[b]);
         }
     }
+    let cov = &bread * s2;
+    let (hac, hac_lags) = super::hac::newey_west(j, r, &bread);
     let se: Vec<f64> =
         (0..k).map(|i| if norms[i] > 0.0 { cov[(i, i)].sqrt() } else { f64::INFINITY }).collect();
     let tq = t_quantile_975(dof.max(1));
-    let ci95 = p.iter().zip(&se).map(|(p, s)| [p - tq * s, p + tq * s]).collect();
+    let interval = |se: &[f64]| -> Vec<[f64; 2]> { p.iter().zip(se).map(|(p, s)| [p - tq * s, p + tq * s]).collect() };
+    let ci95 = interval(&se);
+    let se_hac: Vec<f64> = (0..k)
+        .map(|i| if se[i].is_finite() && hac[(i, i)] >= 0.0 { hac[(i, i)].sqrt() } else { f64::INFINITY })
+        .collect();
+    let ci95_hac = interval(&se_hac);
     let correlation = (0..k)
         .map(|a| (0..k).map(|b| if a == b { 1.0 } else { cov[(a, b)] / (se[a] * se[b]) }).collect())
         .collect();
-    Statistics { se, ci95, correlation, condition, dof, sigma: s2.sqrt() }
+    Statistics { se, ci95, correlation, condition, dof, sigma: s2.sqrt(), se_hac, ci95_hac, hac_lags }
 }
 
 /// The verdict from the statistics (parameter `names`, values `p`, `at_bound` flags, and
@@ -131,19 +205,34 @@ pub fn verdict(
     st: &Statistics,
     at_bound: &[bool],
     unevaluated: &[bool],
+    diagnostics: Diagnostics,
 ) -> Verdict {
     let mut words = Vec::new();
+    let lack = diagnostics.lack_of_fit();
+    if lack {
+        words.push(lack_of_fit_words(&diagnostics));
+    }
+    let unconverged = diagnostics.stop == "max_iter";
+    if unconverged {
+        words.push(
+            "the optimiser stopped at its iteration limit (`fit.max_iter`): the fit has not converged and \
+             may lie short of the optimum"
+                .into(),
+        );
+    }
     for (n, _) in names.iter().zip(unevaluated).filter(|(_, u)| **u) {
         words.push(format!(
             "the sensitivity to `{n}` could not be evaluated (the model failed on both sides of the optimum): \
              its standard error and correlations are unknown"
         ));
     }
+    // the wider of the classical and the Newey–West interval decides
+    let tq = t_quantile_975(st.dof.max(1));
     // a parameter whose column could not be evaluated is named once, above, not again as
     // undetermined or correlated (its zero column would say so for the wrong reason)
     let known = |i: usize| !unevaluated.get(i).copied().unwrap_or(false);
     let undetermined: Vec<String> = (0..names.len())
-        .filter(|&i| known(i) && !((st.ci95[i][1] - st.ci95[i][0]) / 2.0 < p[i].abs()))
+        .filter(|&i| known(i) && !(tq * st.se[i].max(st.se_hac[i]) < p[i].abs()))
         .map(|i| names[i].clone())
         .collect();
     let mut correlated = Vec::new();
@@ -165,7 +254,7 @@ pub fn verdict(
     }
     for n in &undetermined {
         words
-            .push(format!("`{n}` is not determined by this data: its 95 % interval is wider than its value"));
+            .push(format!("`{n}` is not determined by this data: its 95 % interval (the wider of the classical and the Newey–West one) is wider than its value"));
     }
     for (a, b, c) in &correlated {
         words.push(format!(
@@ -175,20 +264,60 @@ pub fn verdict(
     for n in &at {
         words.push(format!("`{n}` ended on a bound: its value is set by the bound, not by the data"));
     }
+    if diagnostics.noise_floor.is_none() && diagnostics.whiteness.is_none() {
+        words.push(
+            "the residuals were not judged against a noise floor (too few samples in time order, or segment means): \
+             a lack of fit would go unseen"
+                .into(),
+        );
+    }
     let bad = !words.is_empty();
     if !bad {
         words.push(
-            "every parameter is determined: intervals narrower than the values, no pair beyond 0.99".into(),
+            "every parameter is determined: the residual is at the noise floor and white, intervals narrower \
+             than the values, no pair beyond 0.99"
+                .into(),
         );
     }
+    let (status, code) = match (lack, unconverged, bad) {
+        (true, _, _) => ("lack_of_fit", 2),
+        (false, true, _) => ("not_converged", 3),
+        (false, false, true) => ("ill_conditioned", 1),
+        (false, false, false) => ("identifiable", 0),
+    };
     Verdict {
-        status: if bad { "ill_conditioned" } else { "identifiable" },
-        code: bad as u8,
+        status,
+        code,
+        diagnostics,
         undetermined,
         correlated,
         at_bound: at,
         words,
     }
+}
+
+/// The lack-of-fit finding in words, with the numbers it was judged by.
+fn lack_of_fit_words(d: &Diagnostics) -> String {
+    let mut why = Vec::new();
+    if let (Some(q), Some(f)) = (d.residual_over_floor, d.noise_floor) {
+        if !(q < LACK_OF_FIT_RATIO) {
+            why.push(format!(
+                "the residual RMS {:.3e} is {q:.1} times the noise floor {:.3e} of the measurement (limit {LACK_OF_FIT_RATIO})",
+                d.rms, f.sigma
+            ));
+        }
+    }
+    if let Some(w) = d.whiteness.as_ref().filter(|w| w.fails_badly) {
+        why.push(format!(
+            "the residuals stay correlated over {:.0} samples (white: 1; limit {})",
+            w.tau,
+            super::whiteness::TAU_LIMIT
+        ));
+    }
+    format!(
+        "lack of fit: the model does not explain the data ({}); the intervals below assume it does and are not meaningful",
+        why.join("; ")
+    )
 }
 
 /// `t_{0.975, ν}` for ν = 1..30, from scipy.stats.t.ppf (a peer, not this code).
@@ -281,7 +410,8 @@ mod tests {
         // a duplicated column is flagged
         let jd = DMatrix::from_fn(20, 2, |i, _| x[i]);
         let sd = statistics(&jd, &r, &[1.0, 1.0]);
-        let v = verdict(&["a".into(), "b".into()], &[1.0, 1.0], &sd, &[false, false], &[false, false]);
+        let d = Diagnostics::of(&x, &x, &r, false, "cost");
+        let v = verdict(&["a".into(), "b".into()], &[1.0, 1.0], &sd, &[false, false], &[false, false], d);
         assert_eq!(v.status, "ill_conditioned");
         assert!(sd.se[0].is_infinite() && v.undetermined.len() == 2, "{sd:?}");
     }

@@ -39,21 +39,25 @@ pub fn table(rep: &FitReport) -> String {
             o.stop,
             o.wall_s
         );
+        for n in &m.notes {
+            let _ = writeln!(s, "  note: {n}");
+        }
         let _ = writeln!(
             s,
-            "  {:<22} {:>12} {:>13} {:>11} {:>27}  unit",
-            "parameter", "start", "fit", "SE", "95 % CI"
+            "  {:<22} {:>12} {:>13} {:>11} {:>27} {:>11}  unit",
+            "parameter", "start", "fit", "SE", "95 % CI", "SE (N-W)"
         );
         for p in &m.parameters {
             let _ = writeln!(
                 s,
-                "  {:<22} {:>12.5e} {:>13.6e} {:>11.3e} [{:>12.5e}, {:>12.5e}]  {}{}",
+                "  {:<22} {:>12.5e} {:>13.6e} {:>11.3e} [{:>12.5e}, {:>12.5e}] {:>11.3e}  {}{}",
                 p.path,
                 p.start,
                 p.value,
                 p.se,
                 p.ci95[0],
                 p.ci95[1],
+                p.se_hac,
                 p.unit,
                 if p.at_bound { "  (at bound)" } else { "" }
             );
@@ -64,6 +68,14 @@ pub fn table(rep: &FitReport) -> String {
             let _ = write!(s, "; validation: RMS {:.4e}, R² {:.5}, NRMSE {:.4}", v.rms, v.r2, v.nrmse);
         }
         let _ = writeln!(s, "; condition number {:.3e}", m.statistics.condition);
+        let d = &m.verdict.diagnostics;
+        if let (Some(f), Some(q)) = (d.noise_floor, d.residual_over_floor) {
+            let _ = write!(s, "  noise floor (model-free) {:.4e}: residual {q:.2} x the floor", f.sigma);
+            if let Some(w) = &d.whiteness {
+                let _ = write!(s, "; residual correlation time {:.1} samples, Ljung-Box p {:.2e}", w.tau, w.p_value);
+            }
+            let _ = writeln!(s);
+        }
         for w in &m.verdict.words {
             let _ = writeln!(s, "  - {w}");
         }

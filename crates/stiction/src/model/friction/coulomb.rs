@@ -43,6 +43,9 @@ impl Default for Coulomb {
 }
 
 impl FrictionModel for Coulomb {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![crate::core::params::FS_GE_FC]
+    }
     fn name(&self) -> &'static str {
         "coulomb"
     }

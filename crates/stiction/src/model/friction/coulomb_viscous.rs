@@ -44,6 +44,9 @@ impl Default for CoulombViscous {
 }
 
 impl FrictionModel for CoulombViscous {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![crate::core::params::FS_GE_FC]
+    }
     fn name(&self) -> &'static str {
         "coulomb_viscous"
     }

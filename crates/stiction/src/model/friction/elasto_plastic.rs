@@ -112,6 +112,18 @@ impl Default for ElastoPlastic {
 }
 
 impl FrictionModel for ElastoPlastic {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![
+            crate::core::params::FS_GE_FC,
+            crate::core::params::Relation {
+                target: "z_ba",
+                scale: &[("fc", 1.0), ("sigma0", -1.0)],
+                lo: 0.0,
+                hi: 1.0 - 1e-9,
+                text: "z_ba < fc/sigma0",
+            },
+        ]
+    }
     fn name(&self) -> &'static str {
         "elasto_plastic"
     }

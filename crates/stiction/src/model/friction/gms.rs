@@ -126,6 +126,9 @@ impl Default for Gms {
 }
 
 impl FrictionModel for Gms {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![crate::core::params::FS_GE_FC]
+    }
     fn name(&self) -> &'static str {
         "gms"
     }

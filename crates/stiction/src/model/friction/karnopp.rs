@@ -62,6 +62,9 @@ impl Default for Karnopp {
 }
 
 impl FrictionModel for Karnopp {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![crate::core::params::FS_GE_FC]
+    }
     fn name(&self) -> &'static str {
         "karnopp"
     }

@@ -47,6 +47,9 @@ impl Default for Lorentzian {
 }
 
 impl FrictionModel for Lorentzian {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![crate::core::params::FS_GE_FC]
+    }
     fn name(&self) -> &'static str {
         "lorentzian"
     }

@@ -153,6 +153,12 @@ pub trait FrictionModel: super::AsAny + Send + Sync + std::fmt::Debug {
         false
     }
 
+    /// The inequalities between parameters that [`FrictionModel::with_values`] enforces
+    /// (e.g. `fs >= fc`), as ratios a fit can optimise in their place.
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        Vec::new()
+    }
+
     /// Non-fatal remarks on the parameter set (e.g. LuGre passivity).
     fn warnings(&self) -> Vec<ParamWarning> {
         Vec::new()

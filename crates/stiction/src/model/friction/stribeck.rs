@@ -63,6 +63,9 @@ impl Default for Stribeck {
 }
 
 impl FrictionModel for Stribeck {
+    fn relations(&self) -> Vec<crate::core::params::Relation> {
+        vec![crate::core::params::FS_GE_FC]
+    }
     fn name(&self) -> &'static str {
         "stribeck"
     }
