@@ -154,7 +154,10 @@ def _hybrid(plant, t, nc, slip_rhs, stick_rhs, fs):
             ev_v.direction = -mode
             events, rhs = [ev_v], slip_rhs(mode)
         sel = (t >= t0) & (t <= T)
-        sol = solve_ivp(rhs, (t0, T), y, method="DOP853", rtol=RTOL, atol=ATOL, events=events, dense_output=True)
+        # a stuck phase has a zero right-hand side: without a cap one step would jump over the
+        # break-away (events are seen as sign changes between steps)
+        sol = solve_ivp(rhs, (t0, T), y, method="DOP853", rtol=RTOL, atol=ATOL, events=events, dense_output=True,
+                        max_step=t[1] - t[0])
         if sol.status < 0:
             raise RuntimeError(sol.message)
         t1 = sol.t[-1]
@@ -215,7 +218,8 @@ def simulate_maxwell(plant, p, t):
                 e.terminal, e.direction = True, -sat[i]
                 e.info = (i, 0)
                 events.append(e)
-        sol = solve_ivp(f, (t0, T), y, method="DOP853", rtol=RTOL, atol=ATOL, events=events, dense_output=True)
+        sol = solve_ivp(f, (t0, T), y, method="DOP853", rtol=RTOL, atol=ATOL, events=events, dense_output=True,
+                        max_step=t[1] - t[0])
         if sol.status < 0:
             raise RuntimeError(sol.message)
         t1 = sol.t[-1]
@@ -224,9 +228,11 @@ def simulate_maxwell(plant, p, t):
             out[kk] = sol.sol(t[kk])[0]
         y = sol.y[:, -1].copy()
         if sol.status == 1:
+            saturated_one = False
             for j, te in enumerate(sol.t_events):
                 if len(te):
                     i, s = events[j].info
+                    saturated_one |= s != 0
                     if s == 0:
                         # the motion reversed: every element slipping with it sticks again
                         for q in range(n):
@@ -235,6 +241,17 @@ def simulate_maxwell(plant, p, t):
                     else:
                         sat[i] = s
                         y[2 + nc + i] = s * w[i] / k[i]
+            # elements that left their limits together (Masing: at one reversal) reach them
+            # again at one position: the located event fires for one of them, and the others
+            # may sit a rounding error past their limit, where no sign change would ever be seen
+            # (after a saturation only: at a reversal v is a rounding error from zero, and the
+            # elements it just released must stay released)
+            v1 = y[1]
+            for q in range(n if saturated_one else 0):
+                zq = y[2 + nc + q]
+                if sat[q] == 0 and abs(k[q] * zq) >= w[q] * (1 - 1e-9) and np.sign(zq) == np.sign(v1):
+                    sat[q] = int(np.sign(zq))
+                    y[2 + nc + q] = sat[q] * w[q] / k[q]
         t0 = t1
         if sol.status == 0:
             break

@@ -65,8 +65,13 @@ pub(super) fn finish(
     }
     let (mut best, mut best_k, mut evaluations, mut failed) = (None::<lm::Outcome>, 0, 0, 0);
     let mut first_error = None;
+    let seeds_of = |p0: &[f64], k: usize, ev: &mut usize, fl: &mut usize, pr: &mut dyn FnMut(&lm::Progress)| {
+        let ex = Explore { count: f.explore.min(1000), seed: f.seed.wrapping_add(k as u64) };
+        seeds(&s, &problem, &inner, p0, ex, &opts, pr, ev, fl)
+    };
     for (k, p0) in starts.iter().enumerate() {
-        let q = grow(&s, &problem, &inner.coords, p0, &opts, progress, &mut evaluations, &mut failed);
+      for (q0, from) in seeds_of(p0, k, &mut evaluations, &mut failed, progress) {
+        let q = grow(&s, from, &problem, &inner.coords, &q0, &opts, progress, &mut evaluations, &mut failed);
         // where the whole window cannot be run from the horizon's end, from the start itself
         let run = lm::minimise(&problem, &inner.coords, &q, &opts, progress)
             .or_else(|e| if q == *p0 { Err(e) } else { lm::minimise(&problem, &inner.coords, p0, &opts, progress) });
@@ -83,6 +88,7 @@ pub(super) fn finish(
                 first_error.get_or_insert(e);
             }
         }
+      }
     }
     let Some(mut o) = best else {
         // a numerical failure of this model, not bad input: reported, and the others go on
@@ -153,6 +159,7 @@ pub(super) fn finish(
 #[allow(clippy::too_many_arguments)]
 fn grow(
     s: &Setup,
+    from: usize,
     whole: &dyn lm::Problem,
     coords: &[lm::Coordinate],
     p0: &[f64],
@@ -162,11 +169,8 @@ fn grow(
     failed: &mut usize,
 ) -> Vec<f64> {
     let rp = &s.reparam;
-    let cost = |p: &dyn lm::Problem, q: &[f64]| {
-        p.residuals(q).map_or(f64::INFINITY, |r| r.iter().map(|x| x * x).sum::<f64>())
-    };
     let mut q = p0.to_vec();
-    for (k, h) in s.horizons.iter().enumerate() {
+    for (k, h) in s.horizons.iter().enumerate().skip(from) {
         let Ok(o) = lm::minimise(&rp.wrap(h.as_ref()), coords, &q, opts, progress) else { continue };
         *evaluations += o.evaluations + 2;
         *failed += o.failed_evaluations;
@@ -179,6 +183,88 @@ fn grow(
         }
     }
     q
+}
+
+/// `½`-free sum of squares of `p`'s residuals at `q` (infinite where it cannot be evaluated).
+fn cost(p: &dyn lm::Problem, q: &[f64]) -> f64 {
+    p.residuals(q).map_or(f64::INFINITY, |r| r.iter().map(|x| x * x).sum::<f64>())
+}
+
+/// How many candidates to explore around a start, and their seed.
+#[derive(Debug, Clone, Copy)]
+struct Explore {
+    count: usize,
+    seed: u64,
+}
+
+/// Candidates explored within a factor 3 of the start carried on: the given start and
+/// `ex.count` Latin-hypercube points around it (log coordinates: `[p/3, 3p]`; linear ones:
+/// `p ± 2|p|`; inside the bounds), each fitted on the shortest horizon (at most 30
+/// iterations), ranked by their cost on the next horizon; the best two go on from horizon 1.
+/// Without horizons or exploration: the start itself, from horizon 0.
+#[allow(clippy::too_many_arguments)]
+fn seeds(
+    s: &Setup,
+    whole: &dyn lm::Problem,
+    inner: &Free,
+    p0: &[f64],
+    ex: Explore,
+    opts: &lm::Options,
+    progress: &mut dyn FnMut(&lm::Progress),
+    evaluations: &mut usize,
+    failed: &mut usize,
+) -> Vec<(Vec<f64>, usize)> {
+    let Some(first) = s.horizons.first() else { return vec![(p0.to_vec(), 0)] };
+    if ex.count == 0 {
+        return vec![(p0.to_vec(), 0)];
+    }
+    let around = Free {
+        coords: inner
+            .coords
+            .iter()
+            .zip(p0)
+            .map(|(c, &p)| {
+                let (lo, hi) = if c.log { (p / 3.0, p * 3.0) } else { (p - 2.0 * p.abs(), p + 2.0 * p.abs()) };
+                lm::Coordinate { lo: lo.max(c.lo), hi: hi.min(c.hi), log: c.log }
+            })
+            .collect(),
+        start: p0.to_vec(),
+        ..inner.clone()
+    };
+    let rp = &s.reparam;
+    let short = rp.wrap(first.as_ref());
+    let next: Box<dyn lm::Problem + '_> = match s.horizons.get(1) {
+        Some(n) => Box::new(rp.wrap(n.as_ref())),
+        None => Box::new(WholeRef(whole)),
+    };
+    let quick = lm::Options { max_iter: opts.max_iter.min(30), ..opts.clone() };
+    let mut ranked: Vec<(f64, Vec<f64>)> = std::iter::once(p0.to_vec())
+        .chain(latin_hypercube(&around, ex.count, ex.seed))
+        .filter_map(|c| {
+            let o = lm::minimise(&short, &inner.coords, &c, &quick, progress).ok()?;
+            *evaluations += o.evaluations + 1;
+            *failed += o.failed_evaluations;
+            Some((cost(next.as_ref(), &o.p), o.p))
+        })
+        .collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(Vec<f64>, usize)> = ranked.into_iter().take(2).map(|(_, p)| (p, 1)).collect();
+    if out.is_empty() {
+        out.push((p0.to_vec(), 0));
+    }
+    out
+}
+
+/// A borrowed problem as an owned one.
+struct WholeRef<'a>(&'a dyn lm::Problem);
+
+impl lm::Problem for WholeRef<'_> {
+    fn measured(&self) -> &[f64] {
+        self.0.measured()
+    }
+    fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
+        self.0.predict(p)
+    }
 }
 
 /// The report of a model that could not be fitted at all: the start values, no statistics,

@@ -104,6 +104,16 @@ pub struct FitSpec {
     /// See docs/identification.md, "Growing horizon".
     #[serde(default = "three")]
     pub horizons: usize,
+    /// Candidates explored around each start on the shortest horizon (default 7;
+    /// 0: none): Latin-hypercube points within a factor 3 of the start (log coordinates; ±2×
+    /// the value in linear ones), each fitted on the first horizon, the best two by the
+    /// next horizon's cost carried on. See docs/identification.md, "Exploring the start".
+    #[serde(default = "seven")]
+    pub explore: usize,
+}
+
+fn seven() -> usize {
+    7
 }
 
 /// `[fit.inverse_dynamics]`: the equation-error stage before a simulation fit.

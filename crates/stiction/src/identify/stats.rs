@@ -264,18 +264,22 @@ pub fn verdict(
     for n in &at {
         words.push(format!("`{n}` ended on a bound: its value is set by the bound, not by the data"));
     }
-    if diagnostics.noise_floor.is_none() && diagnostics.whiteness.is_none() {
-        words.push(
-            "the residuals were not judged against a noise floor (too few samples in time order, or segment means): \
-             a lack of fit would go unseen"
-                .into(),
-        );
-    }
     let bad = !words.is_empty();
+    let judged = diagnostics.noise_floor.is_some() || diagnostics.whiteness.is_some();
     if !bad {
-        words.push(
+        words.push(if judged {
             "every parameter is determined: the residual is at the noise floor and white, intervals narrower \
              than the values, no pair beyond 0.99"
+                .into()
+        } else {
+            "every parameter is determined: intervals narrower than the values, no pair beyond 0.99".into()
+        });
+    }
+    if !judged {
+        // said, but no finding: too few samples to tell a misfit from noise is not a misfit
+        words.push(
+            "the residuals were not judged against a noise floor (fewer than 62 samples in time order, or \
+             segment means): a lack of fit would go unseen"
                 .into(),
         );
     }
