@@ -2,6 +2,7 @@
 //! specifications and their validation.
 
 pub mod params;
+pub mod seeded;
 pub mod system;
 pub mod table;
 pub mod units;

@@ -85,15 +85,10 @@ mod tests {
     fn ar1_mean_variance_is_the_long_run_variance() {
         // the mean of AR(1) noise with a = 0.8: Var = σ²/n (1 + a)/(1 − a) = 9 σ²/n
         let n = 20_000;
-        let mut s: u64 = 9;
-        let mut u = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
+        let z = crate::core::seeded::normals(n, 9);
         let mut e = vec![0.0; n];
         for i in 1..n {
-            let z = (-2.0 * u().ln()).sqrt() * (std::f64::consts::TAU * u()).cos();
-            e[i] = 0.8 * e[i - 1] + (1.0f64 - 0.64).sqrt() * z;
+            e[i] = 0.8 * e[i - 1] + (1.0f64 - 0.64).sqrt() * z[i];
         }
         let j = DMatrix::from_element(n, 1, 1.0);
         let b = DMatrix::from_element(1, 1, 1.0 / n as f64);

@@ -127,14 +127,7 @@ fn erfc(x: f64) -> f64 {
 mod tests {
     use super::*;
 
-    fn normals(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        let mut u = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        (0..n).map(|_| (-2.0 * u().ln()).sqrt() * (std::f64::consts::TAU * u()).cos()).collect()
-    }
+    use crate::core::seeded::normals;
 
     #[test]
     fn erfc_and_chi2_tail_match_scipy() {
