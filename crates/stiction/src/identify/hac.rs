@@ -8,41 +8,75 @@
 //! `Ω = n/(n−k) [Γ₀ + Σ_{l=1}^{L} (1 − l/(L+1)) (Γ_l + Γ_lᵀ)]`, `Γ_l = Σ_t g_t g_{t−l}ᵀ`,
 //! `g_t = r_t J_t` (the score of sample `t`), Bartlett weights.
 //!
-//! The bandwidth `L` is Andrews' plug-in for the Bartlett kernel with an AR(1) model of the
-//! residuals (Andrews, Econometrica 59, 1991, eqs. 5.3 and 6.4): `α = 4ρ²/(1 − ρ²)²`,
-//! `L = 1.1447 (α n)^{1/3}` (ρ the lag-one autocorrelation, capped at 0.99), at most `n/4`
-//! and [`MAX_LAGS`]: 117 lags for `ρ = 0.9`, `n = 12 000`.
+//! The bandwidth `L` is Andrews' plug-in for the Bartlett kernel with an AR(1) model of each
+//! score component (Andrews, Econometrica 59, 1991, eqs. 5.3 and 6.4; [`bandwidth`]), at most
+//! `n/4` and [`MAX_LAGS`]: 117 lags for scores with `ρ = 0.9`, `n = 12 000`. (A first version
+//! fitted one AR(1) to the residuals alone: the Monte-Carlo coverage on the suite's Dahl rig
+//! case was 88.7 %, under the 90 % the test asks.)
 
 use nalgebra::DMatrix;
 
 /// Most lags of the sum (cost `n L k²`).
 pub const MAX_LAGS: usize = 1000;
 
-/// The bandwidth for residuals `r` (0 for white ones).
-pub fn bandwidth(r: &[f64]) -> usize {
-    let n = r.len();
-    let c0: f64 = r.iter().map(|x| x * x).sum();
-    if n < 8 || !(c0 > 0.0) {
+/// Andrews' plug-in bandwidth for the scores `g` (n × k, one column per parameter): an AR(1)
+/// per column, `ρ_c` and innovation variance `σ_c²`, combined with unit weights (Andrews
+/// 1991, eq. 6.4), `α = Σ 4ρ_c²σ_c⁴/((1−ρ_c)⁶(1+ρ_c)²) / Σ σ_c⁴/(1−ρ_c)⁴`,
+/// `L = 1.1447 (α n)^{1/3}`; 0 for white scores.
+pub fn bandwidth(g: &DMatrix<f64>) -> usize {
+    let (n, k) = g.shape();
+    if n < 8 {
         return 0;
     }
-    let rho = (r[1..].iter().zip(r).map(|(a, b)| a * b).sum::<f64>() / c0).clamp(-0.99, 0.99);
-    let alpha = 4.0 * rho * rho / (1.0 - rho * rho).powi(2);
-    let l = 1.1447 * (alpha * n as f64).cbrt();
+    let (mut num, mut den) = (0.0, 0.0);
+    for c in 0..k {
+        let col = g.column(c);
+        let c0: f64 = col.iter().map(|x| x * x).sum();
+        if !(c0 > 0.0) {
+            continue;
+        }
+        let rho = (col.rows(1, n - 1).dot(&col.rows(0, n - 1)) / c0).clamp(-0.99, 0.99);
+        let s2 = c0 / n as f64 * (1.0 - rho * rho);
+        num += 4.0 * rho * rho * s2 * s2 / ((1.0 - rho).powi(6) * (1.0 + rho).powi(2));
+        den += s2 * s2 / (1.0 - rho).powi(4);
+    }
+    if !(den > 0.0) {
+        return 0;
+    }
+    let l = 1.1447 * (num / den * n as f64).cbrt();
     (l.floor() as usize).min(n / 4).min(MAX_LAGS)
 }
 
 /// `B Ω B` for Jacobian `j` (n × k), residuals `r` and bread `b = (JᵀJ)⁻¹` (k × k; entries
 /// may be infinite where a direction is not determined: those variances come out infinite),
 /// and the lags used.
+///
+/// The scores are prewhitened first (Andrews & Monahan, Econometrica 60, 1992): an AR(1)
+/// per column `g_t = A g_{t−1} + e_t` ([`prewhiten`]), Newey–West applied to `e`, and the
+/// result recoloured, `Ω = (I − A)⁻¹ Ω_e (I − A)⁻ᵀ`.
+/// Without it the Bartlett sum's bias for scores correlated over ~10 samples (−15 % of the
+/// variance at n = 2 000) left the Monte-Carlo coverage of one suite case at 88 %.
 pub fn newey_west(j: &DMatrix<f64>, r: &[f64], b: &DMatrix<f64>) -> (DMatrix<f64>, usize) {
     let (n, k) = j.shape();
-    let lags = bandwidth(r);
     let g = DMatrix::from_fn(n, k, |t, c| r[t] * j[(t, c)]);
-    let mut omega = g.transpose() * &g;
-    for l in 1..=lags {
-        let gl = g.rows(l, n - l).transpose() * g.rows(0, n - l);
+    let (e, recolour) = match prewhiten(&g) {
+        Some((a, e)) => (e, (DMatrix::identity(k, k) - a).try_inverse()),
+        None => (g.clone(), None),
+    };
+    let (e, recolour) = match recolour {
+        Some(m) => (e, Some(m)),
+        None => (g, None),
+    };
+    let m = e.nrows();
+    let lags = bandwidth(&e);
+    let mut omega = e.transpose() * &e;
+    for l in 1..=lags.min(m.saturating_sub(1)) {
+        let gl = e.rows(l, m - l).transpose() * e.rows(0, m - l);
         let w = 1.0 - l as f64 / (lags + 1) as f64;
         omega += (&gl + gl.transpose()) * w;
+    }
+    if let Some(q) = recolour {
+        omega = &q * omega * q.transpose();
     }
     omega *= n as f64 / n.saturating_sub(k).max(1) as f64;
     // B Ω B with ∞·0 read as ∞ where B is infinite (an undetermined direction)
@@ -60,6 +94,25 @@ pub fn newey_west(j: &DMatrix<f64>, r: &[f64], b: &DMatrix<f64>) -> (DMatrix<f64
         }
     }
     (out, lags)
+}
+
+/// A first-order autoregression per score column, `A = diag(ρ_c)` with
+/// `ρ_c = Σ g_t g_{t−1} / Σ g_{t−1}²` capped at ±0.97 (a diagonal VAR(1): the full one, whose
+/// columns are as collinear as the Jacobian's, made `(I − A)⁻¹` amplify and the intervals
+/// cover 100 % in the Monte-Carlo test), and the innovations `e_t = g_t − A g_{t−1}` (t ≥ 1).
+fn prewhiten(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let (n, k) = g.shape();
+    if n < 10 {
+        return None;
+    }
+    let mut a = DMatrix::zeros(k, k);
+    for c in 0..k {
+        let col = g.column(c);
+        let den = col.rows(0, n - 1).norm_squared();
+        a[(c, c)] = if den > 0.0 { (col.rows(1, n - 1).dot(&col.rows(0, n - 1)) / den).clamp(-0.97, 0.97) } else { 0.0 };
+    }
+    let e = g.rows(1, n - 1) - g.rows(0, n - 1) * &a;
+    Some((a, e))
 }
 
 #[cfg(test)]
