@@ -63,9 +63,10 @@ pub(super) fn finish(
     if extra > 0 {
         starts.extend(latin_hypercube(&inner, extra, f.seed));
     }
-    let (mut best, mut best_k, mut evaluations, mut failed) = (None::<lm::Outcome>, 0, 0, 0);
+    let (mut best, mut best_k, mut evaluations) = (None::<lm::Outcome>, 0, 0);
+    let mut failed = Failures::default();
     let mut first_error = None;
-    let seeds_of = |p0: &[f64], k: usize, ev: &mut usize, fl: &mut usize, pr: &mut dyn FnMut(&lm::Progress)| {
+    let seeds_of = |p0: &[f64], k: usize, ev: &mut usize, fl: &mut Failures, pr: &mut dyn FnMut(&lm::Progress)| {
         let ex = Explore { count: f.explore.min(1000), seed: f.seed.wrapping_add(k as u64) };
         seeds(&s, &problem, &inner, p0, ex, &opts, pr, ev, fl)
     };
@@ -78,7 +79,7 @@ pub(super) fn finish(
         match run {
             Ok(o) => {
                 evaluations += o.evaluations;
-                failed += o.failed_evaluations;
+                failed.add(&o);
                 if best.as_ref().is_none_or(|b| o.cost < b.cost) {
                     best = Some(o);
                     best_k = k;
@@ -96,7 +97,8 @@ pub(super) fn finish(
         let account = Optimiser {
             iterations: 0,
             evaluations,
-            failed_evaluations: failed,
+            failed_evaluations: failed.count,
+            failures: failed.by_reason.clone(),
             jumps_tried: 0,
             jumps_taken: 0,
             stop: "failed",
@@ -136,7 +138,8 @@ pub(super) fn finish(
         optimiser: Optimiser {
             iterations: o.iterations,
             evaluations,
-            failed_evaluations: failed,
+            failed_evaluations: failed.count,
+            failures: failed.by_reason.clone(),
             jumps_tried: o.jumps_tried,
             jumps_taken: o.jumps_taken,
             stop: o.stop,
@@ -166,14 +169,14 @@ fn grow(
     opts: &lm::Options,
     progress: &mut dyn FnMut(&lm::Progress),
     evaluations: &mut usize,
-    failed: &mut usize,
+    failed: &mut Failures,
 ) -> Vec<f64> {
     let rp = &s.reparam;
     let mut q = p0.to_vec();
     for (k, h) in s.horizons.iter().enumerate().skip(from) {
         let Ok(o) = lm::minimise(&rp.wrap(h.as_ref()), coords, &q, opts, progress) else { continue };
         *evaluations += o.evaluations + 2;
-        *failed += o.failed_evaluations;
+        failed.add(&o);
         let next_cost = |x: &[f64]| match s.horizons.get(k + 1) {
             Some(n) => cost(&rp.wrap(n.as_ref()), x),
             None => cost(whole, x),
@@ -183,6 +186,22 @@ fn grow(
         }
     }
     q
+}
+
+/// Failed evaluations over every start and stage, by reason.
+#[derive(Debug, Clone, Default)]
+struct Failures {
+    count: usize,
+    by_reason: std::collections::BTreeMap<String, usize>,
+}
+
+impl Failures {
+    fn add(&mut self, o: &lm::Outcome) {
+        self.count += o.failed_evaluations;
+        for (r, n) in &o.failures {
+            *self.by_reason.entry(r.clone()).or_insert(0) += n;
+        }
+    }
 }
 
 /// `½`-free sum of squares of `p`'s residuals at `q` (infinite where it cannot be evaluated).
@@ -212,7 +231,7 @@ fn seeds(
     opts: &lm::Options,
     progress: &mut dyn FnMut(&lm::Progress),
     evaluations: &mut usize,
-    failed: &mut usize,
+    failed: &mut Failures,
 ) -> Vec<(Vec<f64>, usize)> {
     let Some(first) = s.horizons.first() else { return vec![(p0.to_vec(), 0)] };
     if ex.count == 0 {
@@ -243,7 +262,7 @@ fn seeds(
         .filter_map(|c| {
             let o = lm::minimise(&short, &inner.coords, &c, &quick, progress).ok()?;
             *evaluations += o.evaluations + 1;
-            *failed += o.failed_evaluations;
+            failed.add(&o);
             Some((cost(next.as_ref(), &o.p), o.p))
         })
         .collect();

@@ -102,6 +102,8 @@ pub struct Optimiser {
     pub evaluations: usize,
     /// Trial points that could not be evaluated (penalised and rejected).
     pub failed_evaluations: usize,
+    /// The same by reason (numbers written `#`), e.g. "… violates `fs >= fc` …": 9.
+    pub failures: std::collections::BTreeMap<String, usize>,
     /// Jumps along the path the best start tried (`[fit] jumps`).
     pub jumps_tried: usize,
     /// Of those, the jumps it took.

@@ -42,6 +42,9 @@ pub fn table(rep: &FitReport) -> String {
         for n in &m.notes {
             let _ = writeln!(s, "  note: {n}");
         }
+        for (why, n) in &o.failures {
+            let _ = writeln!(s, "  failed evaluations: {n} × {why}");
+        }
         let _ = writeln!(
             s,
             "  {:<22} {:>12} {:>13} {:>11} {:>27} {:>11}  unit",
