@@ -213,3 +213,22 @@ fn relations_between_parameters_are_refused_with_the_bound() {
         stiction::model::friction::LuGre::from_values(&[1e5, -1.0, 0.4, 1.0, 1.5, 1e-3, 0.0]).unwrap_err();
     assert!(e.to_string().contains("`sigma1` = -1"), "{e}");
 }
+
+#[test]
+fn every_declared_relation_holds_at_the_defaults_and_its_breach_is_refused() {
+    for e in MODELS {
+        let m = (e.default)();
+        let names: Vec<String> = m.params().iter().map(|s| s.name.clone()).collect();
+        for rel in m.relations() {
+            let at = |n: &str| names.iter().position(|x| x == n).unwrap_or_else(|| panic!("{}: {n}", e.name));
+            let values = m.values();
+            let scale: f64 = rel.scale.iter().map(|&(n, ex)| values[at(n)].powf(ex)).product();
+            let ratio = values[at(rel.target)] / scale;
+            assert!(ratio >= rel.lo && ratio <= rel.hi, "{}: {} at its default ({ratio})", e.name, rel.text);
+            // a ratio below the range is refused by the model itself
+            let mut bad = values.clone();
+            bad[at(rel.target)] = if rel.lo > 0.0 { 0.5 * rel.lo * scale } else { -scale };
+            assert!(m.with_values(&bad).is_err(), "{}: {} broken but accepted", e.name, rel.text);
+        }
+    }
+}

@@ -263,6 +263,22 @@ impl Experiment {
     pub fn parameters(&self) -> Result<Vec<Parameter>, SpecError> {
         let (spec, _) = self.selected_spec()?;
         let mut out = scenario::tables::parameters(&spec.spec);
+        // the signal tables serve every role and say `u`: each row gets its role's unit
+        let units = scenario::build::unit_system(&spec.spec.plant);
+        let controlled = spec.spec.controller.is_some();
+        let velocity_ref =
+            matches!(spec.spec.controller, Some(scenario::control_spec::ControllerSpec::PiVelocity(_)));
+        for p in &mut out {
+            let role = match p.path.split('.').next() {
+                // open loop the applied force (a motor's voltage); with a controller a load
+                Some("input") if controlled => "friction",
+                Some("input") => "u",
+                Some("reference") if velocity_ref => "v",
+                Some("reference") => "x",
+                _ => continue,
+            };
+            p.spec.unit = signal_unit(p.spec.unit, crate::core::units::unit_of(role, units));
+        }
         let f = scenario::build::friction(&spec.spec.friction).map_err(|e| spec.locate(e, None))?;
         out.extend(f.params().into_iter().zip(f.values()).map(|(s, value)| Parameter {
             path: format!("friction.{}", s.name),
@@ -280,6 +296,21 @@ impl Experiment {
     /// Run every run (base and variants), keeping their trajectories in memory.
     pub fn run_all(&self) -> Result<Vec<RunResult>, SpecError> {
         Ok(self.runs()?.iter_mut().map(Run::run).collect())
+    }
+}
+
+/// A signal table's unit (`u`, `u/s`) in the unit `base` of the signal's role.
+fn signal_unit(unit: &'static str, base: &'static str) -> &'static str {
+    match (unit, base) {
+        ("u", b) => b,
+        ("u/s", "N") => "N/s",
+        ("u/s", "N*m") => "N*m/s",
+        ("u/s", "V") => "V/s",
+        ("u/s", "m") => "m/s",
+        ("u/s", "rad") => "rad/s",
+        ("u/s", "m/s") => "m/s^2",
+        ("u/s", "rad/s") => "rad/s^2",
+        (u, _) => u,
     }
 }
 
