@@ -2,7 +2,7 @@
 """The scipy anchor on the suite's cases: what a user gets from scipy.optimize.least_squares
 (trf, log parameters, 2-point Jacobian, the library's defaults otherwise) over solve_ivp, on
 the same data and from the same starts as `stiction fit`. The simulations are models.py's
-(the suite's own reference, at rtol 1e-8 here so that a fit ends in reasonable time), each
+(the suite's own reference, but LSODA at rtol 1e-8 here so that a fit ends in reasonable time), each
 start under a wall-time budget (--budget, default 120 s; a start that runs out reports the
 best point it had). Smooth laws only (LuGre, Dahl, elasto-plastic): the hybrid laws' event
 loop in Python is too slow for hundreds of evaluations.
@@ -45,7 +45,17 @@ def anchor(i, start, budget):
     t = c["t"]
     t0 = time.time()
     best = {"cost": math.inf, "p": p0}
-    models.RTOL, models.ATOL = 1e-8, 1e-12
+    # the deadline is checked inside every right-hand side: one simulation at a start can take
+    # minutes (Dahl with i < 1 is non-Lipschitz)
+    applied = plant.applied
+
+    def timed(*args):
+        if time.time() - t0 > budget:
+            raise OutOfTime
+        return applied(*args)
+
+    plant.applied = timed
+    models.RTOL, models.ATOL, models.METHOD = 1e-8, 1e-12, "LSODA"
 
     def resid(lq):
         if time.time() - t0 > budget:
@@ -56,6 +66,8 @@ def anchor(i, start, budget):
             r = x - y
             if not np.all(np.isfinite(r)):
                 raise RuntimeError
+        except OutOfTime:
+            raise
         except Exception:
             r = np.full(len(y), 1e3)
         cst = float(r @ r)

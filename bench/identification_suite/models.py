@@ -12,6 +12,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 RTOL, ATOL = 1e-12, 1e-15
+METHOD = "Radau"  # of the smooth laws (anchor.py uses LSODA, as a user would for speed)
 
 
 def gauss(fc, fs, vs, v):
@@ -100,7 +101,7 @@ def simulate_smooth(plant, law, p, t):
         return [v, a, *plant.ctrl_rates(tt, x), zd]
 
     y0 = np.zeros(3 + nc)
-    sol = solve_ivp(f, (t[0], t[-1]), y0, method="Radau", rtol=RTOL, atol=ATOL, t_eval=t)
+    sol = solve_ivp(f, (t[0], t[-1]), y0, method=METHOD, rtol=RTOL, atol=ATOL, t_eval=t)
     if sol.status != 0:
         raise RuntimeError(f"scipy failed: {sol.message}")
     return sol.y[0]
