@@ -1,6 +1,7 @@
 //! One model's fit from set-up to verdict: the starts, the growing horizon, the optimiser,
 //! the map back from the inequalities' ratios, the statistics and the verdict.
 
+use super::failures::Failures;
 use super::free::{latin_hypercube, Free};
 use super::lm;
 use super::result::{ModelFit, Optimiser, ParamFit};
@@ -186,22 +187,6 @@ fn grow(
         }
     }
     q
-}
-
-/// Failed evaluations over every start and stage, by reason.
-#[derive(Debug, Clone, Default)]
-struct Failures {
-    count: usize,
-    by_reason: std::collections::BTreeMap<String, usize>,
-}
-
-impl Failures {
-    fn add(&mut self, o: &lm::Outcome) {
-        self.count += o.failed_evaluations;
-        for (r, n) in &o.failures {
-            *self.by_reason.entry(r.clone()).or_insert(0) += n;
-        }
-    }
 }
 
 /// `½`-free sum of squares of `p`'s residuals at `q` (infinite where it cannot be evaluated).

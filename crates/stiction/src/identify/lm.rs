@@ -77,36 +77,6 @@ pub(super) fn residuals_on(problem: &dyn Problem, p: &[f64], grid: &StepGrid) ->
     Ok(g)
 }
 
-/// A failure's reason as a counting key: the message with every number written `#`, so that
-/// "value 2.04 violates `fs >= fc` (bound 3.18)" and the same with other values count
-/// together.
-pub fn reason(message: &str) -> String {
-    let mut out = String::with_capacity(message.len());
-    let mut chars = message.chars().peekable();
-    let mut prev_alnum = false;
-    while let Some(c) = chars.next() {
-        let starts_number = c.is_ascii_digit() || (c == '-' && chars.peek().is_some_and(char::is_ascii_digit));
-        if starts_number && !prev_alnum {
-            let mut last = c;
-            while let Some(&d) = chars.peek() {
-                let exponent_sign = (d == '-' || d == '+') && (last == 'e' || last == 'E');
-                if d.is_ascii_digit() || d == '.' || d == 'e' || d == 'E' || exponent_sign {
-                    last = d;
-                    chars.next();
-                } else {
-                    break;
-                }
-            }
-            out.push('#');
-            prev_alnum = false;
-        } else {
-            prev_alnum = c.is_alphanumeric() || c == '_';
-            out.push(c);
-        }
-    }
-    out
-}
-
 /// One free parameter as the optimiser sees it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coordinate {
@@ -219,7 +189,7 @@ pub struct Outcome {
     pub evaluations: usize,
     /// Trial points whose evaluation failed (penalised, rejected).
     pub failed_evaluations: usize,
-    /// The same, counted by reason ([`reason`]: the message with its numbers as `#`).
+    /// The same, counted by reason ([`super::failures::reason`]: the message with its numbers as `#`).
     pub failures: std::collections::BTreeMap<String, usize>,
     /// Jumps along the path tried ([`Options::jumps`]; each costs `k + 3` runs besides the
     /// iterations': the jump point's run, its Jacobian with the base replay, the trial).
@@ -385,7 +355,7 @@ pub fn minimise(
                                     Ok(pt) => pt,
                                     Err(e) => {
                                         failed += 1;
-                                        *failures.entry(reason(&e)).or_insert(0) += 1;
+                                        *failures.entry(super::failures::reason(&e)).or_insert(0) += 1;
                                         lambda *= nu;
                                         nu *= 2.0;
                                         continue;
@@ -412,7 +382,7 @@ pub fn minimise(
                 }
                 Err(e) => {
                     failed += 1;
-                    *failures.entry(reason(&e)).or_insert(0) += 1;
+                    *failures.entry(super::failures::reason(&e)).or_insert(0) += 1;
                 }
             }
             lambda *= nu;
@@ -509,18 +479,6 @@ struct Point {
     r: Vec<f64>,
     grid: Option<Arc<[f64]>>,
     on_grid: bool,
-}
-
-#[cfg(test)]
-mod reason_tests {
-    #[test]
-    fn numbers_become_one_key() {
-        let a = super::reason("error in `friction.fs`: value 2.0450155235160463 violates `fs >= fc` (bound 3.1e-5)");
-        let b = super::reason("error in `friction.fs`: value 7 violates `fs >= fc` (bound -2.5E+3)");
-        assert_eq!(a, b);
-        assert_eq!(a, "error in `friction.fs`: value # violates `fs >= fc` (bound #)");
-        assert_eq!(super::reason("case01 ended with status max_steps"), "case01 ended with status max_steps");
-    }
 }
 
 #[cfg(test)]

@@ -27,6 +27,7 @@ mod differences;
 pub mod hac;
 pub mod differentiate;
 mod driver;
+mod failures;
 pub mod free;
 pub mod inverse;
 mod jump;
