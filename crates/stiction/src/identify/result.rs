@@ -9,8 +9,11 @@ use crate::experiment::Experiment;
 use serde::Serialize;
 use std::ops::Range;
 
-/// Version of the fit JSON layout.
-pub const FIT_SCHEMA_VERSION: u32 = 1;
+/// Version of the fit JSON layout. 2 (2026-12-25): the verdict's statuses `lack_of_fit`,
+/// `not_converged`, `failed` and its `diagnostics`; `se_hac`/`ci95_hac` per parameter and
+/// `se_hac`, `ci95_hac`, `hac_lags` in the statistics; `notes` per model;
+/// `optimiser.failures` by reason.
+pub const FIT_SCHEMA_VERSION: u32 = 2;
 
 /// Every model's fit.
 #[derive(Debug, Clone, Serialize)]
