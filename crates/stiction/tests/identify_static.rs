@@ -175,3 +175,26 @@ fn malformed_data_is_refused_naming_row_and_column() {
     let e = refused(&format!("t,v,f\n{good}"), r#"{ t = "t", v = "v", f = "f", w = "f" }"#);
     assert!(e.contains("data.columns.w") && e.contains("unknown signal"), "{e}");
 }
+
+#[test]
+fn fc_and_fs_freed_together_from_fc_equal_fs_are_both_recovered() {
+    // fs >= fc is the ratio fs/fc >= 1 to the optimiser: a start on fc = fs (the ratio on its
+    // bound) moves off it; and a start with fs < fc starts on the boundary, with a note
+    let v = velocities();
+    let f: Vec<f64> = v.iter().map(|v| stribeck(*v)).collect();
+    // (a [friction] table that breaks fs >= fc is bad input; a start value is repaired)
+    for (tag, fs0) in [("equal", 1.2), ("below", 0.9)] {
+        let model = format!(
+            "[[model]]\nlabel = \"stribeck\"\nfriction = {{ model = \"stribeck\", fc = 1.2, fs = 1.2, vs = 1.3e-3, delta = 2.0, sigma2 = 0.3 }}\n\
+             free = [\"friction.fc\", \"friction.fs\", \"friction.vs\", \"friction.sigma2\"]\n\
+             start = {{ \"friction.fs\" = {fs0} }}\n"
+        );
+        let r = fit_static(&format!("fs-fc-{tag}"), &v, &f, &model);
+        let m = &r.models[0];
+        for (p, want) in m.parameters.iter().zip([1.0, 1.5, 1e-3, 0.4]) {
+            assert!((p.value / want - 1.0).abs() < 1e-6, "{tag}: {}: {} vs {want}", p.path, p.value);
+        }
+        assert_eq!(m.notes.len(), usize::from(tag == "below"), "{tag}: {:?}", m.notes);
+        assert_eq!(m.optimiser.failed_evaluations, 0, "{tag}: no trial point can break fs >= fc");
+    }
+}
