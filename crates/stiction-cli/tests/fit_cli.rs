@@ -193,7 +193,8 @@ free = ["friction.k1", "friction.k2", "friction.w1", "friction.w2"]
 fn a_model_whose_start_cannot_be_run_is_failed_and_the_others_are_still_fitted() {
     // the suite's small Dahl case: start 0 has the exponent i = 0.60 < 1 (a non-Lipschitz
     // rate) where the run exhausts its step budget; one horizon and no exploration keep it there
-    let case = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../stiction/tests/data/id_suite/case01_dahl_spring");
+    let case = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../stiction/tests/data/id_suite/case01_dahl_spring");
     let d = temp_dir("failed-start");
     let src = std::fs::read_to_string(case.join("fit.toml"))
         .unwrap()
@@ -204,14 +205,25 @@ fn a_model_whose_start_cannot_be_run_is_failed_and_the_others_are_still_fitted()
         .replace("file = \"data.csv\"", &format!("file = {:?}", case.join("data.csv")));
     std::fs::write(d.join("fit.toml"), src).unwrap();
     let out = d.join("out");
-    let o = exe().args(["fit", d.join("fit.toml").to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).output().unwrap();
+    let o = exe()
+        .args(["fit", d.join("fit.toml").to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
     let rep: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("case01_dahl_spring.fit.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("case01_dahl_spring.fit.json")).unwrap())
+            .unwrap();
     let models = rep["models"].as_array().unwrap();
     assert_eq!(models.len(), 4);
-    assert_eq!((models[0]["verdict"]["status"].as_str(), models[0]["verdict"]["code"].as_u64()), (Some("failed"), Some(4)));
-    assert!(models[0]["verdict"]["words"][0].as_str().unwrap().contains("max_steps"), "{}", models[0]["verdict"]);
+    assert_eq!(
+        (models[0]["verdict"]["status"].as_str(), models[0]["verdict"]["code"].as_u64()),
+        (Some("failed"), Some(4))
+    );
+    assert!(
+        models[0]["verdict"]["words"][0].as_str().unwrap().contains("max_steps"),
+        "{}",
+        models[0]["verdict"]
+    );
     for m in &models[1..] {
         assert_ne!(m["verdict"]["status"], "failed", "{}", m["label"]);
         assert!(m["fit"]["rms"].as_f64().unwrap().is_finite());

@@ -502,7 +502,9 @@ fn signal_parameters_carry_their_roles_unit_not_u() {
     };
     assert_eq!(unit(open, "input.offset"), "N");
     assert_eq!(unit(open, "input.rate"), "N/s");
-    let pid = format!("{open}[controller]\ntype = \"pid\"\nkp = 1.0\n[reference]\ntype = \"constant\"\nvalue = 1.0\n");
+    let pid = format!(
+        "{open}[controller]\ntype = \"pid\"\nkp = 1.0\n[reference]\ntype = \"constant\"\nvalue = 1.0\n"
+    );
     assert_eq!(unit(&pid, "input.offset"), "N", "with a controller the input is a load force");
     assert_eq!(unit(&pid, "reference.value"), "m");
     let pv = format!("{open}[controller]\ntype = \"pi_velocity\"\nkp = 1.0\n[reference]\ntype = \"constant\"\nvalue = 1.0\n");

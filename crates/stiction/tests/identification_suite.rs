@@ -44,7 +44,10 @@ fn check(name: &str, reach: &[usize]) {
     let got = run(name);
     for (k, (reached, status, ratio)) in got.iter().enumerate() {
         if *reached {
-            assert_ne!(*status, "lack_of_fit", "{name} start {k}: reached ({ratio:.3}) but called a lack of fit");
+            assert_ne!(
+                *status, "lack_of_fit",
+                "{name} start {k}: reached ({ratio:.3}) but called a lack of fit"
+            );
         } else {
             assert!(
                 matches!(*status, "lack_of_fit" | "not_converged"),
@@ -80,9 +83,14 @@ fn lugre_fitted_to_maxwell_slip_data_is_a_lack_of_fit() {
     assert_eq!((m.verdict.status, m.verdict.code), ("lack_of_fit", 2), "{:?}", m.verdict.words);
     assert!(m.verdict.words[0].starts_with("lack of fit: the model does not explain the data"));
     // the floor is the noise's, found without a model
-    let truth: Truth =
-        serde_json::from_str(&std::fs::read_to_string(dir("case18_maxwell_slip_rig").join("truth.json")).unwrap())
-            .unwrap();
+    let truth: Truth = serde_json::from_str(
+        &std::fs::read_to_string(dir("case18_maxwell_slip_rig").join("truth.json")).unwrap(),
+    )
+    .unwrap();
     let floor = m.verdict.diagnostics.noise_floor.unwrap().sigma;
-    assert!((floor / truth.noise_sigma - 1.0).abs() < 0.1, "noise floor {floor:e} vs {:e}", truth.noise_sigma);
+    assert!(
+        (floor / truth.noise_sigma - 1.0).abs() < 0.1,
+        "noise floor {floor:e} vs {:e}",
+        truth.noise_sigma
+    );
 }

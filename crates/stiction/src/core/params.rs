@@ -190,7 +190,8 @@ pub struct Relation {
 }
 
 /// `fs >= fc` as a [`Relation`].
-pub const FS_GE_FC: Relation = Relation { target: "fs", scale: &[("fc", 1.0)], lo: 1.0, hi: f64::INFINITY, text: "fs >= fc" };
+pub const FS_GE_FC: Relation =
+    Relation { target: "fs", scale: &[("fc", 1.0)], lo: 1.0, hi: f64::INFINITY, text: "fs >= fc" };
 
 /// Require `value >= bound` for the relation named `relation` (e.g. `"fs >= fc"`).
 pub fn require_ge(name: &str, value: f64, relation: &str, bound: f64) -> Result<(), ParamError> {

@@ -57,7 +57,8 @@ pub(super) fn finish(
     };
     // the optimiser works on the model's inequalities as ratios (identify::reparam)
     let rp = &s.reparam;
-    let inner = Free { coords: rp.coords(&s.free.coords), start: rp.to_internal(&s.free.start), ..s.free.clone() };
+    let inner =
+        Free { coords: rp.coords(&s.free.coords), start: rp.to_internal(&s.free.start), ..s.free.clone() };
     let problem = rp.wrap(s.fit.as_ref());
     let mut starts = vec![inner.start.clone()];
     let extra = m.multistart.unwrap_or(f.multistart).min(1000);
@@ -67,30 +68,37 @@ pub(super) fn finish(
     let (mut best, mut best_k, mut evaluations) = (None::<lm::Outcome>, 0, 0);
     let mut failed = Failures::default();
     let mut first_error = None;
-    let seeds_of = |p0: &[f64], k: usize, ev: &mut usize, fl: &mut Failures, pr: &mut dyn FnMut(&lm::Progress)| {
-        let ex = Explore { count: f.explore.min(1000), seed: f.seed.wrapping_add(k as u64) };
-        seeds(&s, &problem, &inner, p0, ex, &opts, pr, ev, fl)
-    };
+    let seeds_of =
+        |p0: &[f64], k: usize, ev: &mut usize, fl: &mut Failures, pr: &mut dyn FnMut(&lm::Progress)| {
+            let ex = Explore { count: f.explore.min(1000), seed: f.seed.wrapping_add(k as u64) };
+            seeds(&s, &problem, &inner, p0, ex, &opts, pr, ev, fl)
+        };
     for (k, p0) in starts.iter().enumerate() {
-      for (q0, from) in seeds_of(p0, k, &mut evaluations, &mut failed, progress) {
-        let q = grow(&s, from, &problem, &inner.coords, &q0, &opts, progress, &mut evaluations, &mut failed);
-        // where the whole window cannot be run from the horizon's end, from the start itself
-        let run = lm::minimise(&problem, &inner.coords, &q, &opts, progress)
-            .or_else(|e| if q == *p0 { Err(e) } else { lm::minimise(&problem, &inner.coords, p0, &opts, progress) });
-        match run {
-            Ok(o) => {
-                evaluations += o.evaluations;
-                failed.add(&o);
-                if best.as_ref().is_none_or(|b| o.cost < b.cost) {
-                    best = Some(o);
-                    best_k = k;
+        for (q0, from) in seeds_of(p0, k, &mut evaluations, &mut failed, progress) {
+            let q =
+                grow(&s, from, &problem, &inner.coords, &q0, &opts, progress, &mut evaluations, &mut failed);
+            // where the whole window cannot be run from the horizon's end, from the start itself
+            let run = lm::minimise(&problem, &inner.coords, &q, &opts, progress).or_else(|e| {
+                if q == *p0 {
+                    Err(e)
+                } else {
+                    lm::minimise(&problem, &inner.coords, p0, &opts, progress)
+                }
+            });
+            match run {
+                Ok(o) => {
+                    evaluations += o.evaluations;
+                    failed.add(&o);
+                    if best.as_ref().is_none_or(|b| o.cost < b.cost) {
+                        best = Some(o);
+                        best_k = k;
+                    }
+                }
+                Err(e) => {
+                    first_error.get_or_insert(e);
                 }
             }
-            Err(e) => {
-                first_error.get_or_insert(e);
-            }
         }
-      }
     }
     let Some(mut o) = best else {
         // a numerical failure of this model, not bad input: reported, and the others go on
@@ -228,7 +236,8 @@ fn seeds(
             .iter()
             .zip(p0)
             .map(|(c, &p)| {
-                let (lo, hi) = if c.log { (p / 3.0, p * 3.0) } else { (p - 2.0 * p.abs(), p + 2.0 * p.abs()) };
+                let (lo, hi) =
+                    if c.log { (p / 3.0, p * 3.0) } else { (p - 2.0 * p.abs(), p + 2.0 * p.abs()) };
                 lm::Coordinate { lo: lo.max(c.lo), hi: hi.min(c.hi), log: c.log }
             })
             .collect(),

@@ -12,7 +12,8 @@ pub fn reason(message: &str) -> String {
     let mut chars = message.chars().peekable();
     let mut prev_alnum = false;
     while let Some(c) = chars.next() {
-        let starts_number = c.is_ascii_digit() || (c == '-' && chars.peek().is_some_and(char::is_ascii_digit));
+        let starts_number =
+            c.is_ascii_digit() || (c == '-' && chars.peek().is_some_and(char::is_ascii_digit));
         if starts_number && !prev_alnum {
             let mut last = c;
             while let Some(&d) = chars.peek() {
@@ -54,11 +55,12 @@ impl Failures {
 mod tests {
     #[test]
     fn numbers_become_one_key() {
-        let a = super::reason("error in `friction.fs`: value 2.0450155235160463 violates `fs >= fc` (bound 3.1e-5)");
+        let a = super::reason(
+            "error in `friction.fs`: value 2.0450155235160463 violates `fs >= fc` (bound 3.1e-5)",
+        );
         let b = super::reason("error in `friction.fs`: value 7 violates `fs >= fc` (bound -2.5E+3)");
         assert_eq!(a, b);
         assert_eq!(a, "error in `friction.fs`: value # violates `fs >= fc` (bound #)");
         assert_eq!(super::reason("case01 ended with status max_steps"), "case01 ended with status max_steps");
     }
 }
-

@@ -109,7 +109,11 @@ fn prewhiten(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
     for c in 0..k {
         let col = g.column(c);
         let den = col.rows(0, n - 1).norm_squared();
-        a[(c, c)] = if den > 0.0 { (col.rows(1, n - 1).dot(&col.rows(0, n - 1)) / den).clamp(-0.97, 0.97) } else { 0.0 };
+        a[(c, c)] = if den > 0.0 {
+            (col.rows(1, n - 1).dot(&col.rows(0, n - 1)) / den).clamp(-0.97, 0.97)
+        } else {
+            0.0
+        };
     }
     let e = g.rows(1, n - 1) - g.rows(0, n - 1) * &a;
     Some((a, e))

@@ -24,11 +24,11 @@
 mod damped;
 pub mod data;
 mod differences;
-pub mod hac;
 pub mod differentiate;
 mod driver;
 mod failures;
 pub mod free;
+pub mod hac;
 pub mod inverse;
 mod jump;
 pub mod lm;

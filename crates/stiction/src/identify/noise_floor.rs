@@ -56,7 +56,8 @@ fn estimate(t: &[f64], y: &[f64], w: usize, d: usize) -> Option<f64> {
         return None;
     }
     let nu = (w - d - 1) as f64;
-    let mut s2: Vec<f64> = (0..blocks).filter_map(|b| block_variance(&t[b * w..][..w], &y[b * w..][..w], d)).collect();
+    let mut s2: Vec<f64> =
+        (0..blocks).filter_map(|b| block_variance(&t[b * w..][..w], &y[b * w..][..w], d)).collect();
     if s2.len() < 2 {
         return None;
     }
@@ -96,8 +97,11 @@ mod tests {
         let e = normals(n, 7);
         for sigma in [1e-7, 1e-5] {
             // a sine and a kink every 1.3 s (|sin| has a jump in slope: a break-away)
-            let y: Vec<f64> =
-                t.iter().zip(&e).map(|(t, e)| 0.01 * (3.0 * t).sin() + 0.002 * (2.4 * t).sin().abs() + sigma * e).collect();
+            let y: Vec<f64> = t
+                .iter()
+                .zip(&e)
+                .map(|(t, e)| 0.01 * (3.0 * t).sin() + 0.002 * (2.4 * t).sin().abs() + sigma * e)
+                .collect();
             let f = noise_floor(&t, &y).unwrap();
             assert!((f.sigma / sigma - 1.0).abs() < 0.1, "sigma {sigma}: {f:?}");
         }

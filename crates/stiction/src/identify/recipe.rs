@@ -10,8 +10,8 @@
 //!
 //! The result is stage 3's fit, with the stages' parameters kept in [`ModelFit::stages`].
 
-use super::lm;
 use super::driver::fit_model;
+use super::lm;
 use super::result::{ModelFit, Stage};
 use super::spec::{Mode, ModelSpec, SegmentSpec};
 use super::Fit;

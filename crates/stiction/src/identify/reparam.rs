@@ -94,11 +94,13 @@ impl Reparam {
     fn scale(r: &Ratio, p: &[f64]) -> f64 {
         r.parts
             .iter()
-            .map(|&(part, e)| match part {
-                Part::Free(i) => p[i],
-                Part::Fixed(v) => v,
-            }
-            .powf(e))
+            .map(|&(part, e)| {
+                match part {
+                    Part::Free(i) => p[i],
+                    Part::Fixed(v) => v,
+                }
+                .powf(e)
+            })
             .product()
     }
 

@@ -185,7 +185,8 @@ pub fn statistics(j: &DMatrix<f64>, r: &[f64], p: &[f64]) -> Statistics {
     let se: Vec<f64> =
         (0..k).map(|i| if norms[i] > 0.0 { cov[(i, i)].sqrt() } else { f64::INFINITY }).collect();
     let tq = t_quantile_975(dof.max(1));
-    let interval = |se: &[f64]| -> Vec<[f64; 2]> { p.iter().zip(se).map(|(p, s)| [p - tq * s, p + tq * s]).collect() };
+    let interval =
+        |se: &[f64]| -> Vec<[f64; 2]> { p.iter().zip(se).map(|(p, s)| [p - tq * s, p + tq * s]).collect() };
     let ci95 = interval(&se);
     let se_hac: Vec<f64> = (0..k)
         .map(|i| if se[i].is_finite() && hac[(i, i)] >= 0.0 { hac[(i, i)].sqrt() } else { f64::INFINITY })
@@ -289,15 +290,7 @@ pub fn verdict(
         (false, false, true) => ("ill_conditioned", 1),
         (false, false, false) => ("identifiable", 0),
     };
-    Verdict {
-        status,
-        code,
-        diagnostics,
-        undetermined,
-        correlated,
-        at_bound: at,
-        words,
-    }
+    Verdict { status, code, diagnostics, undetermined, correlated, at_bound: at, words }
 }
 
 /// The lack-of-fit finding in words, with the numbers it was judged by.

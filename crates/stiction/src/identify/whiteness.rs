@@ -114,7 +114,8 @@ fn erfc(x: f64) -> f64 {
             + t * (0.37409196
                 + t * (0.09678418
                     + t * (-0.18628806
-                        + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277))))))));
+                        + t * (0.27886807
+                            + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277))))))));
     let r = t * poly.exp();
     if x >= 0.0 {
         r
@@ -157,8 +158,11 @@ mod tests {
     fn slow_structure_fails_badly() {
         // a misfit of the noise's size, slow (a period of 2 000 samples), on white noise
         let e = normals(10_000, 5);
-        let r: Vec<f64> =
-            e.iter().enumerate().map(|(i, e)| e + (i as f64 * std::f64::consts::TAU / 2000.0).sin()).collect();
+        let r: Vec<f64> = e
+            .iter()
+            .enumerate()
+            .map(|(i, e)| e + (i as f64 * std::f64::consts::TAU / 2000.0).sin())
+            .collect();
         let w = whiteness(&r).unwrap();
         assert!(w.fails_badly, "{w:?}");
     }

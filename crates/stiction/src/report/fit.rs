@@ -75,7 +75,11 @@ pub fn table(rep: &FitReport) -> String {
         if let (Some(f), Some(q)) = (d.noise_floor, d.residual_over_floor) {
             let _ = write!(s, "  noise floor (model-free) {:.4e}: residual {q:.2} x the floor", f.sigma);
             if let Some(w) = &d.whiteness {
-                let _ = write!(s, "; residual correlation time {:.1} samples, Ljung-Box p {:.2e}", w.tau, w.p_value);
+                let _ = write!(
+                    s,
+                    "; residual correlation time {:.1} samples, Ljung-Box p {:.2e}",
+                    w.tau, w.p_value
+                );
             }
             let _ = writeln!(s);
         }

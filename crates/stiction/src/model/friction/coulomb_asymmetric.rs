@@ -53,8 +53,20 @@ impl Default for CoulombAsymmetric {
 impl FrictionModel for CoulombAsymmetric {
     fn relations(&self) -> Vec<crate::core::params::Relation> {
         vec![
-            crate::core::params::Relation { target: "fs_pos", scale: &[("fc_pos", 1.0)], lo: 1.0, hi: f64::INFINITY, text: "fs_pos >= fc_pos" },
-            crate::core::params::Relation { target: "fs_neg", scale: &[("fc_neg", 1.0)], lo: 1.0, hi: f64::INFINITY, text: "fs_neg >= fc_neg" },
+            crate::core::params::Relation {
+                target: "fs_pos",
+                scale: &[("fc_pos", 1.0)],
+                lo: 1.0,
+                hi: f64::INFINITY,
+                text: "fs_pos >= fc_pos",
+            },
+            crate::core::params::Relation {
+                target: "fs_neg",
+                scale: &[("fc_neg", 1.0)],
+                lo: 1.0,
+                hi: f64::INFINITY,
+                text: "fs_neg >= fc_neg",
+            },
         ]
     }
     fn name(&self) -> &'static str {
