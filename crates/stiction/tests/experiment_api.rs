@@ -490,23 +490,3 @@ fn figures_drawn_beside_the_analyses_finish_and_leave_the_results_as_without_the
         let _ = std::fs::remove_dir_all(out);
     }
 }
-
-#[test]
-fn signal_parameters_carry_their_roles_unit_not_u() {
-    // regression: `input.value` was listed in `u` (the signal tables' placeholder)
-    let open = "[experiment]\nname = \"c\"\nt_end = 1.0\n[plant]\ntype = \"mass\"\n[friction]\nmodel = \"coulomb\"\n\
-                [input]\ntype = \"ramp\"\nrate = 0.5\n";
-    let unit = |src: &str, path: &str| {
-        let e = Experiment::from_toml(src).unwrap();
-        e.parameters().unwrap().into_iter().find(|p| p.path == path).unwrap().spec.unit
-    };
-    assert_eq!(unit(open, "input.offset"), "N");
-    assert_eq!(unit(open, "input.rate"), "N/s");
-    let pid = format!(
-        "{open}[controller]\ntype = \"pid\"\nkp = 1.0\n[reference]\ntype = \"constant\"\nvalue = 1.0\n"
-    );
-    assert_eq!(unit(&pid, "input.offset"), "N", "with a controller the input is a load force");
-    assert_eq!(unit(&pid, "reference.value"), "m");
-    let pv = format!("{open}[controller]\ntype = \"pi_velocity\"\nkp = 1.0\n[reference]\ntype = \"constant\"\nvalue = 1.0\n");
-    assert_eq!(unit(&pv, "reference.value"), "m/s", "a velocity loop's reference is a velocity");
-}

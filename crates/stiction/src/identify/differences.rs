@@ -12,7 +12,7 @@
 //! scheme, a smooth function of the parameters, instead of two adaptive runs whose step
 //! sequences differ (an error of order `rtol / fd_step` in every column).
 
-use super::lm::{natural, residuals_on, Coordinate, Options, Problem};
+use super::problem::{natural, residuals_on, Coordinate, Options, Problem};
 use crate::sim::StepGrid;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;

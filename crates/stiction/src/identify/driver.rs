@@ -11,7 +11,7 @@ use super::stats::{self, Goodness};
 use super::Fit;
 use crate::scenario::SpecError;
 
-/// Fit one `[[model]]`.
+/// Fit one `[[model]]` in a single mode (the recipe's stages call this too).
 pub(super) fn fit_model(
     fit: &Fit,
     m: &ModelSpec,
@@ -23,7 +23,10 @@ pub(super) fn fit_model(
         Mode::Static => static_setup(fit, m, at)?,
         Mode::Prescribed => prescribed_setup(fit, m, at)?,
         Mode::Simulation => simulation_setup(fit, m, at, progress)?,
-        Mode::LugreRecipe => return super::recipe::run(fit, m, at, progress),
+        // a sequence of the modes above (`Fit::run` sends it to `recipe::run`)
+        Mode::LugreRecipe => {
+            return Err(SpecError::at(at, "the LuGre recipe is run by `recipe::run`, stage by stage"))
+        }
     };
     finish(fit, m, s, started, progress)
 }
@@ -88,7 +91,7 @@ pub(super) fn finish(
             match run {
                 Ok(o) => {
                     evaluations += o.evaluations;
-                    failed.add(&o);
+                    failed.merge(&o.failures);
                     if best.as_ref().is_none_or(|b| o.cost < b.cost) {
                         best = Some(o);
                         best_k = k;
@@ -100,23 +103,24 @@ pub(super) fn finish(
             }
         }
     }
+    // the optimiser's account of the best start (none: every start failed)
+    let account = |o: Option<&lm::Outcome>| Optimiser {
+        iterations: o.map_or(0, |o| o.iterations),
+        evaluations,
+        failed_evaluations: failed.count(),
+        failures: failed.by_reason.clone(),
+        jumps_tried: o.map_or(0, |o| o.jumps_tried),
+        jumps_taken: o.map_or(0, |o| o.jumps_taken),
+        stop: o.map_or("failed", |o| o.stop),
+        starts: starts.len(),
+        best_start: best_k,
+        cost: o.map_or(f64::NAN, |o| o.cost),
+        wall_s: started.elapsed().as_secs_f64(),
+    };
     let Some(mut o) = best else {
         // a numerical failure of this model, not bad input: reported, and the others go on
         let why = format!("no start could be evaluated: {}", first_error.unwrap_or_default());
-        let account = Optimiser {
-            iterations: 0,
-            evaluations,
-            failed_evaluations: failed.count,
-            failures: failed.by_reason.clone(),
-            jumps_tried: 0,
-            jumps_taken: 0,
-            stop: "failed",
-            starts: starts.len(),
-            best_start: 0,
-            cost: f64::NAN,
-            wall_s: started.elapsed().as_secs_f64(),
-        };
-        return Ok(failed_fit(m, s, why, account));
+        return Ok(failed_fit(m, s, why, account(None)));
     };
     o.p = rp.to_natural(&o.p);
     o.jacobian = rp.jacobian_to_natural(&o.jacobian, &o.p);
@@ -144,19 +148,7 @@ pub(super) fn finish(
         verdict,
         fit: fit_g,
         validation,
-        optimiser: Optimiser {
-            iterations: o.iterations,
-            evaluations,
-            failed_evaluations: failed.count,
-            failures: failed.by_reason.clone(),
-            jumps_tried: o.jumps_tried,
-            jumps_taken: o.jumps_taken,
-            stop: o.stop,
-            starts: starts.len(),
-            best_start: best_k,
-            cost: o.cost,
-            wall_s: started.elapsed().as_secs_f64(),
-        },
+        optimiser: account(Some(&o)),
         fitted: (s.fitted)(&o.p).map_err(label_err)?,
         stages: s.stages,
         notes: s.notes,
@@ -185,7 +177,7 @@ fn grow(
     for (k, h) in s.horizons.iter().enumerate().skip(from) {
         let Ok(o) = lm::minimise(&rp.wrap(h.as_ref()), coords, &q, opts, progress) else { continue };
         *evaluations += o.evaluations + 2;
-        failed.add(&o);
+        failed.merge(&o.failures);
         let next_cost = |x: &[f64]| match s.horizons.get(k + 1) {
             Some(n) => cost(&rp.wrap(n.as_ref()), x),
             None => cost(whole, x),
@@ -246,9 +238,10 @@ fn seeds(
     };
     let rp = &s.reparam;
     let short = rp.wrap(first.as_ref());
-    let next: Box<dyn lm::Problem + '_> = match s.horizons.get(1) {
-        Some(n) => Box::new(rp.wrap(n.as_ref())),
-        None => Box::new(WholeRef(whole)),
+    let second = s.horizons.get(1).map(|n| rp.wrap(n.as_ref()));
+    let next: &dyn lm::Problem = match &second {
+        Some(n) => n,
+        None => whole,
     };
     let quick = lm::Options { max_iter: opts.max_iter.min(30), ..opts.clone() };
     let mut ranked: Vec<(f64, Vec<f64>)> = std::iter::once(p0.to_vec())
@@ -256,8 +249,8 @@ fn seeds(
         .filter_map(|c| {
             let o = lm::minimise(&short, &inner.coords, &c, &quick, progress).ok()?;
             *evaluations += o.evaluations + 1;
-            failed.add(&o);
-            Some((cost(next.as_ref(), &o.p), o.p))
+            failed.merge(&o.failures);
+            Some((cost(next, &o.p), o.p))
         })
         .collect();
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -266,18 +259,6 @@ fn seeds(
         out.push((p0.to_vec(), 0));
     }
     out
-}
-
-/// A borrowed problem as an owned one.
-struct WholeRef<'a>(&'a dyn lm::Problem);
-
-impl lm::Problem for WholeRef<'_> {
-    fn measured(&self) -> &[f64] {
-        self.0.measured()
-    }
-    fn predict(&self, p: &[f64]) -> Result<Vec<f64>, String> {
-        self.0.predict(p)
-    }
 }
 
 /// The report of a model that could not be fitted at all: the start values, no statistics,

@@ -2,7 +2,7 @@
 //! (a refused parameter set, a simulation that ends in a failure status) is rejected by the
 //! optimiser and counted here, so that the report says what failed and how often.
 
-use super::lm;
+use std::collections::BTreeMap;
 
 /// A failure's reason as a counting key: the message with every number written `#`, so that
 /// "value 2.04 violates `fs >= fc` (bound 3.18)" and the same with other values count
@@ -35,19 +35,27 @@ pub fn reason(message: &str) -> String {
     out
 }
 
-/// Failed evaluations over every start and stage, by reason.
-#[derive(Debug, Clone, Default)]
-pub(super) struct Failures {
-    pub count: usize,
-    pub by_reason: std::collections::BTreeMap<String, usize>,
+/// Failed evaluations, by reason (the total is their sum).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Failures {
+    /// Count per [`reason`].
+    pub by_reason: BTreeMap<String, usize>,
 }
 
 impl Failures {
-    pub fn add(&mut self, o: &lm::Outcome) {
-        self.count += o.failed_evaluations;
-        for (r, n) in &o.failures {
+    /// Count one failed evaluation with its message.
+    pub fn record(&mut self, message: &str) {
+        *self.by_reason.entry(reason(message)).or_insert(0) += 1;
+    }
+    /// Add another count (a start, a stage).
+    pub fn merge(&mut self, other: &Failures) {
+        for (r, n) in &other.by_reason {
             *self.by_reason.entry(r.clone()).or_insert(0) += n;
         }
+    }
+    /// All failed evaluations.
+    pub fn count(&self) -> usize {
+        self.by_reason.values().sum()
     }
 }
 

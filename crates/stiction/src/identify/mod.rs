@@ -34,6 +34,7 @@ mod jump;
 pub mod lm;
 pub mod noise_floor;
 pub mod prescribed;
+pub mod problem;
 pub mod recipe;
 pub mod reparam;
 pub mod result;
@@ -143,7 +144,10 @@ impl Fit {
         for (k, m) in self.file.model.iter().enumerate() {
             let at = format!("model[{k}]");
             let mut tick = |p: &lm::Progress| progress(&m.label, p);
-            models.push(driver::fit_model(self, m, &at, &mut tick)?);
+            models.push(match self.file.fit.mode {
+                Mode::LugreRecipe => recipe::run(self, m, &at, &mut tick)?,
+                _ => driver::fit_model(self, m, &at, &mut tick)?,
+            });
         }
         Ok(FitReport::new(self, models))
     }
