@@ -59,12 +59,11 @@ pub fn bandwidth(g: &DMatrix<f64>) -> usize {
 pub fn newey_west(j: &DMatrix<f64>, r: &[f64], b: &DMatrix<f64>) -> (DMatrix<f64>, usize) {
     let (n, k) = j.shape();
     let g = DMatrix::from_fn(n, k, |t, c| r[t] * j[(t, c)]);
-    let (e, recolour) = match prewhiten(&g) {
-        Some((a, e)) => (e, (DMatrix::identity(k, k) - a).try_inverse()),
-        None => (g.clone(), None),
-    };
-    let (e, recolour) = match recolour {
-        Some(m) => (e, Some(m)),
+    // the prewhitened scores and the recolouring (I − A)⁻¹; the scores themselves where the
+    // autoregression cannot be fitted or inverted
+    let whitened = prewhiten(&g).and_then(|(a, e)| Some((e, (DMatrix::identity(k, k) - a).try_inverse()?)));
+    let (e, recolour) = match whitened {
+        Some((e, q)) => (e, Some(q)),
         None => (g, None),
     };
     let m = e.nrows();

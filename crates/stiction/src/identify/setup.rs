@@ -42,6 +42,15 @@ pub(super) struct Setup {
 /// Fewest samples in a horizon stage.
 pub const MIN_HORIZON: usize = 200;
 
+/// The fit's problems on [`horizon_windows`] of `w`, made by `problem`.
+fn horizon_problems<P: Problem + 'static>(
+    w: &Range<usize>,
+    stages: usize,
+    problem: impl Fn(Range<usize>) -> P,
+) -> Vec<Box<dyn Problem>> {
+    horizon_windows(w, stages).into_iter().map(|w| Box::new(problem(w)) as Box<dyn Problem>).collect()
+}
+
 /// The prefixes `n/2^h, …, n/2` of the window `w` (those with at least [`MIN_HORIZON`] samples).
 pub fn horizon_windows(w: &Range<usize>, stages: usize) -> Vec<Range<usize>> {
     let n = w.len();
@@ -212,10 +221,7 @@ pub(super) fn prescribed_setup(fit: &Fit, m: &ModelSpec, at: &str) -> Result<Set
         steps_per_sample,
     };
     let series = time_series(d);
-    let horizons: Vec<Box<dyn Problem>> = horizon_windows(&d.fit, fit.file.fit.horizons)
-        .into_iter()
-        .map(|w| Box::new(problem(w, STEPS_PER_SAMPLE)) as Box<dyn Problem>)
-        .collect();
+    let horizons = horizon_problems(&d.fit, fit.file.fit.horizons, |w| problem(w, STEPS_PER_SAMPLE));
     Ok(Setup {
         fitted: Box::new(friction_fitted(model.as_ref(), &values, &free.index)),
         model: model.name().to_string(),
@@ -284,10 +290,7 @@ pub(super) fn simulation_setup(
     let span = report_span(d);
     let series = time_series(d);
     let (base, paths) = (e.clone(), free.paths.clone());
-    let horizons: Vec<Box<dyn Problem>> = horizon_windows(&d.fit, fit.file.fit.horizons)
-        .into_iter()
-        .map(|w| Box::new(problem(w, STEPS_PER_SAMPLE)) as Box<dyn Problem>)
-        .collect();
+    let horizons = horizon_problems(&d.fit, fit.file.fit.horizons, |w| problem(w, STEPS_PER_SAMPLE));
     Ok(Setup {
         fitted: Box::new(move |p: &[f64]| Ok(with_values(&base, &paths, p)?.document().clone())),
         model: file.clone(),

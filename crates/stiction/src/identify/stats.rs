@@ -55,10 +55,15 @@ impl Goodness {
         let ssr: f64 = r.iter().map(|x| x * x).sum();
         let mean = y.iter().sum::<f64>() / n.max(1) as f64;
         let sst: f64 = y.iter().map(|y| (y - mean).powi(2)).sum();
-        let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
         let rms = (ssr / n.max(1) as f64).sqrt();
-        Goodness { n, rms, r2: 1.0 - ssr / sst, nrmse: rms / (hi - lo) }
+        Goodness { n, rms, r2: 1.0 - ssr / sst, nrmse: rms / range(y) }
     }
+}
+
+/// `max − min` of a measurement.
+fn range(y: &[f64]) -> f64 {
+    let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    hi - lo
 }
 
 /// The statistics of the fitted parameters.
@@ -106,7 +111,7 @@ impl Diagnostics {
     /// consecutive samples of one signal, so that a floor and a correlation mean something).
     pub fn of(t: &[f64], y: &[f64], r: &[f64], time_series: bool, stop: &'static str) -> Self {
         let g = Goodness::of(r, y);
-        let range = g.rms / g.nrmse;
+        let range = range(y);
         let noise_floor = if time_series { super::noise_floor::noise_floor(t, y) } else { None };
         let residual_over_floor = noise_floor.map(|f| g.rms / f.sigma);
         let whiteness = if time_series { super::whiteness::whiteness(r) } else { None };
