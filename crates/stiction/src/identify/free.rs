@@ -139,7 +139,7 @@ pub fn latin_hypercube(free: &Free, n: usize, seed: u64) -> Vec<Vec<f64>> {
             }
         })
         .collect();
-    crate::experiment::study::latin_hypercube(&ranges, n, seed)
+    crate::core::seeded::latin_hypercube(&ranges, n, seed)
 }
 
 /// A friction model from a `[friction]` table, with its `(friction.NAME, spec, value)` rows.

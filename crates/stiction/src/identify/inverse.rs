@@ -55,7 +55,7 @@ pub(super) fn start(
             format!("needs a plant with states (x, v); this one has {}", plant.dim()),
         ));
     }
-    let u = crate::scenario::build::signal("input", &sc.input)?;
+    let u = crate::scenario::signal::signal("input", &sc.input)?;
     let x = data.need("x", "inverse dynamics")?;
     if data.t.len() < spec.window {
         return Err(SpecError::at(

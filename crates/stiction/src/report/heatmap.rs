@@ -231,7 +231,7 @@ where
 
 /// Draw `h` into `path` (`.png` or `.svg`).
 pub fn draw(path: &Path, h: &Heat) -> Result<(), String> {
-    super::plot::register_font();
+    super::font::register_font();
     match path.extension().and_then(|e| e.to_str()) {
         Some("png") => super::png_out::write(path, (900, 760), |root, _| render(root, h)),
         Some("svg") => render(SVGBackend::new(path, (900, 760)).into_drawing_area(), h),

@@ -6,6 +6,7 @@ mod chart_table;
 mod csv_out;
 mod execute;
 pub mod fit;
+mod font;
 mod frf_out;
 pub(crate) mod heatmap;
 mod hunting_plot;

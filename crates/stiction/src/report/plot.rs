@@ -2,21 +2,12 @@
 //! SVG by file extension. Pure Rust: the embedded DejaVu Sans font (assets/, Bitstream Vera
 //! licence) is registered with plotters' `ab_glyph` backend, so no system fonts are needed.
 
+use super::font::register_font;
 use super::pixel_path::visible_vertices;
 use super::stroke::{clip_polyline, Stroke};
 use super::ticks::Axis;
 use plotters::prelude::*;
 use std::path::Path;
-
-static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-pub(crate) fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        // The embedded font is known to parse; a failure would only lose the text.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-}
 
 /// Half the width [px] of a PNG figure's curves: the same ink as plotters' "2-px" polygon
 /// strokes that they replace (measured on `smc_continuous`'s comparison figure: 2 514, 2 832

@@ -51,7 +51,7 @@ mod tests {
     /// The file decodes to exactly the pixels drawn (lines, text, fills).
     #[test]
     fn the_file_holds_the_drawn_pixels() {
-        super::super::plot::register_font();
+        super::super::font::register_font();
         let dir = std::env::temp_dir().join(format!("stiction-png-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("t.png");

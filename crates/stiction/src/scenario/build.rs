@@ -1,37 +1,18 @@
 //! `ScenarioSpec` → runnable [`Scenario`]: every value checked, every error naming its field.
 
-use super::error::{did_you_mean, SpecError};
+use super::error::{did_you_mean, param_err, SpecError};
+use super::signal::signal;
 use super::spec::*;
 use super::Scenario;
-use crate::core::{OdeSystem, ParamError};
+use crate::core::OdeSystem;
 use crate::model::friction::registry::{self, Entry};
 use crate::model::friction::FrictionModel;
-use crate::model::input::Input;
 use crate::model::kinematic::KinematicDrive;
 use crate::model::plant::{DcMotor, FirstOrderDrive, Mass, Plant, StickSlipRig};
 use crate::model::stick_slip::Treatment;
 use crate::model::system::FrictionSystem;
 use crate::sim::{Options, Sampling};
 use crate::solve::{Method, Tolerance};
-
-/// A parameter error under `[prefix]`, as a spec error naming `prefix.name`.
-pub(crate) fn param_err(prefix: &str, e: ParamError) -> SpecError {
-    let (name, msg) = match &e {
-        ParamError::OutOfRange { name, value, allowed, unit } => {
-            (name.clone(), format!("value {value} is out of range: allowed {allowed} [{unit}]"))
-        }
-        ParamError::Relation { name, value, relation, bound } => {
-            (name.clone(), format!("value {value} violates `{relation}` (bound {bound})"))
-        }
-        ParamError::Missing { name, unit, doc } => {
-            (name.clone(), format!("missing: required [{unit}] ({doc})"))
-        }
-        ParamError::WrongLength { .. } => (String::new(), e.to_string()),
-    };
-    let name = name.strip_prefix(&format!("{prefix}.")).unwrap_or(&name).to_string();
-    let path = if name.is_empty() { prefix.to_string() } else { format!("{prefix}.{name}") };
-    SpecError::at(path, msg)
-}
 
 /// A positive finite number at `path`, or the error naming it.
 pub(crate) fn positive(path: &str, v: f64) -> Result<f64, SpecError> {
@@ -179,65 +160,6 @@ fn treatment(t: &TreatmentSpec) -> Result<Treatment, SpecError> {
         TreatmentSpec::Karnopp { dv } => Treatment::Karnopp { dv: positive("treatment.dv", *dv)? },
         TreatmentSpec::Sign => Treatment::Sign,
     })
-}
-
-/// Build a signal (`[input]` or `[reference]`, named by `section`).
-pub(crate) fn signal(section: &str, i: &InputSpec) -> Result<Input, SpecError> {
-    let u = match i {
-        InputSpec::Constant(p) => Input::Constant(p.value),
-        InputSpec::Step(p) => Input::Step { at: p.at, before: p.before, after: p.after },
-        InputSpec::Ramp(p) => Input::Ramp { start: p.start, offset: p.offset, rate: p.rate },
-        InputSpec::Sine(p) => {
-            Input::Sine { offset: p.offset, amplitude: p.amplitude, omega: p.omega, phase: p.phase }
-        }
-        InputSpec::Pwl { points } => Input::Pwl(points.iter().map(|p| (p[0], p[1])).collect()),
-        InputSpec::PointToPoint(p) => {
-            Input::PointToPoint { from: p.from, to: p.to, start: p.start, duration: p.duration }
-        }
-        InputSpec::Data { file, t, column, scale, interpolation, delimiter } => {
-            let path = std::path::Path::new(file);
-            let delim =
-                super::data_file::delimiter(delimiter.as_deref(), path, &format!("{section}.delimiter"))?;
-            if !(scale.is_finite() && *scale != 0.0) {
-                return Err(SpecError::at(
-                    format!("{section}.scale"),
-                    format!("value {scale} is out of range: a finite nonzero factor"),
-                ));
-            }
-            let wanted = [(format!("{section}.t"), t.clone()), (format!("{section}.column"), column.clone())];
-            let (cols, rows) = super::data_file::read_columns(path, delim, &wanted)?;
-            if rows == 0 {
-                return Err(SpecError::at(format!("{section}.file"), format!("{file} has no data rows")));
-            }
-            if let Some((line, tk, prev)) = super::data_file::first_non_increasing(&cols[0]) {
-                return Err(SpecError::at(
-                    format!("{section}.t"),
-                    format!("line {line} of {file}: time {tk} does not increase (previous {prev})"),
-                ));
-            }
-            let pts: Vec<(f64, f64)> = cols[0].iter().zip(&cols[1]).map(|(t, u)| (*t, u * scale)).collect();
-            match interpolation {
-                super::spec::Interpolation::Linear => Input::Pwl(pts.into()),
-                super::spec::Interpolation::Zoh => Input::Zoh(pts.into()),
-            }
-        }
-        InputSpec::Multisine { amplitudes, omegas, phases, offset } => {
-            let n = amplitudes.len();
-            let phases = phases.clone().unwrap_or_else(|| vec![0.0; n]);
-            for (key, len) in [("omegas", omegas.len()), ("phases", phases.len())] {
-                if len != n {
-                    return Err(SpecError::at(
-                        format!("{section}.{key}"),
-                        format!("{len} values for {n} amplitudes: give one per amplitude"),
-                    ));
-                }
-            }
-            let terms = (0..n).map(|k| (amplitudes[k], omegas[k], phases[k])).collect();
-            Input::Multisine { offset: *offset, terms }
-        }
-    };
-    u.validate().map_err(|e| param_err(section, e))?;
-    Ok(u)
 }
 
 pub(crate) fn plant(p: &PlantSpec) -> Result<Option<Box<dyn Plant>>, SpecError> {
@@ -476,7 +398,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
             }
             Some(p) => {
                 let vi = p.velocity_index();
-                let act = super::control_spec::actuation(
+                let act = super::control_build::actuation(
                     spec.controller.as_ref(),
                     spec.compensation.as_ref(),
                     &spec.reference,
@@ -491,7 +413,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
                 if let Some(why) = sys.relay_unsupported() {
                     return Err(SpecError::at("controller", format!("{why}; give [sampling] ts")));
                 }
-                warnings.extend(super::control_spec::clamping_warning(spec, sys.actuation()));
+                warnings.extend(super::control_build::clamping_warning(spec, sys.actuation()));
                 let mut x0 = sys.initial_state(&[init.x, init.v]);
                 let np = sys.plant_dim();
                 x0[np..np + z.len()].copy_from_slice(&z);

@@ -285,7 +285,7 @@ impl Chart {
         if x.values.len() * y.values.len() > MAX_CHART_POINTS {
             return Err(SpecError::at("grid", format!("{} x {} points: allowed at most 2^26 = 67108864 per chart (8192 x 8192; use shards of it or several charts)", x.values.len(), y.values.len())).locate(Some(src)));
         }
-        let hash = crate::experiment::study::fnv1a(&[src.as_bytes()]);
+        let hash = crate::core::seeded::fnv1a(&[src.as_bytes()]);
         let chart = Chart { spec, x, y, friction, hash };
         // every grid corner must give a valid drive
         for (px, py) in [(0, 0), (chart.x.values.len() - 1, chart.y.values.len() - 1)] {

@@ -2,7 +2,7 @@
 //! `input.type = "data"` and the `[data]` section of fit files. Every value must parse and be
 //! finite; an error names the field, the line and the column (nothing is dropped silently).
 
-use super::SpecError;
+use super::error::SpecError;
 use std::path::Path;
 
 /// Largest data file read [bytes]: 512 MiB.
@@ -72,7 +72,7 @@ fn read(
             ),
         ));
     }
-    let bytes = super::read_capped(path, MAX_DATA_BYTES, "a data file")
+    let bytes = super::files::read_capped(path, MAX_DATA_BYTES, "a data file")
         .map_err(|e| SpecError::at(file_at.clone(), e.message))?;
     let mut rdr = csv::ReaderBuilder::new().delimiter(delim).trim(csv::Trim::All).from_reader(&bytes[..]);
     let headers = rdr

@@ -1,6 +1,7 @@
 //! Errors in experiment files: the field path, the line, the offending value and what is
 //! allowed, with a "did you mean" for misspelt names.
 
+use crate::core::ParamError;
 use std::fmt;
 
 /// A refused experiment file.
@@ -213,4 +214,28 @@ pub fn check_stem(path: &str, name: &str) -> Result<(), SpecError> {
         ));
     }
     Ok(())
+}
+
+/// A parameter error under `[prefix]`, as a spec error naming `prefix.name`.
+pub(crate) fn param_err(prefix: &str, e: ParamError) -> SpecError {
+    let (name, msg) = match &e {
+        ParamError::OutOfRange { name, value, allowed, unit } => {
+            (name.clone(), format!("value {value} is out of range: allowed {allowed} [{unit}]"))
+        }
+        ParamError::Relation { name, value, relation, bound } => {
+            (name.clone(), format!("value {value} violates `{relation}` (bound {bound})"))
+        }
+        ParamError::Missing { name, unit, doc } => {
+            (name.clone(), format!("missing: required [{unit}] ({doc})"))
+        }
+        ParamError::WrongLength { .. } => (String::new(), e.to_string()),
+    };
+    let name = name.strip_prefix(&format!("{prefix}.")).unwrap_or(&name).to_string();
+    let path = if name.is_empty() { prefix.to_string() } else { format!("{prefix}.{name}") };
+    SpecError::at(path, msg)
+}
+
+/// The 1-based line of byte `byte` of `src` (TOML errors give byte spans).
+pub(crate) fn byte_to_line(src: &str, byte: usize) -> usize {
+    src[..byte.min(src.len())].matches('\n').count() + 1
 }

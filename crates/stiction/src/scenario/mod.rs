@@ -6,63 +6,25 @@
 //! vectors all come from one table.
 
 pub(crate) mod build;
+mod built;
 pub mod chart;
+mod control_build;
 pub mod control_spec;
 pub mod data_file;
 pub mod error;
+mod files;
 pub(crate) mod merge;
 mod sanity;
+pub(crate) mod signal;
 pub mod spec;
 pub mod tables;
 
+pub use built::Scenario;
+pub(crate) use error::byte_to_line;
 pub use error::SpecError;
+pub use files::{read_capped, read_text, MAX_TEXT_BYTES};
 
-use crate::core::OdeSystem;
-use crate::sim::Options;
-use spec::{OutputSpec, ScenarioSpec};
-
-/// One runnable experiment (the base or one variant of a file).
-pub struct Scenario {
-    /// Experiment name.
-    pub name: String,
-    /// Run label: the experiment name, or `name-variant`.
-    pub label: String,
-    /// What it shows.
-    pub description: String,
-    /// Where it comes from.
-    pub source: String,
-    /// The system to integrate.
-    pub system: Box<dyn OdeSystem + Send>,
-    /// Initial state.
-    pub x0: Vec<f64>,
-    /// Start time [s].
-    pub t0: f64,
-    /// End time [s].
-    pub t_end: f64,
-    /// Solver options.
-    pub options: Options,
-    /// Units of the columns (translation, rotation, DC motor with voltage input).
-    pub units: crate::core::units::UnitSystem,
-    /// Index of the contact velocity state (none for a kinematic plant).
-    pub velocity_index: Option<usize>,
-    /// Index of the position state (every plant's first state; the kinematic drive's `x`).
-    pub position_index: usize,
-    /// Resolved friction model name.
-    pub friction_name: String,
-    /// Resolved friction parameters `(name, value, unit)`.
-    pub friction_params: Vec<(String, f64, &'static str)>,
-    /// Remarks on the parameter set (e.g. LuGre passivity).
-    pub warnings: Vec<String>,
-    /// Output settings.
-    pub output: OutputSpec,
-    /// The spec this run was built from (analyses that rebuild it, e.g. the FRF).
-    pub spec: ScenarioSpec,
-}
-
-/// The 1-based line of byte `byte` of `src` (TOML errors give byte spans).
-pub(crate) fn byte_to_line(src: &str, byte: usize) -> usize {
-    src[..byte.min(src.len())].matches('\n').count() + 1
-}
+use spec::ScenarioSpec;
 
 fn toml_error(src: &str, e: toml::de::Error, context: &str) -> SpecError {
     let line = e.span().map(|s| byte_to_line(src, s.start));
@@ -260,36 +222,6 @@ pub fn run_specs(src: &str) -> Result<Vec<RunSpec>, SpecError> {
 /// Parse and build every run of an experiment file: the base, then each `[[variant]]`.
 pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
     run_specs(src)?.iter().map(|r| r.build(Some(src))).collect()
-}
-
-/// Read a text file; non-UTF-8 (binary) content is refused with a message.
-pub fn read_text(path: &std::path::Path) -> Result<String, SpecError> {
-    let bytes = read_capped(path, MAX_TEXT_BYTES, "an experiment, study or fit file")?;
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        SpecError::at("", format!("{} is not UTF-8 text (byte {at}): not an experiment file", path.display()))
-    })
-}
-
-/// Largest experiment, chart, study or fit file read [bytes]: 16 MiB. Measured signals belong
-/// in data files (`input.type = "data"`, `[data]` of a fit), not in TOML.
-pub const MAX_TEXT_BYTES: u64 = 16 << 20;
-
-/// Read at most `cap` bytes of `path`; a longer file (or `/dev/zero`) is refused with its size
-/// limit instead of being read to the end.
-pub fn read_capped(path: &std::path::Path, cap: u64, what: &str) -> Result<Vec<u8>, SpecError> {
-    use std::io::Read;
-    let cannot = |e: std::io::Error| SpecError::at("", format!("cannot read {}: {e}", path.display()));
-    let file = std::fs::File::open(path).map_err(cannot)?;
-    let mut bytes = Vec::new();
-    file.take(cap + 1).read_to_end(&mut bytes).map_err(cannot)?;
-    if bytes.len() as u64 > cap {
-        return Err(SpecError::at(
-            "",
-            format!("{} is larger than {} MiB, the limit for {what}", path.display(), cap >> 20),
-        ));
-    }
-    Ok(bytes)
 }
 
 /// Read and parse a chart file.

@@ -18,8 +18,16 @@ use super::plant::Plant;
 use super::stick_slip::{guard, transition, treated_force, Mode, Treatment};
 use crate::core::{EventAction, OdeSystem};
 use parts::{with_parts, Parts};
-use relay::RelayState;
 use std::cell::Cell;
+
+/// Mode of the relay, the direction of the error rate when sliding began, and the time of
+/// the last switch (to recognise a Zeno accumulation of switches, as in twisting).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RelayState {
+    mode: RelayMode,
+    dir: f64,
+    last_switch: f64,
+}
 
 /// Plant + friction + input + treatment.
 #[derive(Debug, Clone)]

@@ -2,19 +2,10 @@
 //! the Filippov mode machine needs (`v̇ = a + b u`, the holding control), and the mode state.
 //! The machine itself is `model::control::filippov`.
 
-use super::FrictionSystem;
+use super::{FrictionSystem, RelayState};
 use crate::model::control::{PlantView, Relay, RelayMode};
 use crate::model::friction::Contact;
 use crate::model::stick_slip::{Mode, Treatment};
-
-/// Mode of the relay, the direction of the error rate when sliding began, and the time of
-/// the last switch (to recognise a Zeno accumulation of switches, as in twisting).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct RelayState {
-    pub mode: RelayMode,
-    pub dir: f64,
-    pub last_switch: f64,
-}
 
 /// Two switches closer than this (relative to `t`) are an accumulation point: twisting
 /// (`α ≤ 1/2` in the time-optimal law) reaches the target after infinitely many switches in
