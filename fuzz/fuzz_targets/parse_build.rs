@@ -2,7 +2,7 @@
 //! every input is either accepted or refused with a `SpecError`.
 //!
 //! `cargo fuzz run parse_build fuzz/corpus/parse_build` (from the repository root, with
-//! cargo-fuzz installed). The corpus is also replayed by `tests/fuzz_corpus.rs`.
+//! cargo-fuzz installed). The corpus is also replayed by `tests/all/fuzz_corpus.rs`.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

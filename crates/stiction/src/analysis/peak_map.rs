@@ -23,10 +23,10 @@
 //! samples — and it is the exact map's critical amplitude from rest. Its reversals fall on
 //! sample instants, where the map is not smooth: along the rest line `ẋ = 0` the `2n`-sample
 //! map grows deviations by `q²`, across it (a reversal just before or after the sample) it is
-//! nearly neutral (tests/peak_map.rs: multiplier ≈ 1 from the stroboscopic shooting of the
+//! nearly neutral (tests/all/peak_map.rs: multiplier ≈ 1 from the stroboscopic shooting of the
 //! general simulator, which still finds `X*` to 1e-10). At any other `ts` the peaks fall between samples and `q = ρ^{π/ϑ}` (the half-cycle
 //! growth of the sampled oscillation, `π/ϑ` steps) gives the quasi-analytic amplitude that the
-//! exact critical amplitude zigzags about (tests/peak_map.rs measures how far).
+//! exact critical amplitude zigzags about (tests/all/peak_map.rs measures how far).
 
 use super::sampled_map::SampledDrive;
 use super::sampled_stability::characteristic;

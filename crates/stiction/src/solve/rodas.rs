@@ -331,7 +331,7 @@ mod tests {
     }
 
     /// Order conditions up to 4 of `x₁` and of the embedded solution, in the `(α, γ)` form
-    /// (order 5 is checked by convergence in `tests/solver_order.rs`).
+    /// (order 5 is checked by convergence in `tests/all/solver_order.rs`).
     #[test]
     fn rodas5p_satisfies_the_order_conditions_up_to_4() {
         let s = RODAS5P.stages;

@@ -11,7 +11,7 @@
 //! `−m ẋ0/a`), the interval is split there, and at `ẋ = 0` the contact sticks for the rest of
 //! the interval if `|u_j| ≤ F` (static = kinetic level, as in the dissertation), else it
 //! slips in the direction of `u_j`. The map is exact to rounding; it is cross-checked
-//! against the general simulator in `tests/sampled_map.rs`.
+//! against the general simulator in `tests/all/sampled_map.rs`.
 //!
 //! Asymmetric dry friction (the dissertation's Fig. 4.1): with `f_neg = Some(F⁻)` the level
 //! is `F⁺ = f` while sliding forwards and `F⁻` backwards, `m ẍ + c ẋ + F⁺` for `ẋ > 0`,

@@ -6,7 +6,7 @@
 //! the friction force and the rates through memory between calls that could not be inlined.
 //! With the parts as concrete types the hot bodies (`rhs`, the analytic Jacobian and time
 //! derivative) are monomorphised for them and the parts' code is inlined into them. Measured
-//! (medians, same machine, bit for bit the same results — `tests/system_parts.rs`): the LuGre
+//! (medians, same machine, bit for bit the same results — `tests/all/system_parts.rs`): the LuGre
 //! rig at Rodas5P/rtol 5e-9 607 → 579 µs (0.95×), `reset_integral_vs_pid` 0.97×,
 //! `lugre_pid_hunting` 0.96× end to end. (A hand-written system with none of the
 //! `FrictionSystem` branches ran the rig in 0.88×: the rest is the actuation and mode logic.)

@@ -4,7 +4,7 @@
 use stiction::analyses::EnergyResult;
 use stiction::Experiment;
 
-mod common;
+use crate::common;
 
 fn booked(name: &str) -> Vec<(String, String, EnergyResult)> {
     let path = common::shipped(name);

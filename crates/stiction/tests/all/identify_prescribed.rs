@@ -4,7 +4,7 @@
 //! parameters from 30 % off. The residual error comes from the piecewise-linear velocity at
 //! the reversals (a reversal between samples is cut short by `V dt / 2`).
 
-mod common;
+use crate::common;
 
 use stiction::identify::Fit;
 

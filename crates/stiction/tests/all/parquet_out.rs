@@ -1,6 +1,5 @@
 //! Parquet output (feature `parquet`): written by the recorder, read back by the reference
 //! reader with the same columns and values as the in-memory solution.
-#![cfg(feature = "parquet")]
 
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use stiction::model::presets::lugre_stick_slip_rig;

@@ -2,8 +2,7 @@
 //! import each other, directly or around a ring, and no module of the library imports from a
 //! layer above its own.
 
-#[path = "common/modgraph.rs"]
-mod modgraph;
+use crate::common::modgraph;
 
 use std::path::{Path, PathBuf};
 

@@ -1,6 +1,6 @@
 //! Every shipped experiment, run from the CLI, with its outputs checked against the physics.
 
-mod common;
+use crate::common;
 use common::*;
 use std::f64::consts::PI;
 
@@ -47,7 +47,7 @@ fn every_shipped_experiment_has_a_test() {
 
 #[test]
 fn asymmetric_coulomb_oscillator_rests_on_the_weak_side() {
-    // closed form in the file's header (and tests/asymmetric_coulomb.rs of the library)
+    // closed form in the file's header (and tests/all/asymmetric_coulomb.rs of the library)
     let d = run_experiment("asymmetric_coulomb_oscillator");
     let s = summary(&d, "asymmetric_coulomb_oscillator");
     assert_eq!(s["status"]["name"], "success");
@@ -89,7 +89,7 @@ fn pid_coulomb_df_cycle_reports_the_describing_function_beside_the_simulated_swi
 
 #[test]
 fn prandtl_free_motion_reverses_where_the_closed_form_says_and_oscillates() {
-    // closed form in the file's header (and tests/prandtl.rs of the library)
+    // closed form in the file's header (and tests/all/prandtl.rs of the library)
     let d = run_experiment("prandtl_free_motion");
     let s = summary(&d, "prandtl_free_motion");
     assert_eq!(s["status"]["name"], "success");

@@ -7,7 +7,7 @@
 use stiction::analyses::{EnergyResult, SampledMapResult};
 use stiction::Experiment;
 
-mod common;
+use crate::common;
 
 fn experiment(name: &str) -> Experiment {
     let path = common::shipped(name);

@@ -1,7 +1,7 @@
 //! Malformed experiment files: each gives a clear message naming the field, the line, the
 //! value and what is allowed, and exit code 2 — never a panic.
 
-mod common;
+use crate::common;
 use common::*;
 
 const GOOD: &str = r#"

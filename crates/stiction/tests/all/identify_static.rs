@@ -1,7 +1,7 @@
 //! Static-mode identification against closed forms, the coverage of its confidence
 //! intervals, and refusal of malformed data files.
 
-mod common;
+use crate::common;
 
 use stiction::identify::Fit;
 

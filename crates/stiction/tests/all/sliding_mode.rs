@@ -3,7 +3,7 @@
 //! without Coulomb friction, the exponential sliding phase of the linear relay law, and the
 //! sampled law converging onto the continuous one.
 
-mod common;
+use crate::common;
 
 use common::closed_loop;
 use stiction::model::control::*;

@@ -2,7 +2,7 @@
 //! the constant ratio of rest errors, PD + Coulomb equilibrium set, time-optimal TSMC
 //! convergence time, PI velocity critical damping, sample instants without drift.
 
-mod common;
+use crate::common;
 
 use common::closed_loop;
 use stiction::model::control::*;
@@ -270,7 +270,7 @@ fn anti_windup_cuts_the_overshoot_of_a_saturated_pi() {
     let run = |aw: AntiWindup| {
         let pid = Pid { kp: 10.0, ki: 20.0, kd: 4.0, tf: 0.0, anti_windup: aw, mass_ff: 0.0 };
         // digital PID at 1 kHz (the continuous clamping law, sliding along the limit, is
-        // checked in tests/anti_windup.rs)
+        // checked in tests/all/anti_windup.rs)
         let sampler = Sampler { ts: 1e-3, delay: 0, counts_per_unit: None, t_first: 0.0 };
         let fb = Feedback::new(
             Box::new(pid),

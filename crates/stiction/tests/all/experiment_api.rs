@@ -6,7 +6,7 @@ use stiction::analysis::crossings::Probe;
 use stiction::scenario::Scenario;
 use stiction::{Experiment, SpecError};
 
-mod common;
+use crate::common;
 use common::shipped;
 
 #[test]

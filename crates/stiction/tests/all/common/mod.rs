@@ -1,6 +1,8 @@
 //! Helpers shared by the test files: a shipped experiment's path, a closed loop, a data file
 //! for a fit.
 
+pub mod modgraph;
+
 use stiction::model::control::*;
 use stiction::model::friction::FrictionModel;
 use stiction::model::plant::Mass;
@@ -46,7 +48,7 @@ pub fn closed_loop(
 /// to it).
 #[allow(dead_code)]
 pub fn csv_case(tag: &str, name: &str, header: &[&str], columns: &[&[f64]]) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("stiction-{tag}-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("stiction-{tag}-{}-{}", std::process::id(), unique()));
     std::fs::create_dir_all(&d).unwrap();
     let mut csv = header.join(",") + "\n";
     for k in 0..columns[0].len() {
@@ -55,4 +57,11 @@ pub fn csv_case(tag: &str, name: &str, header: &[&str], columns: &[&[f64]]) -> s
     }
     std::fs::write(d.join(name), csv).unwrap();
     d
+}
+
+/// A number no other call in this process gets: the tests of every file run in one process,
+/// so a folder named by a test's tag and the process id alone could be another file's.
+pub fn unique() -> usize {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }

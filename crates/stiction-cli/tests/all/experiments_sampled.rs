@@ -1,7 +1,7 @@
 //! The shipped sampled-data experiments from the CLI: the general simulator and the exact
 //! sampled map (`[analysis.sampled_map]`) side by side in one result.
 
-mod common;
+use crate::common;
 use common::*;
 
 #[test]

@@ -3,7 +3,7 @@
 //! balance, continuous (event-located) and sampled (per-sample) resets agree, and the reset
 //! removes the slow stick-slip tail of plain PID on the LuGre paper's gains.
 
-mod common;
+use crate::common;
 
 use common::closed_loop;
 use stiction::model::control::*;

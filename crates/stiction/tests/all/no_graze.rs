@@ -5,7 +5,7 @@
 
 use stiction::Experiment;
 
-mod common;
+use crate::common;
 use common::shipped;
 
 #[test]

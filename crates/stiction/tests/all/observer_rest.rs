@@ -5,7 +5,7 @@
 //! because the observer then holds `ẑ ≈ 2.1 z` and its `σ1 ż̂` outweighs the bristles' `σ1 ż`.
 //! (Checked independently with numpy on the same Jacobian when the comment was written.)
 
-mod common;
+use crate::common;
 
 use nalgebra::DMatrix;
 use stiction::core::OdeSystem;

@@ -3,12 +3,12 @@
 //! three friction parameters freed by path from 5 % off. With frozen-grid differences the
 //! fit returns to the truth; the cost it reports is the adaptive run's.
 
-mod common;
+use crate::common;
 
 use stiction::experiment::Experiment;
 use stiction::identify::Fit;
 
-const MODEL: &str = include_str!("../../../bench/lugre_id/model.toml");
+const MODEL: &str = include_str!("../../../../bench/lugre_id/model.toml");
 
 fn fit(jacobian: &str) -> stiction::identify::ModelFit {
     let model = MODEL.replace("t_end = 20.0", "t_end = 12.0").replace("interval = 0.001", "interval = 0.01");

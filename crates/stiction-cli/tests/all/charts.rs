@@ -1,7 +1,7 @@
 //! Chart files from the CLI: the shipped charts, shards that merge bit-identically into the
 //! unsharded result, and results independent of the thread count.
 
-mod common;
+use crate::common;
 use common::*;
 use stiction::scenario::data_file::header_is;
 

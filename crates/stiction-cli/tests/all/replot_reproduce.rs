@@ -1,7 +1,7 @@
 //! `stiction plot` (re-plot a saved table) and `stiction reproduce` (every shipped file, an
 //! index of its figures and numbers).
 
-mod common;
+use crate::common;
 use common::*;
 
 #[test]

@@ -4,7 +4,7 @@
 //! (The data comes from this simulator — a consistency test of the recipe's stages, not of
 //! the model; the closed-form checks of the modes are in identify_static/identify_prescribed.)
 
-mod common;
+use crate::common;
 
 use stiction::identify::Fit;
 use stiction::Experiment;
