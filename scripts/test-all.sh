@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-cargo test --workspace --release --all-features
+# the `ci` profile is release with the Parquet stack at opt-level 1 (Cargo.toml)
+cargo test --workspace --profile ci --all-features
 
 venv="$root/target/pyenv"
 if [ ! -x "$venv/bin/python" ]; then
@@ -18,4 +19,4 @@ fi
 # the module, built from these sources (release, abi3) and installed into the venv
 (cd crates/stiction-py && VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" maturin develop --release --quiet)
 # the CLI the Python results are compared with (built by the Rust tests above)
-STICTION_BIN="$root/target/release/stiction" "$venv/bin/python" -m pytest -q crates/stiction-py/tests
+STICTION_BIN="$root/target/ci/stiction" "$venv/bin/python" -m pytest -q crates/stiction-py/tests

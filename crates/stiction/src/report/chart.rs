@@ -5,7 +5,6 @@
 use super::chart_table::{Kept, TableOut};
 use super::heatmap::Heat;
 use super::{io, ReportError};
-use crate::analysis::sampled_stability::{p_flip, p_neimark_sacker};
 use crate::analysis::sweep::Shard;
 use crate::scenario::chart::Chart;
 use plotters::style::{RGBColor, BLACK};
@@ -173,29 +172,6 @@ fn plots(chart: &Chart, kept: &Kept, out: &Path) -> Result<Vec<PathBuf>, ReportE
     Ok(files)
 }
 
-fn boundaries(chart: &Chart) -> Vec<(&'static str, Vec<(f64, f64)>)> {
-    let d = &chart.spec.drive;
-    let (xn, yn) = (chart.x.name.as_str(), chart.y.name.as_str());
-    let ok = d.delay == 0 && d.kd == 0.0 && d.c > 0.0 && matches!((xn, yn), ("ts", "kp") | ("theta", "P"));
-    if !ok {
-        return Vec::new();
-    }
-    let (m, c) = (d.m, d.c);
-    let to_theta = |x: f64| if xn == "ts" { c * x / m } else { x };
-    let from_p = |p: f64| if yn == "kp" { p * c * c / m } else { p };
-    let xs: Vec<f64> = (0..400)
-        .map(|k| {
-            let (a, b) = (chart.x.values[0], *chart.x.values.last().unwrap());
-            a + (b - a) * k as f64 / 399.0
-        })
-        .filter(|&x| to_theta(x) > 0.0)
-        .collect();
-    vec![
-        ("Neimark-Sacker", xs.iter().map(|&x| (x, from_p(p_neimark_sacker(to_theta(x))))).collect()),
-        ("flip", xs.iter().map(|&x| (x, from_p(p_flip(to_theta(x))))).collect()),
-    ]
-}
-
 /// Cell colour: the friction class, or the spectral radius (green shades < 1, red > 1).
 fn cell_color(friction: bool, v: f64) -> RGBColor {
     if friction {
@@ -259,7 +235,8 @@ fn heat_map(chart: &Chart, values: &[f32], path: &Path) -> Result<(), String> {
             .collect(),
         xs,
         ys,
-        lines: boundaries(chart)
+        lines: chart
+            .boundaries()
             .into_iter()
             .zip(boundary_colors)
             .map(|((name, pts), c)| (name.to_string(), pts, c))

@@ -2,11 +2,9 @@
 //! and the locus `−1/N(A)` of the friction law's describing function in one complex plane,
 //! their intersection (the predicted cycle) marked — the textbook picture of the harmonic
 //! balance. A loop whose curve never meets the locus (a stable linear loop) shows why the
-//! prediction is empty. The curves are `PidLoop::balance_picture`'s; this file only draws.
+//! prediction is empty. The curves come in the result (`HuntingResult::figure`); this file only draws.
 
 use super::{plot, ReportError};
-use crate::analysis::nonlinearity_df::steady_rough;
-use crate::experiment::analyses::hunting::pid_loop;
 use crate::experiment::analyses::HuntingResult;
 use crate::scenario::spec::PlotFormat;
 use crate::scenario::Scenario;
@@ -19,19 +17,14 @@ pub fn write(
     dir: &Path,
     plots: &[PlotFormat],
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let (Ok(l), Ok(model)) = (pid_loop(&sc.spec), crate::scenario::build::friction(&sc.spec.friction)) else {
-        return Ok(Vec::new());
-    };
-    let a_mid = h.predicted.last().map_or(1.0, |p| p.velocity_amplitude);
-    let pic = l.balance_picture(|a| steady_rough(model.as_ref(), a), a_mid);
+    let Some(pic) = &h.figure.curves else { return Ok(Vec::new()) };
     let (gx, gy): (Vec<f64>, Vec<f64>) = pic.g.iter().map(|g| (g.re, g.im)).unzip();
     let (lx, ly): (Vec<f64>, Vec<f64>) = pic.locus.iter().map(|g| (g.re, g.im)).unzip();
     let omegas = &pic.omegas;
     // the predicted balance: a small cross
     let s = 0.03 * pic.reach;
     let mut marks: Vec<(Vec<f64>, Vec<f64>, String)> = Vec::new();
-    for p in &h.predicted {
-        let g = l.g(p.omega);
+    for (p, g) in h.predicted.iter().zip(&h.figure.balances) {
         let label = format!("balance: A = {:.4} m/s, omega = {:.4} rad/s", p.velocity_amplitude, p.omega);
         marks.push((
             vec![g.re - s, g.re + s, g.re, g.re, g.re],

@@ -8,6 +8,8 @@
 pub(crate) mod build;
 mod built;
 pub mod chart;
+mod chart_boundaries;
+mod chart_eval;
 mod control_build;
 pub mod control_spec;
 pub mod data_file;

@@ -8,6 +8,7 @@ pub(crate) mod linalg;
 pub(crate) mod rodas;
 pub(crate) mod root;
 pub(crate) mod rosenbrock;
+mod rosenbrock_tableaus;
 pub(crate) mod tableau;
 
 use crate::core::OdeSystem;

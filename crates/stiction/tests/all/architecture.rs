@@ -99,3 +99,48 @@ fn the_reader_sees_a_loop_and_follows_a_re_export() {
     let c = modgraph::cycles(&modgraph::read(&d));
     assert_eq!(c, vec![vec![key("a::inner"), key("b")]]);
 }
+
+/// What `report/` may name outside itself: the results it draws and writes (and the runs,
+/// studies and fits it executes to get them), the recording interface it implements, the file
+/// types it reads, parameter tables, units. No model, solver, analysis routine or scenario
+/// build step: the report only draws (ARCHITECTURE.md, "Report only draws"). `sim` is its
+/// facade (`Flow`, `Tee`, `column_names`), `scenario` its file reading and parsing.
+const REPORT_MAY_NAME: [&str; 20] = [
+    "core::units",
+    "sim::recorder",
+    "sim::solution",
+    "sim",
+    "analysis::sweep",
+    "scenario",
+    "scenario::spec",
+    "scenario::built",
+    "scenario::chart",
+    "scenario::chart_boundaries",
+    "scenario::data_file",
+    "scenario::error",
+    "scenario::files",
+    "scenario::tables",
+    "experiment",
+    "experiment::result",
+    "experiment::run",
+    "experiment::study",
+    "identify::fit",
+    "identify::result",
+];
+
+#[test]
+fn the_report_names_only_results_recorders_and_file_types() {
+    let g = modgraph::read(&crate_src("stiction"));
+    let mut bad = Vec::new();
+    for (m, targets) in g.iter().filter(|(m, _)| m.first().is_some_and(|t| t == "report")) {
+        for (t, p) in targets.iter().filter(|(t, _)| t.first().is_some_and(|t| t != "report")) {
+            let n = name(t);
+            // the analyses' result types live beside each analysis
+            let ok = REPORT_MAY_NAME.contains(&n.as_str()) || n.starts_with("experiment::analyses::");
+            if !ok {
+                bad.push(format!("{} -> {n}  (names {p})", name(m)));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "the report names what it should not compute with:\n{}", bad.join("\n"));
+}

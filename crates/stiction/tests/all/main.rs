@@ -5,6 +5,7 @@ mod anti_windup;
 mod architecture;
 mod asymmetric_coulomb;
 mod common;
+mod compensation;
 mod conformance;
 mod control;
 mod coverage_hac;

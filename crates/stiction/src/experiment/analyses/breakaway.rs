@@ -53,4 +53,10 @@ impl Analysis for Breakaway {
         };
         Ok(BreakawayResult { t: c.t, applied_force: c.y[ia], friction_force: c.y[ifr] })
     }
+    fn summary_line(b: &BreakawayResult) -> Option<String> {
+        Some(format!(
+            "break-away at t = {:.6} s: applied {:.6}, friction {:.6}",
+            b.t, b.applied_force, b.friction_force
+        ))
+    }
 }

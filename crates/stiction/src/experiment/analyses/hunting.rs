@@ -15,8 +15,8 @@
 use super::{velocity_index, Analysis, BaseRun};
 use crate::analysis::crossings::Probe;
 use crate::analysis::frf::FrfSettings;
-use crate::analysis::hunting::{PidLoop, Prediction};
-use crate::analysis::nonlinearity_df::{dynamic, gain_of, steady, steady_rough};
+use crate::analysis::hunting::{BalancePicture, PidLoop, Prediction};
+use crate::analysis::nonlinearity_df::{dynamic, gain_of, steady, steady_rough, Gain};
 use crate::scenario::control_spec::{ActuatorSpec, ControllerSpec};
 use crate::scenario::spec::{InputSpec, PlantSpec, ScenarioSpec};
 use crate::scenario::{Scenario, SpecError};
@@ -76,6 +76,20 @@ pub struct HuntingResult {
     pub period_error: Option<f64>,
     /// See `period_error`.
     pub amplitude_error: Option<f64>,
+    /// The numbers of the describing-function figure (the report draws them; not in the JSON).
+    #[serde(skip)]
+    pub figure: HuntingFigure,
+}
+
+/// The describing-function figure's curves: the loop's Nyquist curve and the locus `−1/N(A)`
+/// ([`PidLoop::balance_picture`], the locus around the largest predicted amplitude, else
+/// 1 m/s), and `G(jω)` at each predicted balance.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HuntingFigure {
+    /// The curves (`None`: none drawn).
+    pub curves: Option<BalancePicture>,
+    /// `G(jω)` at each static prediction's frequency, in the order of `predicted` [s/kg].
+    pub balances: Vec<Gain>,
 }
 
 /// The loop of `spec`, or why it is not one the balance covers.
@@ -177,6 +191,11 @@ impl Analysis for Hunting {
         });
         let rel = |p: f64, s: f64| (p - s) / s;
         let both = predicted.last().zip(simulated);
+        let a_mid = predicted.last().map_or(1.0, |p| p.velocity_amplitude);
+        let figure = HuntingFigure {
+            curves: Some(l.balance_picture(|a| steady_rough(model.as_ref(), a), a_mid)),
+            balances: predicted.iter().map(|p| l.g(p.omega)).collect(),
+        };
         Ok(HuntingResult {
             linear_loop_stable: l.linear_stable(),
             period_error: both.map(|(p, s)| rel(p.period_s, s.period_s)),
@@ -185,6 +204,7 @@ impl Analysis for Hunting {
             predicted_dynamic,
             reason,
             simulated,
+            figure,
         })
     }
 }

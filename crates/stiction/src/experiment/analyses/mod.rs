@@ -67,6 +67,11 @@ pub trait Analysis: 'static {
     fn prepare(cfg: &Self::Config, sc: &Scenario) -> Result<Vec<Probe>, SpecError>;
     /// The result from the base run, or why there is none (e.g. too few cycles).
     fn evaluate(cfg: &Self::Config, run: &BaseRun<'_>) -> Result<Self::Output, String>;
+    /// The result in one line for the console summary of `stiction run` (indented there),
+    /// where it has one worth reading without the JSON; none by default.
+    fn summary_line(_out: &Self::Output) -> Option<String> {
+        None
+    }
 }
 
 /// A registry line: the analysis's name and doc, and its erased preparation.
@@ -134,11 +139,13 @@ impl<A: Analysis> Job for Prepared<A> {
             Ok(out) => AnalysisEntry {
                 name: A::NAME,
                 json: serde_json::to_value(&out).unwrap_or(serde_json::Value::Null),
+                summary: A::summary_line(&out),
                 value: Some(Arc::new(out)),
             },
             Err(reason) => AnalysisEntry {
                 name: A::NAME,
                 json: serde_json::json!({ "unavailable": reason }),
+                summary: None,
                 value: None,
             },
         }
@@ -200,6 +207,8 @@ pub struct AnalysisEntry {
     pub name: &'static str,
     /// The result as it appears in the summary (`{"unavailable": reason}` without one).
     pub json: serde_json::Value,
+    /// The result's console line ([`Analysis::summary_line`]).
+    pub summary: Option<String>,
     value: Option<Arc<dyn Any + Send + Sync>>,
 }
 

@@ -94,4 +94,15 @@ impl Analysis for Period {
             slip_onsets: onsets,
         })
     }
+    fn summary_line(p: &PeriodResult) -> Option<String> {
+        let c = &p.steady;
+        Some(format!(
+            "period {:.9} s over {} steady cycles ({} transient discarded{}), amplitude {:.6}",
+            c.period_s,
+            c.cycles,
+            c.discarded,
+            if c.converged { "" } else { "; NOT converged" },
+            p.amplitude
+        ))
+    }
 }
