@@ -111,3 +111,19 @@ fn reproduce_runs_the_shipped_files_and_indexes_every_figure_with_its_numbers() 
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no shipped files"));
 }
+
+#[test]
+fn plot_draws_the_vectors_and_matrix_columns_of_a_mat_file() {
+    let d = temp_dir("plot-mat");
+    let mat = format!("{}/../stiction/tests/data/mat/compressed.mat", env!("CARGO_MANIFEST_DIR"));
+    let fig = d.join("mat.png");
+    let o =
+        stiction(&["plot", &mat, "--x", "t", "--y", "x,M(:,2)", "--y", "k", "--out", fig.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_png(&d, "mat.png");
+    // a column it does not hold is named, with the file's columns
+    let o = stiction(&["plot", &mat, "--y", "M(:,9)", "--out", fig.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("M(:,9)") && err.contains("M(:,3)"), "{err}");
+}

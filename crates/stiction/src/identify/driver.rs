@@ -111,7 +111,7 @@ pub(super) fn finish(
         failures: failed.by_reason.clone(),
         jumps_tried: o.map_or(0, |o| o.jumps_tried),
         jumps_taken: o.map_or(0, |o| o.jumps_taken),
-        stop: o.map_or("failed", |o| o.stop),
+        stop: o.map_or("failed", |o| o.stop.name()),
         starts: starts.len(),
         best_start: best_k,
         cost: o.map_or(f64::NAN, |o| o.cost),
@@ -134,8 +134,13 @@ pub(super) fn finish(
     let fit_g = Goodness::of(&r[w.clone()], &series.measured[w.clone()]);
     // segment means are no time series: no floor, no correlation
     let time_series = !(fit.file.fit.mode == Mode::Static && fit.file.fit.segments.is_some());
-    let diagnostics =
-        stats::Diagnostics::of(&series.t[w.clone()], &series.measured[w.clone()], &r[w], time_series, o.stop);
+    let diagnostics = stats::Diagnostics::of(
+        &series.t[w.clone()],
+        &series.measured[w.clone()],
+        &r[w],
+        time_series,
+        o.stop.name(),
+    );
     let verdict = stats::verdict(&s.free.paths, &o.p, &st, &o.at_bound, &o.unevaluated, diagnostics);
     let validation = series.validation.clone().map(|w| Goodness::of(&r[w.clone()], &series.measured[w]));
     let parameters = ParamFit::list(&s.free, &o, &st);

@@ -71,12 +71,41 @@ pub struct Outcome {
     /// Jumps taken (their point's cost was below the current one).
     pub jumps_taken: usize,
     /// Why it stopped.
-    pub stop: &'static str,
+    pub stop: Stop,
     /// Parameters that end on a bound.
     pub at_bound: Vec<bool>,
     /// Parameters whose Jacobian column at the optimum could not be evaluated (the model
     /// failed on both sides): their column is zero and their statistics unknown.
     pub unevaluated: Vec<bool>,
+}
+
+/// Why [`minimise`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// `max_iter` iterations were taken (not converged).
+    MaxIter,
+    /// The damped normal equations' gradient vanished on the free coordinates: stationary.
+    Gradient,
+    /// The step shrank below `xtol` relative to the point.
+    Step,
+    /// An accepted step lowered the cost by less than `ftol` relative.
+    Cost,
+    /// No step lowered the cost, λ raised 40 times.
+    NoDecrease,
+}
+
+impl Stop {
+    /// The name in reports and the JSON (`max_iter`, `gradient`, `step`, `cost`,
+    /// `no_decrease`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::MaxIter => "max_iter",
+            Stop::Gradient => "gradient",
+            Stop::Step => "step",
+            Stop::Cost => "cost",
+            Stop::NoDecrease => "no_decrease",
+        }
+    }
 }
 
 fn cost(r: &[f64]) -> f64 {
@@ -132,7 +161,7 @@ pub fn minimise(
     let mut cur = evaluate(&q).map_err(|e| format!("the start point cannot be evaluated: {e}"))?;
     let mut c = cost(&cur.r);
     let (mut lambda, mut nu) = (1e-3, 2.0);
-    let mut stop = "max_iter";
+    let mut stop = Stop::MaxIter;
     let mut iterations = 0;
     let jac_at = |q: &[f64], cur: &Point, evaluations: &mut usize| {
         let d = Differences { problem, coords, bounds: &bounds, scale: &scale, opts };
@@ -174,7 +203,7 @@ pub fn minimise(
         let normal = Normal::new(&jac, &r_lin, &q, &bounds);
         let c_lin = cost(&r_lin);
         if normal.stationary() {
-            stop = "gradient";
+            stop = Stop::Gradient;
             break;
         }
         let mut accepted = false;
@@ -189,7 +218,7 @@ pub fn minimise(
             step_norm = d.norm();
             let qn = q.iter().map(|x| x * x).sum::<f64>().sqrt();
             if step_norm <= opts.xtol * (qn + opts.xtol) {
-                stop = "step";
+                stop = Stop::Step;
                 break;
             }
             let predicted = normal.predicted(&d);
@@ -242,7 +271,7 @@ pub fn minimise(
                         nu = 2.0;
                         accepted = true;
                         if rel < opts.ftol {
-                            stop = "cost";
+                            stop = Stop::Cost;
                         }
                         break;
                     }
@@ -254,13 +283,13 @@ pub fn minimise(
         }
         progress(&Progress { iteration: it, cost: c, step: if accepted { step_norm } else { 0.0 }, lambda });
         if !accepted {
-            if stop == "max_iter" {
-                stop = "no_decrease";
+            if stop == Stop::MaxIter {
+                stop = Stop::NoDecrease;
             }
             break;
         }
         // a jump from the accepted point, before its Jacobian (a taken jump needs none there)
-        if opts.jumps && stop == "max_iter" {
+        if opts.jumps && stop == Stop::MaxIter {
             jumps.record(&q, c);
             if let Some(qe) = jumps.propose(&bounds, |i| step_bound(i, &q)) {
                 let taken = match jump_from(&qe, lambda, &mut evaluations) {
@@ -277,7 +306,7 @@ pub fn minimise(
         // q moved: the Jacobian there (for the next step, or for the statistics at the end);
         // a rejected or empty step leaves it current
         (jac, unevaluated, r_lin) = jac_at(&q, &cur, &mut evaluations);
-        if stop != "max_iter" {
+        if stop != Stop::MaxIter {
             break;
         }
     }

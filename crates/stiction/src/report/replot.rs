@@ -31,13 +31,36 @@ pub const MAX_PANELS: usize = 8;
 /// Rows above which a monotone series is decimated (per-slot min/max over 4000 slots).
 const DECIMATE_ABOVE: usize = 20_000;
 
+/// The columns of one `--y` panel: split at the commas outside parentheses, so that a MATLAB
+/// column `M(:,2)` stays one name.
+fn panel_columns(y: &str) -> Vec<&str> {
+    let (mut out, mut depth, mut start) = (Vec::new(), 0i32, 0);
+    for (i, ch) in y.char_indices() {
+        match ch {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            ',' if depth == 0 => {
+                out.push(&y[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&y[start..]);
+    out
+}
+
 fn refuse(m: String) -> ReportError {
     ReportError::Unsupported(m)
 }
 
-/// The header of `path` (CSV/TSV first line, or the Parquet schema) and, for CSV, which
-/// columns hold a number in the first data row.
+/// The header of `path` (CSV/TSV first line, the Parquet schema, or a MATLAB file's columns)
+/// and, for CSV, which columns hold a number in the first data row.
 fn header(path: &Path, delim: u8) -> Result<(Vec<String>, Vec<bool>), ReportError> {
+    if crate::scenario::data_file::is_mat(path) {
+        let cols = crate::scenario::data_file::mat_columns(path).map_err(|e| refuse(e.message))?;
+        return Ok(cols.into_iter().unzip());
+    }
     if path.extension().and_then(|e| e.to_str()) == Some("parquet") {
         #[cfg(feature = "parquet")]
         {
@@ -106,7 +129,10 @@ pub fn write(data: &Path, r: &Replot) -> Result<PathBuf, ReportError> {
     } else {
         r.y.iter()
             .map(|y| {
-                y.split(',').map(|c| find(&names, c, "--y").map(String::from)).collect::<Result<Vec<_>, _>>()
+                panel_columns(y)
+                    .into_iter()
+                    .map(|c| find(&names, c, "--y").map(String::from))
+                    .collect::<Result<Vec<_>, _>>()
             })
             .collect::<Result<_, _>>()?
     };

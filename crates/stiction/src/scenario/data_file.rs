@@ -1,6 +1,7 @@
-//! Numeric columns of a CSV/TSV file with one header line: the reader behind
-//! `input.type = "data"` and the `[data]` section of fit files. Every value must parse and be
-//! finite; an error names the field, the line and the column (nothing is dropped silently).
+//! Numeric columns of a CSV/TSV file with one header line (or of a Parquet file, or of a
+//! MATLAB `.mat` file: `data_mat.rs`): the reader behind `input.type = "data"`, the `[data]`
+//! section of fit files and `stiction plot`. Every value must parse and be finite; an error
+//! names the field, the line and the column (nothing is dropped silently).
 
 use super::error::SpecError;
 use std::path::Path;
@@ -74,6 +75,9 @@ fn read(
     }
     let bytes = super::files::read_capped(path, MAX_DATA_BYTES, "a data file")
         .map_err(|e| SpecError::at(file_at.clone(), e.message))?;
+    if is_mat(path) {
+        return super::data_mat::read(path, &bytes, wanted, &file_at, gaps);
+    }
     let mut rdr = csv::ReaderBuilder::new().delimiter(delim).trim(csv::Trim::All).from_reader(&bytes[..]);
     let headers = rdr
         .headers()
@@ -204,6 +208,17 @@ fn read_parquet(
         rows += batch.num_rows();
     }
     Ok((cols, rows))
+}
+
+/// Whether `path` names a MATLAB file (`.mat`, read by `data_mat.rs`).
+pub fn is_mat(path: &Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("mat"))
+}
+
+/// The column names of a MATLAB file with whether each is real (`stiction plot`'s header).
+pub fn mat_columns(path: &Path) -> Result<Vec<(String, bool)>, SpecError> {
+    let bytes = super::files::read_capped(path, MAX_DATA_BYTES, "a data file")?;
+    super::data_mat::columns(path, &bytes, "file")
 }
 
 /// The line (1-based, header = 1) of the first time that does not increase, with the two times.

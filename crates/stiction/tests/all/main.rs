@@ -31,6 +31,7 @@ mod jacobians;
 mod limit_cycle;
 mod lm_jumps;
 mod lugre_rig;
+mod mat_data;
 mod no_graze;
 mod observer_rest;
 #[cfg(feature = "parquet")]
