@@ -254,7 +254,7 @@ impl Experiment {
 
     /// The units of the selected run's columns (rotary plants: rad, rad/s, N·m).
     pub fn units(&self) -> Result<crate::core::units::UnitSystem, SpecError> {
-        Ok(scenario::build::unit_system(&self.selected_spec()?.0.spec.plant))
+        Ok(scenario::unit_system(&self.selected_spec()?.0.spec.plant))
     }
 
     /// Every numeric parameter of the selected run by path (for [`with`](Self::with)), with
@@ -264,7 +264,7 @@ impl Experiment {
         let (spec, _) = self.selected_spec()?;
         let mut out = scenario::tables::parameters(&spec.spec);
         // the signal tables serve every role and say `u`: each row gets its role's unit
-        let units = scenario::build::unit_system(&spec.spec.plant);
+        let units = scenario::unit_system(&spec.spec.plant);
         let controlled = spec.spec.controller.is_some();
         let velocity_ref =
             matches!(spec.spec.controller, Some(scenario::control_spec::ControllerSpec::PiVelocity(_)));
@@ -279,7 +279,7 @@ impl Experiment {
             };
             p.spec.unit = signal_unit(p.spec.unit, crate::core::units::unit_of(role, units));
         }
-        let f = scenario::build::friction(&spec.spec.friction).map_err(|e| spec.locate(e, None))?;
+        let f = scenario::friction(&spec.spec.friction).map_err(|e| spec.locate(e, None))?;
         out.extend(f.params().into_iter().zip(f.values()).map(|(s, value)| Parameter {
             path: format!("friction.{}", s.name),
             spec: s,

@@ -151,8 +151,8 @@ pub fn friction_rows(
         .clone()
         .try_into()
         .map_err(|e: toml::de::Error| SpecError::at(format!("{at}.friction"), e.message().to_string()))?;
-    let model = crate::scenario::build::friction(&spec)
-        .map_err(|e| SpecError { path: format!("{at}.{}", e.path), ..e })?;
+    let model =
+        crate::scenario::friction(&spec).map_err(|e| SpecError { path: format!("{at}.{}", e.path), ..e })?;
     let rows = model
         .params()
         .into_iter()

@@ -47,7 +47,7 @@ pub(super) fn start(
     if sc.controller.is_some() {
         return Err(SpecError::at(at, "needs an open-loop experiment (no [controller]): u(t) must be known"));
     }
-    let plant = crate::scenario::build::plant(&sc.plant)?
+    let plant = crate::scenario::plant(&sc.plant)?
         .ok_or_else(|| SpecError::at(at, "a kinematic plant has no force balance to invert"))?;
     if plant.dim() != 2 {
         return Err(SpecError::at(

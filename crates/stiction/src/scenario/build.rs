@@ -381,6 +381,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
     warnings.extend(super::sanity::magnitude_warnings("friction", &f.params(), &f.values()));
     let friction_params = f.params().into_iter().zip(f.values()).map(|(s, v)| (s.name, v, s.unit)).collect();
     let friction_name = f.name().to_string();
+    let friction = f.clone();
     let (system, x0, velocity_index): (Box<dyn OdeSystem + Send>, Vec<f64>, Option<usize>) =
         match plant(&spec.plant)? {
             None => {
@@ -453,6 +454,7 @@ pub fn build(spec: &ScenarioSpec, label: String) -> Result<Scenario, SpecError> 
         position_index: 0,
         friction_name,
         friction_params,
+        friction,
         warnings,
         output: spec.output.clone(),
         spec: spec.clone(),

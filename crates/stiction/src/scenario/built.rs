@@ -2,6 +2,7 @@
 
 use super::spec::{OutputSpec, ScenarioSpec};
 use crate::core::OdeSystem;
+use crate::model::friction::FrictionModel;
 use crate::sim::Options;
 
 /// One runnable experiment (the base or one variant of a file).
@@ -34,6 +35,9 @@ pub struct Scenario {
     pub friction_name: String,
     /// Resolved friction parameters `(name, value, unit)`.
     pub friction_params: Vec<(String, f64, &'static str)>,
+    /// The friction law as built (for analyses that need the law itself: describing
+    /// functions, steady sliding, stored energy), so that none builds it again from the spec.
+    pub friction: Box<dyn FrictionModel>,
     /// Remarks on the parameter set (e.g. LuGre passivity).
     pub warnings: Vec<String>,
     /// Output settings.

@@ -5,7 +5,7 @@
 //! own `ParamSpec` table, so file keys, error messages, `stiction models` and identification
 //! vectors all come from one table.
 
-pub(crate) mod build;
+mod build;
 mod built;
 pub mod chart;
 mod chart_boundaries;
@@ -23,6 +23,10 @@ pub(crate) mod signal;
 pub mod spec;
 pub mod tables;
 
+// what the layers above may build from a spec of their own (a fit's friction table, a variant
+// per FRF frequency); the built Scenario holds its parts (`Scenario::friction`, `fresh_system`)
+pub use build::unit_system;
+pub(crate) use build::{build as build_spec, friction, plant, positive};
 pub use built::Scenario;
 pub(crate) use error::byte_to_line;
 pub use error::SpecError;
@@ -226,6 +230,24 @@ pub fn run_specs(src: &str) -> Result<Vec<RunSpec>, SpecError> {
 /// Parse and build every run of an experiment file: the base, then each `[[variant]]`.
 pub fn parse(src: &str) -> Result<Vec<Scenario>, SpecError> {
     run_specs(src)?.iter().map(|r| r.build(Some(src))).collect()
+}
+
+impl Scenario {
+    /// A fresh copy of the built system, in its initial discrete modes, for another run of the
+    /// same experiment (shooting's map evaluations, the energy books): built again from the
+    /// spec here, the one place that builds.
+    pub fn fresh_system(&self) -> Result<Box<dyn crate::core::OdeSystem + Send>, SpecError> {
+        build::build(&self.spec, self.label.clone()).map(|s| s.system)
+    }
+
+    /// [`Scenario::fresh_system`] as a function that owns what it needs (for a map evaluated
+    /// on other threads).
+    pub fn system_maker(
+        &self,
+    ) -> impl Fn() -> Result<Box<dyn crate::core::OdeSystem + Send>, String> + Send + Sync {
+        let (spec, label) = (self.spec.clone(), self.label.clone());
+        move || build::build(&spec, label.clone()).map(|s| s.system).map_err(|e| e.to_string())
+    }
 }
 
 /// Read and parse a chart file.

@@ -180,13 +180,13 @@ impl Analysis for Energy {
     fn evaluate(_: &EnergyConfig, run: &BaseRun<'_>) -> Result<EnergyResult, String> {
         let sc = run.scenario;
         let ledger = Ledger::of(&sc.spec.plant).ok_or("not a mechanical plant")?;
-        let mut built = crate::scenario::build::build(&sc.spec, sc.label.clone()).map_err(|e| e.message)?;
-        let names = built.system.output_names();
+        let mut system = sc.fresh_system().map_err(|e| e.message)?;
+        let names = system.output_names();
         let pos = |n: &str| names.iter().position(|c| c == n).ok_or(format!("no `{n}` output"));
         let (iu, if_) = (pos("u")?, pos("friction")?);
-        let n = built.system.dim();
+        let n = system.dim();
         let y = std::cell::RefCell::new(vec![0.0; names.len()]);
-        let mut books = Books { inner: built.system.as_mut(), ledger, n, iu, if_, y };
+        let mut books = Books { inner: system.as_mut(), ledger, n, iu, if_, y };
         let mut x0 = sc.x0.clone();
         x0.extend([0.0; 5]);
         let opts = Options { sampling: Sampling::None, ..sc.options.clone() };
@@ -222,7 +222,7 @@ impl Analysis for Energy {
 /// `ΔE_z` of the friction states between `x0` and `x1` (the system's whole states), found
 /// by the model's state names in the system's.
 fn stored_change(sc: &Scenario, x0: &[f64], x1: &[f64]) -> Result<Option<f64>, String> {
-    let f = crate::scenario::build::friction(&sc.spec.friction).map_err(|e| e.message)?;
+    let f = &sc.friction;
     let names = f.state_names();
     if names.is_empty() {
         return Ok(f.stored_energy(&[]));

@@ -10,7 +10,7 @@ use crate::analysis::frf::{frequency_response, FrfPoint, FrfSettings};
 use crate::model::input::SineParams;
 use crate::scenario::error::did_you_mean;
 use crate::scenario::spec::{InputSpec, PlantSpec};
-use crate::scenario::{build, Scenario, SpecError};
+use crate::scenario::{build_spec, Scenario, SpecError};
 use serde::{Deserialize, Serialize};
 
 /// The frequency-response analysis.
@@ -173,7 +173,7 @@ impl Analysis for Frf {
                 InputSpec::Sine(SineParams { offset: 0.0, amplitude: f.amplitude, omega: w, phase: 0.0 });
             spec.analysis = Default::default();
             spec.variant.clear();
-            build::build(&spec, label.clone()).ok().map(|s| (s.system, s.x0))
+            build_spec(&spec, label.clone()).ok().map(|s| (s.system, s.x0))
         });
         let omegas: Vec<f64> = points.iter().map(|p| p.omega).collect();
         let describing_function = describable(sc).and_then(|(j, d, fc, v, x)| {

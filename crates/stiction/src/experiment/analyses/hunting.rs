@@ -141,7 +141,7 @@ impl Analysis for Hunting {
     fn evaluate(cfg: &HuntingConfig, run: &BaseRun<'_>) -> Result<HuntingResult, String> {
         let sc = run.scenario;
         let l = pid_loop(&sc.spec)?;
-        let model = crate::scenario::build::friction(&sc.spec.friction).map_err(|e| e.message)?;
+        let model = &sc.friction;
         let [lo, hi] = cfg.amplitudes;
         let predicted = l.predict_static_scanned(
             |a| steady(model.as_ref(), a).re,

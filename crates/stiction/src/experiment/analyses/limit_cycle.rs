@@ -168,7 +168,7 @@ impl Analysis for LimitCycle {
             format!("slip onset {} of {} in the run: none to start from", cfg.from_onset, onsets.len())
         })?;
         let pm = ReturnMap {
-            make: maker(sc),
+            make: sc.system_maker(),
             index: vi,
             level: cfg.velocity.unwrap_or_default(),
             max_time: cfg.max_period.unwrap_or(sc.t_end - sc.t0),
@@ -226,17 +226,11 @@ fn stroboscopic_ok(
 fn stroboscopic(cfg: &LimitCycleConfig, run: &BaseRun<'_>, ts: f64) -> Result<LimitCycleResult, String> {
     let sc = run.scenario;
     let n = cfg.samples.ok_or("no samples")?;
-    let pm = Stroboscopic { make: maker(sc), period: n as f64 * ts, options: options(cfg, sc), t0: sc.t0 };
+    let pm =
+        Stroboscopic { make: sc.system_maker(), period: n as f64 * ts, options: options(cfg, sc), t0: sc.t0 };
     let o = ShootingOptions { max_iter: cfg.max_iter, tol: cfg.tol, fd_step: cfg.fd_step };
     let c = shoot(&pm, &run.report.x, o)?;
     Ok(result(sc, c.y.clone(), &c, sc.t_end, "stroboscopic"))
-}
-
-/// A fresh system of the run per evaluation of the map (discrete modes settle from the state).
-fn maker(sc: &Scenario) -> impl Fn() -> Result<Box<dyn crate::core::OdeSystem + Send>, String> {
-    let spec = sc.spec.clone();
-    let label = sc.label.clone();
-    move || crate::scenario::build::build(&spec, label.clone()).map(|s| s.system).map_err(|e| e.to_string())
 }
 
 /// The run's solver options at the map's tolerance.

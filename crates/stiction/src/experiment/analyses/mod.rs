@@ -248,7 +248,7 @@ impl Serialize for Analyses {
     }
 }
 
-pub(crate) use crate::scenario::build::positive;
+pub(crate) use crate::scenario::positive;
 
 /// The contact velocity state of the run, or an error naming the analysis.
 pub(crate) fn velocity_index(sc: &Scenario, what: &str) -> Result<usize, SpecError> {

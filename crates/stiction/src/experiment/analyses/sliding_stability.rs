@@ -69,7 +69,7 @@ impl Analysis for SlidingStability {
         if sc.spec.controller.is_some() {
             return Err(SpecError::at("", "the rig is driven by its spring: no [controller]"));
         }
-        let f = crate::scenario::build::friction(&sc.spec.friction)?;
+        let f = &sc.friction;
         if f.static_limit().is_some() || f.n_switches() > 0 || f.n_states() == 0 {
             return Err(SpecError::at(
                 "",
@@ -91,7 +91,7 @@ impl Analysis for SlidingStability {
     fn evaluate(cfg: &SlidingStabilityConfig, run: &BaseRun<'_>) -> Result<SlidingStabilityResult, String> {
         let sc = run.scenario;
         let PlantSpec::StickSlipRig(p) = &sc.spec.plant else { return Err("not a stick-slip rig".into()) };
-        let f = crate::scenario::build::friction(&sc.spec.friction).map_err(|e| e.message)?;
+        let f = &sc.friction;
         let nz = f.n_states();
         // the friction states at steady sliding: drive the model at vp
         let mut drive = KinematicDrive::new(f.clone(), Input::Constant(p.vp));
