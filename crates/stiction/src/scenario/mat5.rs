@@ -132,13 +132,8 @@ fn matrix(d: &[u8], little: bool) -> Result<Variable, String> {
     let cls = class((word & 0xff) as u8);
     let complex = word & 0x800 != 0;
     let (_, dims) = s.element()?;
-    let dims: Vec<usize> = dims
-        .chunks_exact(4)
-        .map(|c| {
-            let a: [u8; 4] = c.try_into().unwrap();
-            (if little { i32::from_le_bytes(a) } else { i32::from_be_bytes(a) }).max(0) as usize
-        })
-        .collect();
+    // the dimensions are an miINT32 element
+    let dims: Vec<usize> = numbers(5, dims, little)?.into_iter().map(|d| d.max(0.0) as usize).collect();
     let (_, name) = s.element()?;
     let name = String::from_utf8_lossy(name).trim_end_matches('\0').to_string();
     let real = match cls {
