@@ -18,7 +18,7 @@ pub(super) fn format_row(row: &[f64], integer: &[bool]) -> String {
     let mut s = format!("{}", row[0] as u64);
     for (&v, &int) in row[1..].iter().zip(&integer[1..]) {
         s.push(',');
-        super::recorders::push_cell(&mut s, v, int);
+        super::cells::push_cell(&mut s, v, int);
     }
     s
 }

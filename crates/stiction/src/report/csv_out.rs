@@ -1,6 +1,6 @@
 //! CSV output: every sample of a run as a row, streamed to disk by a writer thread.
 
-use super::recorders::push_cell;
+use super::cells::push_cell;
 use crate::core::units::{is_code, label, UnitSystem};
 use crate::sim::{Flow, Recorder};
 use std::io::Write;

@@ -25,14 +25,14 @@ pub fn write(
     for (i, p) in f.points.iter().enumerate() {
         let cells = [p.omega, p.gain, 20.0 * p.gain.log10(), p.phase, p.phase.to_degrees(), p.distortion];
         for v in cells {
-            super::recorders::push_cell(&mut text, v, false);
+            super::cells::push_cell(&mut text, v, false);
             text.push(',');
         }
         text += if p.ok { "1" } else { "0" };
         if let Some(q) = df.and_then(|d| d.get(i)) {
             for v in [q.gain, q.phase, q.phase.to_degrees()] {
                 text.push(',');
-                super::recorders::push_cell(&mut text, v, false);
+                super::cells::push_cell(&mut text, v, false);
             }
         }
         text.push('\n');

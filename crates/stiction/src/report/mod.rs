@@ -1,6 +1,7 @@
 //! Running experiment files to files: CSV/Parquet data streamed to disk, a JSON summary,
 //! PNG/SVG plots. The numerics live below; this layer only writes what they return.
 
+mod cells;
 pub mod chart;
 mod chart_table;
 mod csv_out;

@@ -5,31 +5,6 @@ pub use super::csv_out::CsvRecorder;
 pub use crate::sim::Tee;
 use crate::sim::{Event, Flow, Recorder};
 
-/// One CSV cell: an integral value of an `integer` column (a mode code, a count) as an
-/// integer, anything else in the shortest form that reads back to the same `f64`.
-pub(crate) fn format_cell(v: f64, integer: bool) -> String {
-    let mut s = String::new();
-    push_cell(&mut s, v, integer);
-    s
-}
-
-/// [`format_cell`] appended to `out`. Finite values by Ryū (the `ryu` crate, already a
-/// dependency of serde_json: shortest round-trip digits, `0.25`, `1e-7`, `1.0`), about 3x
-/// faster than `{:e}` and without an allocation per cell; NaN as `NaN`, infinities as
-/// `inf`/`-inf` (what `{:e}` wrote and our readers and pandas parse).
-pub(crate) fn push_cell(out: &mut String, v: f64, integer: bool) {
-    if integer && v.fract() == 0.0 && v.abs() < 1e15 {
-        use std::fmt::Write as _;
-        let _ = write!(out, "{}", v as i64);
-    } else if v.is_finite() {
-        out.push_str(ryu::Buffer::new().format_finite(v));
-    } else if v.is_nan() {
-        out.push_str("NaN");
-    } else {
-        out.push_str(if v > 0.0 { "inf" } else { "-inf" });
-    }
-}
-
 /// Keeps the samples a plot needs from bounded memory: the span `[t0, t1]` is cut into
 /// `buckets` equal time slots (several per pixel column of a 1000-px figure), and of the samples
 /// in a slot it keeps the first, the last, and for every column the one where it is smallest

@@ -30,7 +30,7 @@ pub(super) struct Kept {
 /// One CSV cell of a metric.
 pub(super) fn cell(m: &Metric) -> String {
     match m {
-        Metric::Num(v) => super::recorders::format_cell(*v, false),
+        Metric::Num(v) => super::cells::format_cell(*v, false),
         Metric::Text(t) => t.clone(),
     }
 }
@@ -65,7 +65,7 @@ impl StudyOut {
     /// Write one row.
     pub fn push(&mut self, r: &Row) -> Result<(), ReportError> {
         let rec: Vec<String> = std::iter::once(r.index.to_string())
-            .chain(r.x.iter().map(|&v| super::recorders::format_cell(v, false)))
+            .chain(r.x.iter().map(|&v| super::cells::format_cell(v, false)))
             .chain(r.metrics.iter().map(cell))
             .chain([r.status.clone()])
             .collect();

@@ -98,6 +98,10 @@ fn the_reader_sees_a_loop_and_follows_a_re_export() {
     std::fs::write(d.join("a/inner.rs"), "pub struct Item;\nfn f() { crate::b::g() }\n").unwrap();
     let c = modgraph::cycles(&modgraph::read(&d));
     assert_eq!(c, vec![vec![key("a::inner"), key("b")]]);
+    // a re-export from a sibling is an import: b re-exporting inner's item while inner uses b
+    std::fs::write(d.join("b.rs"), "pub use crate::a::inner::Item;\npub fn g() {}\n").unwrap();
+    let c = modgraph::cycles(&modgraph::read(&d));
+    assert_eq!(c, vec![vec![key("a::inner"), key("b")]]);
 }
 
 /// What `report/` may name outside itself: the results it draws and writes (and the runs,

@@ -5,7 +5,9 @@
 //! Rules (ARCHITECTURE.md, "No loops"): a node is a file (`a/b.rs` and `a/b/mod.rs` are `a::b`);
 //! an edge A → B is a path in A that names B or an item of B, resolved to the deepest module it
 //! passes through (`crate::scenario::spec::ScenarioSpec` is an edge to `scenario::spec`); a
-//! `pub use` re-export is an edge like any other; a `mod` declaration is not. Inline modules
+//! `pub use` of an item from below the module (a `mod.rs` naming its children's items) is a
+//! name, followed to the module that defines it, and a `pub use` from beside or above is an
+//! edge like any other import; a `mod` declaration is not an edge. Inline modules
 //! (`mod tests { … }`) belong to their file, and `super` inside them counts from them.
 //! Why our own reader: it is 200 lines over `use` syntax, where `cargo-modules` or `syn` would add
 //! a tool or a dependency to every CI build for one test.
@@ -33,6 +35,11 @@ pub fn read(src: &Path) -> Graph {
             let Some(abs) = absolute(&here, &p.path) else { continue };
             match p.export {
                 Some(name) => {
+                    // a facade name where it re-exports from below itself (a `mod.rs` naming
+                    // its children's items); a re-export from beside or above is an import too
+                    if !abs.starts_with(m) {
+                        list.push(abs.clone());
+                    }
                     exports.entry(m.clone()).or_default().insert(name, abs);
                 }
                 None => list.push(abs),
